@@ -1,0 +1,266 @@
+"""``relume build``: a stack in, a tiled relightable face out.
+
+stack -> fit (+ normals, albedo) -> mask -> pyramid -> quantise -> tiles ->
+manifest, streamed in bands of rows. Everything is written into a hidden
+temporary folder beside the destination and renamed into place at the end,
+so a failed or interrupted build leaves the old face (or nothing) behind.
+"""
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+import math
+import os
+import shutil
+import tempfile
+
+import numpy as np
+
+from . import __version__
+from .bases import THETA_MAX, get_basis
+from .derive import normals_albedo
+from .errors import InputError
+from .fit import LUMA, fit_band, luminance, solver, unit_float
+from .manifest import DEQUANTISE, MANIFEST, encode_tiles, openlime_material, write_manifest
+from .mask import auto_mask, file_mask
+from .progress import bar, warn
+from .pyramid import Planes, build_levels, mask_levels
+from .quantise import choose_ranges, dequantise, quantise
+from .stack import band_rows, bands, native_type, open_stack
+from .tiles import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, tile_box, tile_path, write_tile
+
+SAMPLES = 2**16  # pixels sampled to choose the quantisation ranges
+
+
+@dataclass(frozen=True)
+class Options:
+    basis: str = "hsh3"
+    format: str = "jpg"
+    mask: str = None  # a mask image, 'auto', or 'none'
+    tile_size: int = TILE_SIZE
+    band_rows: int = None
+
+
+def build(stack_path, out, options=Options()):
+    """Build the face of ``stack_path`` into folder ``out``; returns its manifest."""
+    if options.format not in FORMATS:
+        raise InputError(out, f"unknown tile format {options.format!r} (known: {', '.join(FORMATS)})")
+    basis = _basis(stack_path, options.basis)
+    stack = open_stack(stack_path)
+    given_mask = _given_mask(options.mask, stack)
+    _check_destination(out)
+    solve = solver(basis.weights(stack.lights), basis.name)
+    for note in solve.warnings:
+        warn(f"{stack.lp_path}: {note}")
+    parent = os.path.dirname(os.path.abspath(out))
+    os.makedirs(parent, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(os.path.abspath(out))}.", dir=parent)
+    try:
+        info = _build_into(tmp, stack, basis, solve, given_mask, options)
+        _replace(tmp, out)
+        return info
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def _basis(stack_path, name):
+    try:
+        return get_basis(name)
+    except KeyError as e:
+        raise InputError(stack_path, e.args[0])
+
+
+def _given_mask(option, stack):
+    if option in (None, "auto"):
+        return None
+    if option == "none":
+        return np.ones((stack.height, stack.width), bool)
+    return file_mask(option, stack.width, stack.height)
+
+
+def _check_destination(out):
+    if os.path.exists(out) and not (os.path.isdir(out) and (not os.listdir(out) or
+                                                            os.path.exists(os.path.join(out, MANIFEST)))):
+        raise InputError(out, "exists and is not a face; refusing to replace it")
+
+
+def _replace(tmp, out):
+    """Move the finished face into place, then drop the old one."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp made it private
+    old = None
+    if os.path.exists(out):
+        old = tmp + ".old"
+        os.rename(out, old)
+    os.rename(tmp, out)
+    if old:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _build_into(folder, stack, basis, solve, given_mask, options):
+    work = os.path.join(folder, ".work")
+    os.makedirs(work)
+    nrelight = 3 * basis.images
+    planes = Planes(os.path.join(work, "level.f16"), stack.height, stack.width, nrelight + 6)
+    mean = np.empty((stack.height, stack.width), np.float32)
+    stride = max(1, math.ceil(math.sqrt(stack.width * stack.height / SAMPLES)))
+    sampled = []
+    fitter = _BandFitter(stack, basis, solve)
+    for y0, y1, band in bar(bands(stack, options.band_rows), total=_band_total(stack, options), desc="fit"):
+        rows, colour = fitter.fit(band)
+        planes.append(rows)
+        mean[y0:y1] = colour @ LUMA
+        first = (-y0) % stride
+        sampled.append((np.arange(y0 + first, y1, stride), rows[first::stride, ::stride]))
+    mask = given_mask if given_mask is not None else auto_mask(mean)
+    del mean
+    scale, bias, rms = _ranges(sampled, mask, stride, nrelight)
+    del sampled
+    levels = build_levels(planes, work)
+    masks = mask_levels(mask)
+    layers = _layers(basis)
+    level_info = _write_levels(folder, levels, masks, layers, scale, bias, options)
+    for level in levels:
+        level.remove()
+    shutil.rmtree(work)
+    info = _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, level_info, options)
+    for name in (n for layer in layers.values() for n in layer["images"]):
+        with open(os.path.join(folder, f"{name}.dzi"), "w") as f:
+            f.write(dzi_xml(stack.width, stack.height, options.format, options.tile_size, OVERLAP))
+    write_manifest(folder, info)
+    return info
+
+
+class _BandFitter:
+    """Fits bands into planes, reusing one float buffer for the samples."""
+
+    def __init__(self, stack, basis, solve):
+        self.stack, self.basis, self.solve = stack, basis, solve
+        self.peak = native_type(stack)[2]
+        self.buffer = None
+
+    def fit(self, band):
+        """(rows (h, W, planes) float32, mean colour (h, W, 3)) of one band."""
+        samples = self.buffer = unit_float(band, self.peak, self.buffer)
+        y = luminance(samples)
+        coef, colour = fit_band(samples, y, self.basis, self.solve)
+        normal, albedo = normals_albedo(y, colour, self.stack.lights)
+        return np.concatenate([coef, normal, albedo], axis=2), colour
+
+
+def _band_total(stack, options):
+    return math.ceil(stack.height / (options.band_rows or band_rows(stack)))
+
+
+def _ranges(samples, mask, stride, nrelight):
+    """Quantisation ranges from the sampled pixels that lie on the object."""
+    picked = []
+    for ys, rows in samples:
+        inside = mask[ys][:, ::stride][:, : rows.shape[1]]
+        picked.append(rows[inside])
+    values = np.concatenate(picked) if picked else np.zeros((1, nrelight + 6), np.float32)
+    if len(values) == 0:
+        values = np.concatenate([rows.reshape(-1, rows.shape[-1]) for _, rows in samples])
+    scale, bias, rms = choose_ranges(values)
+    # Normals keep a fixed encoding (-1..1) so that every viewer can decode them.
+    n = slice(nrelight, nrelight + 3)
+    scale[n], bias[n] = 2.0, -1.0
+    rms[n] = np.sqrt(np.mean((dequantise(quantise(values[:, n], 2.0, -1.0), 2.0, -1.0) - values[:, n]) ** 2, axis=0))
+    return scale, bias, rms
+
+
+def _layers(basis):
+    """Which pyramid images hold which planes, by layer name."""
+    relight = [f"plane_{j}" for j in range(basis.images)]
+    return {
+        "relight": {"images": relight, "planes": slice(0, 3 * len(relight))},
+        "normals": {"images": ["normals"], "planes": slice(3 * len(relight), 3 * len(relight) + 3)},
+        "albedo": {"images": ["albedo"], "planes": slice(3 * len(relight) + 3, 3 * len(relight) + 6)},
+    }
+
+
+def _write_levels(folder, levels, masks, layers, scale, bias, options):
+    """Quantise every level and write its present tiles; returns level records."""
+    images = [(name, 3 * j + layer["planes"].start)
+              for layer in layers.values() for j, name in enumerate(layer["images"])]
+    for name, _ in images:
+        for number in range(len(levels)):
+            os.makedirs(os.path.join(folder, f"{name}_files", str(number)))
+    records = []
+    size = options.tile_size
+    jobs = sum(grid(l.width, l.height, size)[1] for l in levels)
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool, bar(total=jobs, desc="tiles") as progress:
+        for number, (level, mask) in enumerate(zip(levels, masks)):
+            have = present(mask, size, OVERLAP)
+            for row in range(have.shape[0]):
+                _write_row(pool, folder, number, level, row, have[row], images, scale, bias, options)
+                progress.update(1)
+            records.append({"level": number, "width": level.width, "height": level.height,
+                            "tiles": encode_tiles(have)})
+    return records
+
+
+def _write_row(pool, folder, number, level, row, have, images, scale, bias, options):
+    size = options.tile_size
+    y0 = max(0, row * size - OVERLAP)
+    rows = quantise(level.read(y0, (row + 1) * size + OVERLAP), scale, bias)
+    jobs = []
+    for col in np.flatnonzero(have):
+        x0, _, x1, _ = tile_box(col, row, level.width, level.height, size, OVERLAP)
+        for name, first in images:
+            path = tile_path(folder, name, number, col, row, options.format)
+            jobs.append(pool.submit(write_tile, path, rows[:, x0:x1, first : first + 3], options.format))
+    for job in jobs:
+        job.result()
+
+
+def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, levels, options):
+    nrelight = 3 * basis.images
+    relume_layers = {
+        name: {"images": layer["images"], "scale": [float(v) for v in scale[layer["planes"]]],
+               "bias": [float(v) for v in bias[layer["planes"]]]}
+        for name, layer in layers.items()
+    }
+    relume_layers["normals"]["encoding"] = "unit normal xyz (x right, y up, z toward the camera)"
+    relume_layers["albedo"]["encoding"] = "rgb reflectance, as stored values"
+    relume_layers["relight"]["rule"] = basis.name
+    return {
+        "width": stack.width, "height": stack.height, "format": options.format,
+        "type": basis.family, "colorspace": basis.colorspace, "nplanes": nrelight,
+        "lights": [round(float(v), 6) for v in stack.lights.ravel()],
+        "materials": [openlime_material(scale[:nrelight], bias[:nrelight])],
+        "relume": {
+            "version": 1, "builder": f"relume {__version__}",
+            "basis": basis.name, "terms": basis.terms, "storage": list(basis.storage),
+            "theta_max": THETA_MAX, "dequantise": DEQUANTISE,
+            "tile_size": options.tile_size, "overlap": OVERLAP, "layout": "deepzoom, level 0 is 1x1 px",
+            "levels": levels, "layers": relume_layers,
+            "mask": {"source": "auto" if given_mask is None else str(options.mask),
+                     "coverage": round(float(mask.mean()), 4)},
+            "fit": {"lights": stack.count, "condition": _finite(solve.condition),
+                    "regularisation": solve.regularisation, "warnings": solve.warnings},
+            "quantisation": {"rms": [float(v) for v in rms],
+                             "relit_psnr_estimate": _relit_psnr(basis, stack.lights, rms[:nrelight])},
+            "stack": {"images": stack.count, "pixel_format": stack.bits, "channels": stack.channels},
+        },
+    }
+
+
+def _finite(value):
+    return float(value) if math.isfinite(value) else None
+
+
+def _relit_psnr(basis, lights, rms):
+    """Expected PSNR (dB, peak 1) of the 8-bit step at the captured lights.
+
+    The relit value is a weighted sum of planes, so independent plane errors
+    add in variance with the squared weights.
+    """
+    w = basis.weights(lights)[:, list(basis.storage)]
+    if basis.colorspace == "lrgb":
+        var = (w**2) @ (rms[3:] ** 2)
+    else:
+        var = np.stack([(w**2) @ (rms[c::3] ** 2) for c in range(3)], axis=1).mean(axis=1)
+    mse = float(np.mean(var))
+    return round(-10 * math.log10(mse), 2) if mse > 0 else None

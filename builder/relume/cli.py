@@ -1,0 +1,234 @@
+"""The ``relume`` command line.
+
+Exit status: 0 on success; 2 on bad input or usage, with one line on stderr
+naming the file and what is wrong; 1 only for a bug.
+"""
+
+import argparse
+from contextlib import contextmanager
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+from .errors import InputError
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
+    try:
+        with _quiet_libraries():
+            return args.run(args) or 0
+    except InputError as e:
+        print(f"relume: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("relume: interrupted; nothing was written", file=sys.stderr)
+        return 130
+    except OSError as e:
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"relume: {where}{e.strerror or e}", file=sys.stderr)
+        return 2
+
+
+@contextmanager
+def _quiet_libraries():
+    """Keep C decoders (libpng prints its own 'libpng error' lines) off the
+    terminal: file descriptor 2 goes to /dev/null while Python's sys.stderr,
+    which carries our messages, progress bars and any traceback, keeps the
+    real one."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    null = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, 2)
+    os.close(null)
+    stream = sys.stderr
+    sys.stderr = os.fdopen(os.dup(saved), "w", buffering=1)
+    try:
+        yield
+    finally:
+        sys.stderr.flush()
+        sys.stderr.close()
+        sys.stderr = stream
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
+def _parser():
+    from .bases import BASES
+    from .synth import LIGHT_SETS
+    from .tiles import FORMATS
+
+    p = _Parser(prog="relume", description="Relightable images of coins (RTI).")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    b = sub.add_parser("build", help="fit a stack and write a tiled face")
+    b.add_argument("stack", help=".lp light file, or a folder holding exactly one")
+    b.add_argument("--out", help="face folder (default: STACK's folder name + '.face')")
+    b.add_argument("--basis", default="hsh3", choices=list(BASES))
+    b.add_argument("--format", default="jpg", choices=FORMATS, help="tile image format")
+    b.add_argument("--mask", default="auto", help="'auto', 'none', or a mask image (non-zero = object)")
+    b.add_argument("--tile-size", type=int, default=256)
+    b.set_defaults(run=_build)
+
+    r = sub.add_parser("render", help="relight a face from its tiles")
+    r.add_argument("face")
+    r.add_argument("--light", nargs=3, type=float, metavar=("LX", "LY", "LZ"), default=(0.0, 0.0, 1.0))
+    r.add_argument("-o", "--output", required=True, help="PNG to write")
+    r.add_argument("--level", type=int, help="Deep Zoom level (default: full resolution)")
+    r.add_argument("--mode", default="relight", choices=("relight", "normals", "albedo"))
+    r.set_defaults(run=_render)
+
+    i = sub.add_parser("info", help="what a face holds")
+    i.add_argument("face")
+    i.add_argument("--json", action="store_true", help="print the summary as JSON")
+    i.set_defaults(run=_info)
+
+    s = sub.add_parser("synth", help="write a synthetic coin stack with ground truth")
+    s.add_argument("out")
+    s.add_argument("--size", type=int, default=512)
+    s.add_argument("--lights", type=int, default=49)
+    s.add_argument("--light-set", default="dome", choices=LIGHT_SETS)
+    s.add_argument("--test-lights", type=int, default=12)
+    s.add_argument("--bits", type=int, default=8, choices=(8, 16))
+    s.add_argument("--format", default="png", choices=("png", "jpg", "tif", "exr"))
+    s.add_argument("--no-shadows", action="store_true")
+    s.add_argument("--seed", type=int, default=1)
+    s.set_defaults(run=_synth)
+
+    d = sub.add_parser("demo", help="synthesise a coin, build it, and show what it holds")
+    d.add_argument("--out", default="relume-demo", help="working folder (default: ./relume-demo)")
+    d.set_defaults(run=_demo)
+
+    bench = sub.add_parser("bench", help="accuracy, speed and memory of the builder")
+    bench.add_argument("--quick", action="store_true", help="a run of a few minutes")
+    bench.add_argument("--data", default=None, help="shared data folder (default: ../shared/data)")
+    bench.add_argument("--only", choices=("accuracy", "speed", "memory", "normals"), action="append")
+    bench.set_defaults(run=_bench)
+    return p
+
+
+def _build(args):
+    from .build import Options, build
+
+    out = args.out or os.path.splitext(os.path.abspath(args.stack.rstrip("/")))[0] + ".face"
+    if args.tile_size < 16 or args.tile_size & (args.tile_size - 1):
+        raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {args.tile_size}")
+    info = build(args.stack, out, Options(args.basis, args.format, args.mask, args.tile_size))
+    print(f"{out}: {_summary_line(info)}")
+
+
+def _summary_line(info):
+    r = info["relume"]
+    return (f"{info['width']}x{info['height']} {r['basis']}, {len(r['levels'])} levels, "
+            f"mask {100 * r['mask']['coverage']:.0f}%, 8-bit step ~{r['quantisation']['relit_psnr_estimate']} dB")
+
+
+def _render(args):
+    from .manifest import read_face
+    from .render import render
+    from .synth import write_rgba
+
+    light = np.array(args.light, np.float64)
+    if not np.all(np.isfinite(light)) or np.linalg.norm(light) < 1e-9:
+        raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
+    face = read_face(args.face)
+    rgba = render(face, light / np.linalg.norm(light), args.level, args.mode)
+    write_rgba(args.output, rgba)
+    print(f"{args.output}: {rgba.shape[1]}x{rgba.shape[0]}")
+
+
+def _info(args):
+    from .manifest import read_face
+
+    face = read_face(args.face)
+    summary = face_summary(face)
+    if args.json:
+        print(json.dumps(summary, indent=1))
+        return
+    print(f"face      {face.path}")
+    print(f"size      {face.width} x {face.height} px")
+    print(f"basis     {face.basis.name} ({face.basis.family}, {face.basis.colorspace}, {face.basis.terms} terms), "
+          f"theta clamp {math.degrees(face.theta_max):.2f} deg")
+    print(f"levels    {summary['levels']} ({', '.join(f'{w}x{h}' for w, h in summary['level_sizes'][-3:])} ...)")
+    print(f"tiles     {summary['tiles']} of {summary['tile_slots']} stored ({face.tile_size} px, overlap "
+          f"{face.overlap}, {face.format})")
+    print(f"layers    {', '.join(f'{k} ({len(v.images)} images)' for k, v in face.layers.items())}")
+    print(f"bytes     {summary['bytes']:,} ({summary['bits_per_pixel']:.2f} bits per full-resolution pixel)")
+    q = summary.get("relit_psnr_estimate")
+    print(f"error     {'8-bit quantisation ~%.1f dB PSNR at the captured lights' % q if q else 'not recorded'}")
+    for w in summary.get("warnings", []):
+        print(f"warning   {w}")
+
+
+def face_summary(face):
+    """What ``relume info`` reports, as a dict."""
+    tiles = sum(int(l.present.sum()) for l in face.levels)
+    slots = sum(l.present.size for l in face.levels)
+    total = 0
+    for root, _, files in os.walk(face.path):
+        total += sum(os.path.getsize(os.path.join(root, f)) for f in files)
+    r = face.info.get("relume", {})
+    return {
+        "path": face.path, "width": face.width, "height": face.height, "basis": face.basis.name,
+        "theta_max": face.theta_max, "levels": len(face.levels),
+        "level_sizes": [(l.width, l.height) for l in face.levels], "tiles": tiles, "tile_slots": slots,
+        "layers": {k: v.images for k, v in face.layers.items()}, "bytes": total,
+        "bits_per_pixel": 8 * total / (face.width * face.height),
+        "relit_psnr_estimate": r.get("quantisation", {}).get("relit_psnr_estimate"),
+        "warnings": r.get("fit", {}).get("warnings", []),
+    }
+
+
+def _synth(args):
+    from .progress import bar
+    from .synth import SynthOptions, synth
+
+    if args.format == "jpg" and args.bits != 8:
+        raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
+    if args.size < 16 or args.lights < 1:
+        raise InputError(args.out, "--size must be at least 16 and --lights at least 1")
+    options = SynthOptions(size=args.size, lights=args.lights, light_set=args.light_set,
+                           test_lights=args.test_lights, bits=args.bits, format=args.format,
+                           shadows=not args.no_shadows, seed=args.seed)
+    synth(args.out, options, progress=lambda items, total: bar(items, total, "render"))
+    print(f"{args.out}: {args.lights} images of {args.size}x{args.size} ({args.light_set}), "
+          f"{args.test_lights} held-out in Test/, ground truth in truth/")
+
+
+def _demo(args):
+    from .build import build
+    from .manifest import read_face
+    from .progress import bar
+    from .render import render
+    from .synth import SynthOptions, synth, write_rgba
+
+    stack = os.path.join(args.out, "stack")
+    face_dir = os.path.join(args.out, "face")
+    print(f"synthesising a demo coin in {stack} ...")
+    synth(stack, SynthOptions(size=512, lights=49), progress=lambda items, total: bar(items, total, "render"))
+    print(f"building {face_dir} ...")
+    build(stack, face_dir)
+    face = read_face(face_dir)
+    preview = os.path.join(args.out, "preview.png")
+    write_rgba(preview, render(face, (0.5, 0.5, 0.707)))
+    _info(argparse.Namespace(face=face_dir, json=False))
+    print(f"preview   {preview} (light from the upper right)")
+
+
+def _bench(args):
+    from .bench import run
+
+    run(quick=args.quick, data=args.data, only=args.only)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

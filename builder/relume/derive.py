@@ -1,0 +1,94 @@
+"""Derived maps: surface normals and albedo by robust photometric stereo.
+
+Lambertian photometric stereo on the same stack, per pixel, after trimming
+the darkest and brightest samples: cast shadows and specular highlights are
+the samples that break the Lambertian model, and they are at the two ends.
+"""
+
+import cv2
+import numpy as np
+
+from .fit import LUMA
+
+DARK_FRACTION = 0.20   # share of each pixel's samples dropped as shadow
+BRIGHT_FRACTION = 0.30  # share dropped as highlight (metal lobes are broad)
+MIN_SAMPLES = 3
+
+
+def trim_counts(n):
+    """How many samples to drop at the dark and bright ends for n lights."""
+    dark, bright = int(n * DARK_FRACTION), int(n * BRIGHT_FRACTION)
+    while n - dark - bright < MIN_SAMPLES and dark + bright > 0:
+        if dark >= bright:
+            dark -= 1
+        else:
+            bright -= 1
+    return dark, bright
+
+
+def normals_albedo(y, mean, lights):
+    """Normals and albedo of one band.
+
+    y: (N, h, W) float32 luminance in [0, 1]; mean: (h, W, 3) mean colour
+    over the lights; lights: (N, 3) unit vectors. Returns normals (h, W, 3)
+    unit vectors ((0, 0, 1) where undetermined) and albedo (h, W, 3): the
+    luminance albedo times the pixel's colour.
+    """
+    n, h, w = y.shape
+    y = y.reshape(n, -1)
+    keep = _kept(y)
+    lights = lights.astype(np.float32)
+    pairs = np.stack([lights[:, i] * lights[:, j] for i, j in _PAIRS], axis=1)  # (N, 6)
+    a = (pairs.T @ keep).T  # (P, 6): the 3x3 normal equations, upper triangle
+    b = (lights.T @ (y * keep)).T  # (P, 3)
+    g = _solve_sym3(a, b)
+    length = np.linalg.norm(g, axis=1)
+    good = length > 1e-6
+    normal = np.where(good[:, None], g / np.maximum(length, 1e-12)[:, None], np.float32([0, 0, 1]))
+    mean = mean.reshape(-1, 3)
+    mean_y = mean @ LUMA
+    colour = np.where(mean_y[:, None] > 1e-6, mean / np.maximum(mean_y, 1e-6)[:, None], 0.0)
+    albedo = colour * length[:, None]
+    return normal.reshape(h, w, 3).astype(np.float32), albedo.reshape(h, w, 3).astype(np.float32)
+
+
+_PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+
+
+def _kept(y):
+    """(N, P) float32 mask of the samples left after trimming both ends.
+
+    Ranks come from sorting each pixel's samples at 8-bit precision (ties
+    are kept together): numpy radix-sorts bytes several times faster than it
+    selects in float.
+    """
+    n, p = y.shape
+    dark, bright = trim_counts(n)
+    if dark == 0 and bright == 0:
+        return np.ones_like(y)
+    y8 = cv2.convertScaleAbs(y, alpha=255.0)
+    ranked = np.sort(np.ascontiguousarray(y8.T), axis=1, kind="stable")
+    low, high = ranked[:, dark], ranked[:, n - 1 - bright]
+    # One wrapping subtraction: bytes below `low` wrap past `high - low`.
+    return ((y8 - low) <= (high - low)).astype(np.float32)
+
+
+def _solve_sym3(a, b):
+    """Solve symmetric 3x3 systems given as (P, 6) upper triangles; (P, 3)."""
+    xx, xy, xz, yy, yz, zz = a.T
+    c00 = yy * zz - yz * yz
+    c01 = xz * yz - xy * zz
+    c02 = xy * yz - xz * yy
+    c11 = xx * zz - xz * xz
+    c12 = xy * xz - xx * yz
+    c22 = xx * yy - xy * xy
+    det = xx * c00 + xy * c01 + xz * c02
+    ok = np.abs(det) > 1e-9
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    bx, by, bz = b.T
+    return np.stack([
+        (c00 * bx + c01 * by + c02 * bz) * inv,
+        (c01 * bx + c11 * by + c12 * bz) * inv,
+        (c02 * bx + c12 * by + c22 * bz) * inv,
+    ], axis=1)
+

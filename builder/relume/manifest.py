@@ -1,0 +1,181 @@
+"""The face manifest, ``info.json``: writing ours and reading ours or Relight's.
+
+The top level follows the Relight/OpenLIME convention (``type``,
+``colorspace``, ``nplanes``, ``lights``, ``materials[{scale, bias}]``,
+``width``, ``height``, ``format``), where a coefficient is
+``(byte / 255 - bias) * scale``. Everything Relume needs beside that lives
+under ``relume``, where a value is ``byte / 255 * scale + bias``. ``read_face``
+turns either kind of face into one ``Face`` in Relume's convention.
+"""
+
+from dataclasses import dataclass
+import json
+import math
+import os
+import re
+
+import numpy as np
+
+from .bases import get_basis, BASES
+from .errors import InputError
+from .pyramid import level_size
+
+DEQUANTISE = "value = byte / 255 * scale + bias"
+# OpenLIME's viewer clamps HSH zenith at pi/2 - 0.15; a face it wrote is shown
+# with that clamp here too, so that both viewers agree on it.
+OPENLIME_THETA_MAX = math.pi / 2 - 0.15
+MANIFEST = "info.json"
+
+
+@dataclass
+class Layer:
+    """A named set of RGB tile pyramids and the dequantisation of their planes.
+
+    images: pyramid names (``plane_0`` ...), three planes each.
+    scale, bias: (3 * len(images),) float64, value = byte / 255 * scale + bias.
+    """
+
+    name: str
+    images: list
+    scale: np.ndarray
+    bias: np.ndarray
+
+
+@dataclass
+class Level:
+    """One stored level: its Deep Zoom number, size, and which tiles exist."""
+
+    number: int
+    width: int
+    height: int
+    present: np.ndarray  # (rows, cols) bool
+
+
+@dataclass
+class Face:
+    path: str
+    width: int
+    height: int
+    basis: object
+    theta_max: float
+    tile_size: int
+    overlap: int
+    format: str
+    levels: list  # coarse first
+    layers: dict
+    info: dict
+
+    def level(self, number=None):
+        """The Level numbered ``number`` (default: full resolution)."""
+        if number is None:
+            return self.levels[-1]
+        for level in self.levels:
+            if level.number == number:
+                return level
+        numbers = ", ".join(str(l.number) for l in self.levels)
+        raise InputError(self.path, f"face has no level {number} (levels: {numbers})")
+
+
+def openlime_material(scale, bias):
+    """Relume scale/bias to Relight's: (byte/255 - b) * s == byte/255 * S + B."""
+    scale = np.asarray(scale, np.float64)
+    safe = np.where(scale > 0, scale, 1.0)
+    return {"scale": [float(s) for s in safe], "bias": [float(-b / s) for b, s in zip(bias, safe)]}
+
+
+def encode_tiles(present):
+    return ["".join("1" if t else "0" for t in row) for row in present]
+
+
+def decode_tiles(rows):
+    return np.array([[ch == "1" for ch in row] for row in rows], bool).reshape(len(rows), -1)
+
+
+def write_manifest(folder, info):
+    with open(os.path.join(folder, MANIFEST), "w", encoding="utf-8") as f:
+        json.dump(info, f, indent=1)
+        f.write("\n")
+
+
+def read_face(path):
+    """Open a face folder (or its info.json): Relume's or Relight/OpenLIME's."""
+    folder = os.path.dirname(path) if os.path.basename(path) == MANIFEST else path
+    manifest = os.path.join(folder, MANIFEST)
+    if not os.path.isfile(manifest):
+        raise InputError(path, "not a face: no info.json")
+    try:
+        with open(manifest, encoding="utf-8") as f:
+            info = json.load(f)
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(manifest, f"cannot read manifest ({e})")
+    except json.JSONDecodeError as e:
+        raise InputError(manifest, f"malformed JSON: {e.msg}", e.lineno)
+    try:
+        return _relume_face(folder, info) if "relume" in info else _openlime_face(folder, info)
+    except (KeyError, TypeError, ValueError) as e:
+        raise InputError(manifest, f"manifest is missing or has a wrong field ({e})")
+
+
+def _relume_face(folder, info):
+    r = info["relume"]
+    layers = {
+        name: Layer(name, list(spec["images"]), np.array(spec["scale"], np.float64), np.array(spec["bias"], np.float64))
+        for name, spec in r["layers"].items()
+    }
+    levels = [Level(l["level"], l["width"], l["height"], decode_tiles(l["tiles"])) for l in r["levels"]]
+    return Face(folder, info["width"], info["height"], get_basis(r["basis"]), r["theta_max"], r["tile_size"],
+                r["overlap"], info["format"], levels, layers, info)
+
+
+def _openlime_face(folder, info):
+    basis = _openlime_basis(info)
+    nplanes = int(info["nplanes"])
+    material = info["materials"][0]
+    s = np.array(material["scale"], np.float64)[:nplanes]
+    b = np.array(material["bias"], np.float64)[:nplanes]
+    images = [f"plane_{j}" for j in range(math.ceil(nplanes / 3))]
+    dzi = _read_dzi(os.path.join(folder, images[0] + ".dzi"))
+    fmt = info.get("format", dzi["format"])
+    levels = _levels_on_disk(folder, images[0], info["width"], info["height"], dzi["size"], fmt)
+    layer = Layer("relight", images, s, -b * s)
+    return Face(folder, info["width"], info["height"], basis, OPENLIME_THETA_MAX, dzi["size"], dzi["overlap"],
+                fmt, levels, {"relight": layer}, info)
+
+
+def _openlime_basis(info):
+    kind, colorspace, nplanes = info.get("type"), info.get("colorspace", "rgb"), int(info["nplanes"])
+    if kind == "hsh" and colorspace == "rgb":
+        return get_basis(f"hsh{math.isqrt(nplanes // 3)}")
+    if kind == "ptm":
+        return BASES["lptm" if colorspace == "lrgb" else "ptm"]
+    raise ValueError(f"type {kind!r} with colorspace {colorspace!r} is not supported yet")
+
+
+def _read_dzi(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except OSError as e:
+        raise InputError(path, f"cannot read Deep Zoom descriptor ({e.strerror})")
+    found = {k: re.search(rf'{k}="([^"]+)"', text) for k in ("Format", "Overlap", "TileSize")}
+    if not all(found.values()):
+        raise InputError(path, "Deep Zoom descriptor lacks Format, Overlap or TileSize")
+    return {"format": found["Format"].group(1), "overlap": int(found["Overlap"].group(1)),
+            "size": int(found["TileSize"].group(1))}
+
+
+def _levels_on_disk(folder, image, width, height, size, fmt):
+    """Levels of a pyramid as its folders say; the last folder is full size."""
+    base = os.path.join(folder, image + "_files")
+    numbers = sorted(int(d) for d in os.listdir(base) if d.isdigit()) if os.path.isdir(base) else []
+    if not numbers:
+        raise InputError(base, "pyramid has no levels")
+    levels = []
+    full = numbers[-1]
+    for n in numbers:
+        w, h = level_size(width, height, n, full + 1)
+        cols, rows = math.ceil(w / size), math.ceil(h / size)
+        present = np.array([[os.path.exists(os.path.join(base, str(n), f"{c}_{r}.{fmt}")) for c in range(cols)]
+                            for r in range(rows)], bool)
+        levels.append(Level(n, w, h, present))
+    return levels

@@ -1,0 +1,41 @@
+import os
+import subprocess
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data"))
+
+
+def shared(*parts):
+    """A path under ../shared/data, skipping the test where it is absent."""
+    path = os.path.join(DATA, *parts)
+    if not os.path.exists(path):
+        pytest.skip(f"shared test data not present: {path}")
+    return path
+
+
+def relume(*args, cwd=None):
+    """Run the command line as a user does; returns CompletedProcess."""
+    return subprocess.run([sys.executable, "-m", "relume", *map(str, args)], capture_output=True, text=True,
+                          cwd=cwd, timeout=600)
+
+
+@pytest.fixture(scope="session")
+def small_stack(tmp_path_factory):
+    """A 96x96 synthetic coin, 25 dome lights, PNG, with ground truth."""
+    from relume.synth import SynthOptions, synth
+
+    folder = tmp_path_factory.mktemp("stack") / "coin"
+    synth(str(folder), SynthOptions(size=96, lights=25, test_lights=6, shadows=False))
+    return folder
+
+
+@pytest.fixture(scope="session")
+def small_face(small_stack, tmp_path_factory):
+    from relume.build import Options, build
+
+    out = tmp_path_factory.mktemp("face") / "coin.face"
+    build(str(small_stack), str(out), Options(tile_size=32, format="png"))
+    return out

@@ -1,0 +1,139 @@
+import json
+import os
+
+import numpy as np
+import pytest
+
+from relume.bench import float_fit, held_out, psnr
+from relume.bases import get_basis
+from relume.build import Options, build
+from relume.manifest import read_face
+from relume.render import relight, render, render_float
+from relume.stack import open_stack
+from relume.synth import SynthOptions, synth
+
+
+def test_face_layout_and_openlime_fields(small_face):
+    info = json.loads((small_face / "info.json").read_text())
+    for key in ("type", "colorspace", "nplanes", "lights", "materials", "width", "height", "format"):
+        assert key in info
+    assert (info["type"], info["colorspace"], info["nplanes"]) == ("hsh", "rgb", 27)
+    assert len(info["lights"]) == 3 * 25
+    assert len(info["materials"][0]["scale"]) == 27
+    r = info["relume"]
+    assert r["dequantise"] == "value = byte / 255 * scale + bias"
+    assert set(r["layers"]) == {"relight", "normals", "albedo"}
+    for name in r["layers"]["relight"]["images"] + ["normals", "albedo"]:
+        dzi = (small_face / f"{name}.dzi").read_text()
+        assert 'TileSize="32"' in dzi and 'Overlap="1"' in dzi and 'Width="96"' in dzi
+    levels = r["levels"]
+    assert [l["width"] for l in levels][-3:] == [24, 48, 96]
+    for level in levels:
+        for row, flags in enumerate(level["tiles"]):
+            for col, flag in enumerate(flags):
+                path = small_face / "plane_0_files" / str(level["level"]) / f"{col}_{row}.png"
+                assert path.exists() == (flag == "1")
+    assert not any(name.startswith(".") for name in os.listdir(small_face.parent))
+
+
+def test_openlime_materials_decode_to_the_same_values(small_face):
+    info = json.loads((small_face / "info.json").read_text())
+    s, b = np.array(info["materials"][0]["scale"]), np.array(info["materials"][0]["bias"])
+    layer = info["relume"]["layers"]["relight"]
+    t = np.linspace(0, 1, 7)[:, None]
+    np.testing.assert_allclose((t - b) * s, t * np.array(layer["scale"]) + np.array(layer["bias"]), atol=1e-9)
+
+
+def test_tiles_outside_the_coin_are_not_written(tmp_path):
+    stack = tmp_path / "s"
+    synth(str(stack), SynthOptions(size=256, lights=12, test_lights=1, shadows=False))
+    info = build(str(stack), str(tmp_path / "f"), Options(basis="hsh2", tile_size=32))
+    full = read_face(str(tmp_path / "f")).level()
+    assert full.present.shape == (8, 8)
+    corners = [full.present[r, c] for r in (0, 7) for c in (0, 7)]
+    assert not any(corners) and full.present[2:6, 2:6].all()
+    written = os.listdir(tmp_path / "f" / "plane_0_files" / str(full.number))
+    assert len(written) == full.present.sum() < 64
+    assert 0.5 < info["relume"]["mask"]["coverage"] < 0.75  # a disc of radius 0.44 covers 61%
+
+
+def test_render_from_tiles_matches_the_float_fit(small_stack, small_face):
+    face = read_face(str(small_face))
+    planes = float_fit(open_stack(str(small_stack)), face.basis)
+    lights, _ = held_out(str(small_stack / "Test"))
+    for light in lights:
+        built, covered = render_float(face, light)
+        exact = np.clip(relight(planes, face.basis, light), 0, 1)
+        assert psnr(np.clip(built, 0, 1), exact, covered) > 45
+
+
+def test_every_level_renders_at_its_size(small_face):
+    face = read_face(str(small_face))
+    for level in face.levels:
+        rgba = render(face, (0.3, 0.2, 0.93), level.number)
+        assert rgba.shape == (level.height, level.width, 4)
+    normals = render(face, (0, 0, 1), mode="normals")
+    assert normals[48, 48, 2] > 200  # the coin's field faces the camera
+
+
+def test_tile_borders_repeat_their_neighbours(small_face):
+    from relume.tiles import read_tile
+    left = read_tile(str(small_face / "plane_0_files" / "7" / "0_1.png"))
+    right = read_tile(str(small_face / "plane_0_files" / "7" / "1_1.png"))
+    assert left.shape[1] == 33 and right.shape[1] == 34
+    np.testing.assert_array_equal(left[:, -1], right[:, 1])  # left's border is right's first column
+    np.testing.assert_array_equal(left[:, -2], right[:, 0])
+
+
+@pytest.mark.parametrize("bits, fmt", [(16, "png"), (16, "tif"), (8, "jpg"), (32, "exr")])
+def test_stacks_of_every_pixel_format_build(tmp_path, bits, fmt):
+    stack = tmp_path / "s"
+    synth(str(stack), SynthOptions(size=48, lights=16, test_lights=3, shadows=False, format=fmt,
+                                   bits=bits if bits != 32 else 8))
+    if fmt == "exr":
+        assert open_stack(str(stack)).bits == "float"
+    face = tmp_path / "f"
+    info = build(str(stack), str(face), Options(basis="ptm", tile_size=16))
+    assert info["relume"]["stack"]["pixel_format"] == {8: "uint8", 16: "uint16", 32: "float"}[bits]
+    rgba = render(read_face(str(face)), (0.2, 0.3, 0.93))
+    assert rgba[24, 24, :3].max() > 20
+
+
+def test_rebuild_replaces_the_old_face_and_failure_keeps_it(tmp_path, small_stack):
+    import shutil
+    stack = tmp_path / "s"
+    shutil.copytree(small_stack, stack)
+    face = tmp_path / "f"
+    build(str(stack), str(face), Options(basis="hsh2", tile_size=32))
+    build(str(stack), str(face), Options(basis="ptm", tile_size=32))
+    assert read_face(str(face)).basis.name == "ptm"
+    before = sorted(os.listdir(face))
+    (stack / "image010.png").write_bytes((stack / "image010.png").read_bytes()[:300])
+    from relume.errors import InputError
+    with pytest.raises(InputError, match="image010.png"):
+        build(str(stack), str(face), Options(basis="hsh3", tile_size=32))
+    assert read_face(str(face)).basis.name == "ptm" and sorted(os.listdir(face)) == before
+    assert sorted(os.listdir(tmp_path)) == ["f", "s"]
+
+
+def test_auto_mask_keeps_the_whole_frame_when_nothing_stands_out(tmp_path):
+    from relume.mask import auto_mask
+    rng = np.random.default_rng(0)
+    assert auto_mask(rng.uniform(0.4, 0.6, (64, 64)).astype(np.float32)).all()
+    coin = np.full((64, 64), 0.05, np.float32)
+    coin[16:48, 16:48] = 0.6
+    mask = auto_mask(coin)
+    assert mask[32, 32] and not mask[2, 2] and mask[16:48, 16:48].all()
+
+
+@pytest.mark.parametrize("basis", ["hsh1", "hsh4", "lptm"])
+def test_other_bases_build_and_relight(tmp_path, small_stack, basis):
+    face = tmp_path / basis
+    info = build(str(small_stack), str(face), Options(basis=basis, tile_size=32, format="png"))
+    f = read_face(str(face))
+    assert f.basis.name == basis and info["nplanes"] == 3 * get_basis(basis).images
+    planes = float_fit(open_stack(str(small_stack)), f.basis)
+    light = (0.4, -0.3, np.sqrt(1 - 0.25))
+    built, covered = render_float(f, light)
+    exact = relight(planes, f.basis, light)
+    assert psnr(np.clip(built, 0, 1), np.clip(exact, 0, 1), covered) > 40

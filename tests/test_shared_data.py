@@ -1,0 +1,93 @@
+"""The real and benchmark stacks in ../shared/data."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+from conftest import relume, shared
+from relume.bases import get_basis
+from relume.bench import accuracy_row
+from relume.manifest import read_face
+from relume.render import render
+from relume.tiles import read_tile
+
+
+def test_openlime_face_opens_with_its_own_levels_and_dequantisation():
+    path = shared("openlime-hsh-sample")
+    face = read_face(path)
+    assert face.basis.name == "hsh3" and (face.width, face.height) == (1024, 1024)
+    assert [(l.number, l.width) for l in face.levels] == [(0, 256), (1, 512), (2, 1024)]
+    assert face.overlap == 0 and face.format == "jpg"
+    # OpenLIME decodes (byte/255 - bias) * scale, per coefficient and channel.
+    info = json.load(open(os.path.join(path, "info.json")))
+    tile = read_tile(os.path.join(path, "plane_1_files", "0", "0_0.jpg")).astype(np.float64) / 255
+    s = np.array(info["materials"][0]["scale"][3:6])
+    b = np.array(info["materials"][0]["bias"][3:6])
+    layer = face.layers["relight"]
+    ours = tile * layer.scale[3:6] + layer.bias[3:6]
+    np.testing.assert_allclose(ours, (tile - b) * s, atol=1e-9)
+
+
+def test_openlime_face_renders_a_lit_coin():
+    face = read_face(shared("openlime-hsh-sample"))
+    top = render(face, (0, 0, 1), number=0)
+    assert top.shape == (256, 256, 4) and (top[..., 3] == 255).all()
+    coin = top[96:160, 96:160, :3].mean()
+    assert coin > 100  # a gold coin lit from the front
+    left = render(face, (-0.8, 0, 0.6), number=0)[..., :3].astype(float)
+    right = render(face, (0.8, 0, 0.6), number=0)[..., :3].astype(float)
+    assert np.abs(left - right).mean() > 8  # the light moves the shading
+
+
+def test_info_and_render_commands_on_the_openlime_face(tmp_path):
+    path = shared("openlime-hsh-sample")
+    info = relume("info", path)
+    assert info.returncode == 0 and "1024 x 1024" in info.stdout and "hsh3" in info.stdout
+    result = relume("render", path, "--light", "0.3", "0.3", "0.9", "-o", tmp_path / "x.png", "--level", "1")
+    assert result.returncode == 0, result.stderr
+    assert_refused = relume("render", path, "--light", "0", "0", "1", "-o", tmp_path / "y.png", "--level", "5")
+    assert assert_refused.returncode == 2 and "no level 5" in assert_refused.stderr
+
+
+@pytest.mark.parametrize("material", ["material1", "material5", "material8"])
+@pytest.mark.parametrize("basis", ["hsh3", "ptm"])
+def test_synthrti_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, material, basis):
+    root = shared("synthrti-single-object1", material)
+    fitted, built, _ = accuracy_row(os.path.join(root, "Dome"), os.path.join(root, "Test"), basis, "jpg",
+                                    str(tmp_path))
+    assert fitted > 20
+    assert fitted - built <= 0.3
+
+
+@pytest.mark.parametrize("bits", [8, 16])
+def test_synthetic_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, bits):
+    from relume.synth import SynthOptions, synth
+    stack = tmp_path / "s"
+    synth(str(stack), SynthOptions(size=192, lights=36, test_lights=8, bits=bits))
+    fitted, built, _ = accuracy_row(str(stack), str(stack / "Test"), "hsh3", "jpg", str(tmp_path))
+    assert fitted - built <= 0.3
+
+
+def test_neuralrti_icon_builds_and_leave_one_out_is_close(tmp_path):
+    """Fit without one image, relight at its light, compare with the photograph."""
+    from relume.bench import float_fit, psnr
+    from relume.lights import write_lp
+    from relume.render import relight
+    from relume.stack import open_stack, read_image
+    src = shared("neuralrti-icon")
+    full = open_stack(src)
+    held = 17
+    stack = tmp_path / "s"
+    stack.mkdir()
+    names = [os.path.basename(p) for p in full.paths]
+    for n in names:
+        os.symlink(os.path.join(src, n), stack / n)
+    keep = [i for i in range(full.count) if i != held]
+    write_lp(str(stack / "dirs.lp"), [names[i] for i in keep], full.lights[keep])
+    planes = float_fit(open_stack(str(stack)), get_basis("hsh3"))
+    truth = read_image(full.paths[held])[..., :3]
+    score = psnr(np.clip(relight(planes, get_basis("hsh3"), full.lights[held]), 0, 1), truth)
+    assert score > 25
+    assert relume("build", stack, "--out", tmp_path / "face").returncode == 0
