@@ -137,3 +137,14 @@ def test_other_bases_build_and_relight(tmp_path, small_stack, basis):
     built, covered = render_float(f, light)
     exact = relight(planes, f.basis, light)
     assert psnr(np.clip(built, 0, 1), np.clip(exact, 0, 1), covered) > 40
+
+
+def test_a_mask_file_or_none_decides_which_tiles_exist(tmp_path):
+    stack = tmp_path / "s"
+    synth(str(stack), SynthOptions(size=128, lights=9, test_lights=1, shadows=False))
+    build(str(stack), str(tmp_path / "none"), Options(basis="hsh1", tile_size=16, mask="none"))
+    assert read_face(str(tmp_path / "none")).level().present.all()
+    info = build(str(stack), str(tmp_path / "file"), Options(basis="hsh1", tile_size=16,
+                                                             mask=str(stack / "truth" / "mask.png")))
+    present = read_face(str(tmp_path / "file")).level().present
+    assert not present[0, 0] and present[4, 4] and info["relume"]["mask"]["coverage"] == pytest.approx(0.61, abs=0.02)

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from relume.derive import normals_albedo, trim_counts
+from relume.derive import luminance_bytes, normals_albedo, trim_counts
 from relume.fit import luminance
 from relume.synth import light_directions, make_coin, render_coin
 
@@ -13,6 +13,10 @@ def angular_error(a, b, mask):
 
 def stack_of(coin, lights, shadows):
     return np.stack([render_coin(coin, l, shadows) for l in lights]).astype(np.float32)
+
+
+def derive(band, lights):
+    return normals_albedo(*luminance_bytes(band, band), band.mean(axis=0), lights)
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +35,7 @@ def test_normals_of_a_lambertian_coin(coin):
     lambertian = type(coin)(coin.height, coin.normals, coin.albedo, coin.specular * 0, coin.shininess, coin.mask)
     lights = light_directions(36, "dome")
     band = stack_of(lambertian, lights, shadows=False)
-    normal, albedo = normals_albedo(luminance(band), band.mean(axis=0), lights)
+    normal, albedo = derive(band, lights)
     err = angular_error(normal, coin.normals, coin.mask)
     assert err.mean() < 1.0
     albedo_err = np.abs(albedo - coin.albedo)[coin.mask]
@@ -41,11 +45,11 @@ def test_normals_of_a_lambertian_coin(coin):
 def test_trimming_keeps_shadows_and_highlights_from_bending_normals(coin, monkeypatch):
     lights = light_directions(49, "dome")
     band = stack_of(coin, lights, shadows=True)
-    trimmed, _ = normals_albedo(luminance(band), band.mean(axis=0), lights)
-    import relume.derive as derive
-    monkeypatch.setattr(derive, "DARK_FRACTION", 0.0)
-    monkeypatch.setattr(derive, "BRIGHT_FRACTION", 0.0)
-    plain, _ = normals_albedo(luminance(band), band.mean(axis=0), lights)
+    trimmed, _ = derive(band, lights)
+    import relume.derive as module
+    monkeypatch.setattr(module, "DARK_FRACTION", 0.0)
+    monkeypatch.setattr(module, "BRIGHT_FRACTION", 0.0)
+    plain, _ = derive(band, lights)
     e_trim = angular_error(trimmed, coin.normals, coin.mask).mean()
     e_plain = angular_error(plain, coin.normals, coin.mask).mean()
     assert e_trim < 0.7 * e_plain
@@ -54,7 +58,25 @@ def test_trimming_keeps_shadows_and_highlights_from_bending_normals(coin, monkey
 
 def test_black_pixels_get_an_upright_normal_and_zero_albedo():
     lights = light_directions(12, "dome")
-    y = np.zeros((12, 2, 2), np.float32)
-    normal, albedo = normals_albedo(y, np.zeros((2, 2, 3), np.float32), lights)
+    y8 = np.zeros((12, 2, 2), np.uint8)
+    normal, albedo = normals_albedo(y8, 1 / 255, np.zeros((2, 2, 3), np.float32), lights)
     np.testing.assert_array_equal(normal, np.broadcast_to([0, 0, 1], (2, 2, 3)))
     assert np.all(albedo == 0)
+
+
+def test_bytes_from_an_8_bit_band_match_the_float_luminance():
+    rng = np.random.default_rng(0)
+    band = rng.integers(0, 256, (5, 4, 6, 3), dtype=np.uint8)
+    y8, step = luminance_bytes(band, band.astype(np.float32) / 255)
+    np.testing.assert_allclose(y8 * step, luminance(band.astype(np.float32) / 255), atol=0.5 / 255 + 1e-6)
+
+
+def test_hdr_luminance_keeps_its_scale():
+    lights = light_directions(20, "dome")
+    normal = np.float32([0.3, -0.2, 0.93])
+    normal /= np.linalg.norm(normal)
+    shade = np.clip(lights @ normal, 0, None).astype(np.float32)
+    band = (40.0 * shade)[:, None, None, None] * np.ones((1, 2, 2, 3), np.float32)  # albedo 40, HDR
+    n, albedo = derive(band, lights)
+    assert np.degrees(np.arccos(np.clip(n[0, 0] @ normal, -1, 1))) < 1.0
+    np.testing.assert_allclose(albedo[0, 0], 40.0, rtol=0.02)

@@ -22,7 +22,7 @@ import OpenImageIO as oiio
 
 from .bases import get_basis
 from .build import Options, build
-from .derive import normals_albedo
+from .derive import luminance_bytes, normals_albedo
 from .fit import fit_band, luminance, solver, unit_float
 from .lights import read_lp
 from .manifest import read_face
@@ -132,8 +132,8 @@ def normals(quick, work):
         est = []
         for _, _, band in bands(stack):
             samples = unit_float(band, peak)
-            y = luminance(samples)
-            est.append(normals_albedo(y, samples.mean(axis=0), stack.lights)[0])
+            y8, step = luminance_bytes(band, samples)
+            est.append(normals_albedo(y8, step, samples.mean(axis=0), stack.lights)[0])
         est = np.concatenate(est)
         cos = np.clip((est * truth).sum(axis=2), -1, 1)
         err = np.degrees(np.arccos(cos))[mask]

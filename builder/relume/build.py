@@ -17,7 +17,7 @@ import numpy as np
 
 from . import __version__
 from .bases import THETA_MAX, get_basis
-from .derive import normals_albedo
+from .derive import luminance_bytes, normals_albedo
 from .errors import InputError
 from .fit import LUMA, fit_band, luminance, solver, unit_float
 from .manifest import DEQUANTISE, MANIFEST, encode_tiles, openlime_material, write_manifest
@@ -143,9 +143,10 @@ class _BandFitter:
     def fit(self, band):
         """(rows (h, W, planes) float32, mean colour (h, W, 3)) of one band."""
         samples = self.buffer = unit_float(band, self.peak, self.buffer)
-        y = luminance(samples)
+        y = luminance(samples) if self.basis.colorspace == "lrgb" else None
         coef, colour = fit_band(samples, y, self.basis, self.solve)
-        normal, albedo = normals_albedo(y, colour, self.stack.lights)
+        y8, step = luminance_bytes(band, samples)
+        normal, albedo = normals_albedo(y8, step, colour, self.stack.lights)
         return np.concatenate([coef, normal, albedo], axis=2), colour
 
 

@@ -8,7 +8,7 @@ the samples that break the Lambertian model, and they are at the two ends.
 import cv2
 import numpy as np
 
-from .fit import LUMA
+from .fit import LUMA, luminance
 
 DARK_FRACTION = 0.20   # share of each pixel's samples dropped as shadow
 BRIGHT_FRACTION = 0.30  # share dropped as highlight (metal lobes are broad)
@@ -26,21 +26,39 @@ def trim_counts(n):
     return dark, bright
 
 
-def normals_albedo(y, mean, lights):
+def luminance_bytes(band, samples):
+    """(N, h, W) uint8 luminance and the value of one step (luminance = byte * step).
+
+    From an 8-bit colour band OpenCV computes the bytes in one pass; other
+    bands go through their float samples, scaled so that the brightest
+    sample (HDR ones included) is 255.
+    """
+    n, h, w, c = band.shape
+    if band.dtype == np.uint8 and c == 3:
+        y8 = cv2.transform(band.reshape(-1, 1, 3), LUMA[None].astype(np.float64))
+        return y8.reshape(n, h, w), 1.0 / 255
+    y = luminance(samples)
+    top = float(y.max()) if y.size else 0.0
+    step = max(top, 1e-12) / 255
+    return cv2.convertScaleAbs(y.reshape(n, -1), alpha=1.0 / step).reshape(n, h, w), step
+
+
+def normals_albedo(y8, step, mean, lights):
     """Normals and albedo of one band.
 
-    y: (N, h, W) float32 luminance in [0, 1]; mean: (h, W, 3) mean colour
-    over the lights; lights: (N, 3) unit vectors. Returns normals (h, W, 3)
-    unit vectors ((0, 0, 1) where undetermined) and albedo (h, W, 3): the
-    luminance albedo times the pixel's colour.
+    y8: (N, h, W) uint8 luminance, ``step`` the luminance of one byte;
+    mean: (h, W, 3) mean colour over the lights; lights: (N, 3) unit
+    vectors. Returns normals (h, W, 3) unit vectors ((0, 0, 1) where
+    undetermined) and albedo (h, W, 3): the luminance albedo times the
+    pixel's colour. Works per pixel on rows of its N samples.
     """
-    n, h, w = y.shape
-    y = y.reshape(n, -1)
-    keep = _kept(y)
+    n, h, w = y8.shape
+    rows = np.ascontiguousarray(y8.reshape(n, -1).T)  # (P, N)
+    keep = _kept(rows)
     lights = lights.astype(np.float32)
     pairs = np.stack([lights[:, i] * lights[:, j] for i, j in _PAIRS], axis=1)  # (N, 6)
-    a = (pairs.T @ keep).T  # (P, 6): the 3x3 normal equations, upper triangle
-    b = (lights.T @ (y * keep)).T  # (P, 3)
+    a = keep @ pairs  # (P, 6): the 3x3 normal equations, upper triangle
+    b = (rows * keep) @ (lights * np.float32(step))  # (P, 3)
     g = _solve_sym3(a, b)
     length = np.linalg.norm(g, axis=1)
     good = length > 1e-6
@@ -55,22 +73,21 @@ def normals_albedo(y, mean, lights):
 _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 
-def _kept(y):
-    """(N, P) float32 mask of the samples left after trimming both ends.
+def _kept(rows):
+    """(P, N) float32 mask of each pixel's samples left after trimming both ends.
 
-    Ranks come from sorting each pixel's samples at 8-bit precision (ties
-    are kept together): numpy radix-sorts bytes several times faster than it
-    selects in float.
+    rows: (P, N) uint8. Ranks come from sorting each row (ties are kept
+    together): numpy radix-sorts bytes several times faster than it selects
+    in float.
     """
-    n, p = y.shape
+    p, n = rows.shape
     dark, bright = trim_counts(n)
     if dark == 0 and bright == 0:
-        return np.ones_like(y)
-    y8 = cv2.convertScaleAbs(y, alpha=255.0)
-    ranked = np.sort(np.ascontiguousarray(y8.T), axis=1, kind="stable")
-    low, high = ranked[:, dark], ranked[:, n - 1 - bright]
+        return np.ones(rows.shape, np.float32)
+    ranked = np.sort(rows, axis=1, kind="stable")
+    low, high = ranked[:, dark : dark + 1], ranked[:, n - 1 - bright : n - bright]
     # One wrapping subtraction: bytes below `low` wrap past `high - low`.
-    return ((y8 - low) <= (high - low)).astype(np.float32)
+    return ((rows - low) <= (high - low)).astype(np.float32)
 
 
 def _solve_sym3(a, b):
