@@ -16,7 +16,7 @@ def stack_of(coin, lights, shadows):
 
 
 def derive(band, lights):
-    return normals_albedo(*luminance_bytes(band, band), band.mean(axis=0), lights)
+    return normals_albedo(*luminance_bytes(band, 1.0), band.mean(axis=0), lights)
 
 
 @pytest.fixture(scope="module")
@@ -67,8 +67,14 @@ def test_black_pixels_get_an_upright_normal_and_zero_albedo():
 def test_bytes_from_an_8_bit_band_match_the_float_luminance():
     rng = np.random.default_rng(0)
     band = rng.integers(0, 256, (5, 4, 6, 3), dtype=np.uint8)
-    y8, step = luminance_bytes(band, band.astype(np.float32) / 255)
+    y8, step = luminance_bytes(band, 255.0)
     np.testing.assert_allclose(y8 * step, luminance(band.astype(np.float32) / 255), atol=0.5 / 255 + 1e-6)
+
+
+def test_16_bit_bytes_keep_the_scale():
+    band = np.full((3, 1, 2, 3), 30000, np.uint16)
+    y8, step = luminance_bytes(band, 65535.0)
+    np.testing.assert_allclose(y8 * step, 30000 / 65535, rtol=1e-6)
 
 
 def test_hdr_luminance_keeps_its_scale():

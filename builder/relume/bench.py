@@ -22,7 +22,7 @@ import OpenImageIO as oiio
 
 from .bases import get_basis
 from .build import Options, build
-from .derive import luminance_bytes, normals_albedo
+from .derive import luminance_bytes, surface
 from .fit import fit_band, luminance, solver, unit_float
 from .lights import read_lp
 from .manifest import read_face
@@ -131,9 +131,7 @@ def normals(quick, work):
         peak = native_type(stack)[2]
         est = []
         for _, _, band in bands(stack):
-            samples = unit_float(band, peak)
-            y8, step = luminance_bytes(band, samples)
-            est.append(normals_albedo(y8, step, samples.mean(axis=0), stack.lights)[0])
+            est.append(surface(*luminance_bytes(band, peak), stack.lights)[0])
         est = np.concatenate(est)
         cos = np.clip((est * truth).sum(axis=2), -1, 1)
         err = np.degrees(np.arccos(cos))[mask]

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import __version__
 from .bases import THETA_MAX, get_basis
-from .derive import luminance_bytes, normals_albedo
+from .derive import colour_albedo, luminance_bytes, surface
 from .errors import InputError
 from .fit import LUMA, fit_band, luminance, solver, unit_float
 from .manifest import DEQUANTISE, MANIFEST, encode_tiles, openlime_material, write_manifest
@@ -106,13 +106,14 @@ def _build_into(folder, stack, basis, solve, given_mask, options):
     mean = np.empty((stack.height, stack.width), np.float32)
     stride = max(1, math.ceil(math.sqrt(stack.width * stack.height / SAMPLES)))
     sampled = []
-    fitter = _BandFitter(stack, basis, solve)
-    for y0, y1, band in bar(bands(stack, options.band_rows), total=_band_total(stack, options), desc="fit"):
-        rows, colour = fitter.fit(band)
-        planes.append(rows)
-        mean[y0:y1] = colour @ LUMA
-        first = (-y0) % stride
-        sampled.append((np.arange(y0 + first, y1, stride), rows[first::stride, ::stride]))
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        fitter = _BandFitter(stack, basis, solve, pool)
+        for y0, y1, band in bar(bands(stack, options.band_rows), total=_band_total(stack, options), desc="fit"):
+            rows, colour = fitter.fit(band)
+            planes.append(rows)
+            mean[y0:y1] = colour @ LUMA
+            first = (-y0) % stride
+            sampled.append((np.arange(y0 + first, y1, stride), rows[first::stride, ::stride]))
     mask = given_mask if given_mask is not None else auto_mask(mean)
     del mean
     scale, bias, rms = _ranges(sampled, mask, stride, nrelight)
@@ -133,21 +134,26 @@ def _build_into(folder, stack, basis, solve, given_mask, options):
 
 
 class _BandFitter:
-    """Fits bands into planes, reusing one float buffer for the samples."""
+    """Fits bands into planes in two stages that run on both cores: a worker
+    thread converts the samples to float and fits them (BLAS), while the
+    calling thread ranks the bytes for the normals."""
 
-    def __init__(self, stack, basis, solve):
-        self.stack, self.basis, self.solve = stack, basis, solve
+    def __init__(self, stack, basis, solve, pool):
+        self.stack, self.basis, self.solve, self.pool = stack, basis, solve, pool
         self.peak = native_type(stack)[2]
         self.buffer = None
 
     def fit(self, band):
         """(rows (h, W, planes) float32, mean colour (h, W, 3)) of one band."""
+        fitted = self.pool.submit(self._coefficients, band)
+        normal, albedo_y = surface(*luminance_bytes(band, self.peak), self.stack.lights)
+        coef, colour = fitted.result()
+        return np.concatenate([coef, normal, colour_albedo(albedo_y, colour)], axis=2), colour
+
+    def _coefficients(self, band):
         samples = self.buffer = unit_float(band, self.peak, self.buffer)
         y = luminance(samples) if self.basis.colorspace == "lrgb" else None
-        coef, colour = fit_band(samples, y, self.basis, self.solve)
-        y8, step = luminance_bytes(band, samples)
-        normal, albedo = normals_albedo(y8, step, colour, self.stack.lights)
-        return np.concatenate([coef, normal, albedo], axis=2), colour
+        return fit_band(samples, y, self.basis, self.solve)
 
 
 def _band_total(stack, options):

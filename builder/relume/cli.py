@@ -119,11 +119,17 @@ def _parser():
 def _build(args):
     from .build import Options, build
 
-    out = args.out or os.path.splitext(os.path.abspath(args.stack.rstrip("/")))[0] + ".face"
+    out = args.out or default_face(args.stack)
     if args.tile_size < 16 or args.tile_size & (args.tile_size - 1):
         raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {args.tile_size}")
     info = build(args.stack, out, Options(args.basis, args.format, args.mask, args.tile_size))
     print(f"{out}: {_summary_line(info)}")
+
+
+def default_face(stack):
+    """Where a face goes without --out: beside the stack's folder, as NAME.face."""
+    folder = stack if os.path.isdir(stack) else os.path.dirname(os.path.abspath(stack))
+    return os.path.abspath(folder).rstrip(os.sep) + ".face"
 
 
 def _summary_line(info):

@@ -8,7 +8,7 @@ the samples that break the Lambertian model, and they are at the two ends.
 import cv2
 import numpy as np
 
-from .fit import LUMA, luminance
+from .fit import LUMA
 
 DARK_FRACTION = 0.20   # share of each pixel's samples dropped as shadow
 BRIGHT_FRACTION = 0.30  # share dropped as highlight (metal lobes are broad)
@@ -26,31 +26,32 @@ def trim_counts(n):
     return dark, bright
 
 
-def luminance_bytes(band, samples):
-    """(N, h, W) uint8 luminance and the value of one step (luminance = byte * step).
+def luminance_bytes(band, peak):
+    """(N, h, W) uint8 luminance of a band in its native type, and the value
+    of one step (luminance = byte * step).
 
-    From an 8-bit colour band OpenCV computes the bytes in one pass; other
-    bands go through their float samples, scaled so that the brightest
-    sample (HDR ones included) is 255.
+    From an 8-bit band the bytes come in one OpenCV pass; other bands are
+    scaled so that their brightest sample (HDR ones included) is 255.
     """
     n, h, w, c = band.shape
-    if band.dtype == np.uint8 and c == 3:
+    if band.dtype == np.uint8:
+        if c == 1:
+            return band[..., 0], 1.0 / 255
         y8 = cv2.transform(band.reshape(-1, 1, 3), LUMA[None].astype(np.float64))
         return y8.reshape(n, h, w), 1.0 / 255
-    y = luminance(samples)
-    top = float(y.max()) if y.size else 0.0
-    step = max(top, 1e-12) / 255
-    return cv2.convertScaleAbs(y.reshape(n, -1), alpha=1.0 / step).reshape(n, h, w), step
+    samples = band.astype(np.float32)
+    y = samples[..., 0] if c == 1 else samples @ LUMA
+    step = max(float(y.max()) if y.size else 0.0, 1e-12) / 255
+    return cv2.convertScaleAbs(y.reshape(n, -1), alpha=1.0 / step).reshape(n, h, w), step / peak
 
 
-def normals_albedo(y8, step, mean, lights):
-    """Normals and albedo of one band.
+def surface(y8, step, lights):
+    """Normals and luminance albedo of one band.
 
     y8: (N, h, W) uint8 luminance, ``step`` the luminance of one byte;
-    mean: (h, W, 3) mean colour over the lights; lights: (N, 3) unit
-    vectors. Returns normals (h, W, 3) unit vectors ((0, 0, 1) where
-    undetermined) and albedo (h, W, 3): the luminance albedo times the
-    pixel's colour. Works per pixel on rows of its N samples.
+    lights: (N, 3) unit vectors. Returns normals (h, W, 3) unit vectors
+    ((0, 0, 1) where undetermined) and the luminance albedo (h, W), both
+    float32. Works per pixel on the row of its N samples.
     """
     n, h, w = y8.shape
     rows = np.ascontiguousarray(y8.reshape(n, -1).T)  # (P, N)
@@ -61,13 +62,22 @@ def normals_albedo(y8, step, mean, lights):
     b = (rows * keep) @ (lights * np.float32(step))  # (P, 3)
     g = _solve_sym3(a, b)
     length = np.linalg.norm(g, axis=1)
-    good = length > 1e-6
-    normal = np.where(good[:, None], g / np.maximum(length, 1e-12)[:, None], np.float32([0, 0, 1]))
-    mean = mean.reshape(-1, 3)
+    normal = np.where((length > 1e-6)[:, None], g / np.maximum(length, 1e-12)[:, None], np.float32([0, 0, 1]))
+    return normal.reshape(h, w, 3).astype(np.float32), length.reshape(h, w).astype(np.float32)
+
+
+def colour_albedo(albedo_y, mean):
+    """(h, W, 3) albedo: the luminance albedo times the pixel's colour, the
+    ratio of its mean colour over the lights to its mean luminance."""
     mean_y = mean @ LUMA
-    colour = np.where(mean_y[:, None] > 1e-6, mean / np.maximum(mean_y, 1e-6)[:, None], 0.0)
-    albedo = colour * length[:, None]
-    return normal.reshape(h, w, 3).astype(np.float32), albedo.reshape(h, w, 3).astype(np.float32)
+    colour = np.where(mean_y[..., None] > 1e-6, mean / np.maximum(mean_y, 1e-6)[..., None], 0.0)
+    return (colour * albedo_y[..., None]).astype(np.float32)
+
+
+def normals_albedo(y8, step, mean, lights):
+    """Normals (h, W, 3) and colour albedo (h, W, 3) of one band (see ``surface``)."""
+    normal, albedo_y = surface(y8, step, lights)
+    return normal, colour_albedo(albedo_y, mean)
 
 
 _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
