@@ -148,3 +148,25 @@ def test_a_mask_file_or_none_decides_which_tiles_exist(tmp_path):
                                                              mask=str(stack / "truth" / "mask.png")))
     present = read_face(str(tmp_path / "file")).level().present
     assert not present[0, 0] and present[4, 4] and info["relume"]["mask"]["coverage"] == pytest.approx(0.61, abs=0.02)
+
+
+def test_a_grey_stack_builds_a_grey_face(tmp_path, small_stack):
+    import OpenImageIO as oiio
+    import shutil
+    stack = tmp_path / "grey"
+    shutil.copytree(small_stack, stack)
+    for name in os.listdir(stack):
+        if name.endswith(".png"):
+            grey = oiio.ImageBufAlgo.channels(oiio.ImageBuf(str(stack / name)), (1,))
+            assert grey.write(str(stack / name))
+    info = build(str(stack), str(tmp_path / "f"), Options(tile_size=32))
+    assert info["relume"]["stack"]["channels"] == 1
+    rgba = render(read_face(str(tmp_path / "f")), (0.3, 0.3, 0.9))
+    coin = rgba[40:56, 40:56, :3].astype(int)
+    assert coin.mean() > 20 and np.abs(coin[..., 0] - coin[..., 2]).max() <= 2
+
+
+def test_default_output_sits_beside_the_stack(tmp_path, small_stack):
+    from relume.cli import default_face
+    assert default_face(str(small_stack)) == str(small_stack) + ".face"
+    assert default_face(str(small_stack / "stack.lp")) == str(small_stack) + ".face"

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from relume.derive import luminance_bytes, normals_albedo, trim_counts
+from relume.derive import colour_albedo, luminance_bytes, surface, trim_counts
 from relume.fit import luminance
 from relume.synth import light_directions, make_coin, render_coin
 
@@ -16,7 +16,8 @@ def stack_of(coin, lights, shadows):
 
 
 def derive(band, lights):
-    return normals_albedo(*luminance_bytes(band, 1.0), band.mean(axis=0), lights)
+    normal, albedo_y = surface(*luminance_bytes(band, 1.0), lights)
+    return normal, colour_albedo(albedo_y, band.mean(axis=0))
 
 
 @pytest.fixture(scope="module")
@@ -58,8 +59,7 @@ def test_trimming_keeps_shadows_and_highlights_from_bending_normals(coin, monkey
 
 def test_black_pixels_get_an_upright_normal_and_zero_albedo():
     lights = light_directions(12, "dome")
-    y8 = np.zeros((12, 2, 2), np.uint8)
-    normal, albedo = normals_albedo(y8, 1 / 255, np.zeros((2, 2, 3), np.float32), lights)
+    normal, albedo = derive(np.zeros((12, 2, 2, 3), np.float32), lights)
     np.testing.assert_array_equal(normal, np.broadcast_to([0, 0, 1], (2, 2, 3)))
     assert np.all(albedo == 0)
 

@@ -102,18 +102,8 @@ def _build_into(folder, stack, basis, solve, given_mask, options):
     work = os.path.join(folder, ".work")
     os.makedirs(work)
     nrelight = 3 * basis.images
-    planes = Planes(os.path.join(work, "level.f16"), stack.height, stack.width, nrelight + 6)
-    mean = np.empty((stack.height, stack.width), np.float32)
-    stride = max(1, math.ceil(math.sqrt(stack.width * stack.height / SAMPLES)))
-    sampled = []
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        fitter = _BandFitter(stack, basis, solve, pool)
-        for y0, y1, band in bar(bands(stack, options.band_rows), total=_band_total(stack, options), desc="fit"):
-            rows, colour = fitter.fit(band)
-            planes.append(rows)
-            mean[y0:y1] = colour @ LUMA
-            first = (-y0) % stride
-            sampled.append((np.arange(y0 + first, y1, stride), rows[first::stride, ::stride]))
+    planes = Planes(os.path.join(work, "level.f32"), stack.height, stack.width, nrelight + 6)
+    mean, sampled, stride = _fit_pass(stack, basis, solve, planes, options)
     mask = given_mask if given_mask is not None else auto_mask(mean)
     del mean
     scale, bias, rms = _ranges(sampled, mask, stride, nrelight)
@@ -131,6 +121,27 @@ def _build_into(folder, stack, basis, solve, given_mask, options):
             f.write(dzi_xml(stack.width, stack.height, options.format, options.tile_size, OVERLAP))
     write_manifest(folder, info)
     return info
+
+
+def _fit_pass(stack, basis, solve, planes, options):
+    """Fit the stack band by band into ``planes``.
+
+    Returns the mean luminance (H, W), for the mask, and a grid sample of
+    the planes (every ``stride``-th pixel, with its row numbers), for the
+    quantisation ranges.
+    """
+    mean = np.empty((stack.height, stack.width), np.float32)
+    stride = max(1, math.ceil(math.sqrt(stack.width * stack.height / SAMPLES)))
+    sampled = []
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        fitter = _BandFitter(stack, basis, solve, pool)
+        for y0, y1, band in bar(bands(stack, options.band_rows), total=_band_total(stack, options), desc="fit"):
+            rows, colour = fitter.fit(band)
+            planes.append(rows)
+            mean[y0:y1] = colour @ LUMA
+            first = (-y0) % stride
+            sampled.append((np.arange(y0 + first, y1, stride), rows[first::stride, ::stride].copy()))
+    return mean, sampled, stride
 
 
 class _BandFitter:
@@ -211,13 +222,14 @@ def _write_levels(folder, levels, masks, layers, scale, bias, options):
 def _write_row(pool, folder, number, level, row, have, images, scale, bias, options):
     size = options.tile_size
     y0 = max(0, row * size - OVERLAP)
-    rows = quantise(level.read(y0, (row + 1) * size + OVERLAP), scale, bias)
+    rows = level.read(y0, (row + 1) * size + OVERLAP)
     jobs = []
     for col in np.flatnonzero(have):
         x0, _, x1, _ = tile_box(col, row, level.width, level.height, size, OVERLAP)
+        tile = quantise(rows[:, x0:x1], scale, bias)
         for name, first in images:
             path = tile_path(folder, name, number, col, row, options.format)
-            jobs.append(pool.submit(write_tile, path, rows[:, x0:x1, first : first + 3], options.format))
+            jobs.append(pool.submit(write_tile, path, tile[..., first : first + 3], options.format))
     for job in jobs:
         job.result()
 

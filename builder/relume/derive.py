@@ -74,12 +74,6 @@ def colour_albedo(albedo_y, mean):
     return (colour * albedo_y[..., None]).astype(np.float32)
 
 
-def normals_albedo(y8, step, mean, lights):
-    """Normals (h, W, 3) and colour albedo (h, W, 3) of one band (see ``surface``)."""
-    normal, albedo_y = surface(y8, step, lights)
-    return normal, colour_albedo(albedo_y, mean)
-
-
 _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 

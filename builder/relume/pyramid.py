@@ -19,7 +19,7 @@ class Planes:
     """
 
     DTYPE = np.float32
-    MEMORY_BYTES = 320 * 2**20
+    MEMORY_BYTES = 160 * 2**20
 
     def __init__(self, path, height, width, planes):
         self.path, self.height, self.width, self.planes = path, height, width, planes
@@ -88,7 +88,7 @@ def halve_mask(mask):
     return padded[0::2, 0::2] | padded[1::2, 0::2] | padded[0::2, 1::2] | padded[1::2, 1::2]
 
 
-def build_levels(full, folder, band_rows=256):
+def build_levels(full, folder, band_rows=64):
     """All coarser levels of ``full`` (a Planes); returns Planes, coarse first."""
     levels = [full]
     band_rows += band_rows % 2
