@@ -120,6 +120,8 @@ def test_auto_mask_keeps_the_whole_frame_when_nothing_stands_out(tmp_path):
     from relume.mask import auto_mask
     rng = np.random.default_rng(0)
     assert auto_mask(rng.uniform(0.4, 0.6, (64, 64)).astype(np.float32)).all()
+    gradient = np.tile(np.linspace(0.2, 0.35, 64, dtype=np.float32), (64, 1))  # lit unevenly, no backdrop
+    assert auto_mask(gradient).all()
     coin = np.full((64, 64), 0.05, np.float32)
     coin[16:48, 16:48] = 0.6
     mask = auto_mask(coin)

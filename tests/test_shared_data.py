@@ -51,7 +51,7 @@ def test_info_and_render_commands_on_the_openlime_face(tmp_path):
     assert assert_refused.returncode == 2 and "no level 5" in assert_refused.stderr
 
 
-@pytest.mark.parametrize("material", ["material1", "material5", "material8"])
+@pytest.mark.parametrize("material", ["material1", "material4", "material8"])
 @pytest.mark.parametrize("basis", ["hsh3", "ptm"])
 def test_synthrti_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, material, basis):
     root = shared("synthrti-single-object1", material)

@@ -15,6 +15,7 @@ from .errors import InputError
 from .stack import read_image
 
 MIN_SEPARATION = 0.75  # Otsu between-class / total variance for a clean split
+MAX_CONTRAST = 0.4  # darker class mean / brighter class mean: a backdrop differs, a shading gradient does not
 MARGIN = 4  # pixels added around the object
 
 
@@ -23,7 +24,7 @@ def auto_mask(mean):
     grey = np.clip(mean / max(float(mean.max()), 1e-6) * 255, 0, 255).astype(np.uint8)
     threshold, split = cv2.threshold(grey, 0, 1, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     split = split.astype(bool)
-    if _separation(grey, split) < MIN_SEPARATION:
+    if _separation(grey, split) < MIN_SEPARATION or _contrast(grey, split) > MAX_CONTRAST:
         return np.ones(mean.shape, bool)
     if _border_share(split) > 0.5:
         split = ~split  # the backdrop is the brighter class
@@ -42,6 +43,12 @@ def _separation(grey, split):
     w1 = split.mean()
     between = w1 * (1 - w1) * (values[split].mean() - values[~split].mean()) ** 2
     return between / total
+
+
+def _contrast(grey, split):
+    """Mean of the darker class over the mean of the brighter one."""
+    dark, bright = grey[~split].mean(), grey[split].mean()
+    return float(dark / max(bright, 1e-6))
 
 
 def _border_share(split):
