@@ -9,7 +9,6 @@ peak memory. These are measurements, not tests: nothing here passes or fails.
 from contextlib import contextmanager
 import math
 import os
-import resource
 import shutil
 import statistics
 import subprocess
@@ -23,7 +22,7 @@ import OpenImageIO as oiio
 from .bases import get_basis
 from .build import Options, build
 from .derive import luminance_bytes, surface
-from .fit import fit_band, luminance, solver, unit_float
+from .fit import fit_band, luminance, solver
 from .lights import read_lp
 from .manifest import read_face
 from .render import relight, render_float
@@ -140,32 +139,37 @@ def normals(quick, work):
     return table(("light set", "lights", "mean error deg", "median deg", "95th pct deg"), rows)
 
 
-def decode_only(stack_dir):
+def decode_only(stack_dir, pixel_type):
     """Seconds to decode every image of a stack with OpenImageIO, one by one."""
     stack = open_stack(stack_dir)
     start = time.perf_counter()
     for path in stack.paths:
         inp = oiio.ImageInput.open(path)
-        inp.read_image(0, 0, 0, 3, oiio.FLOAT)
+        inp.read_image(0, 0, 0, 3, pixel_type)
         inp.close()
     return time.perf_counter() - start
 
 
 def speed(quick, work):
-    """Build time against decode-only time of the same 49-image JPEG stack."""
+    """Build time against decode-only time of the same 49-image JPEG stack.
+
+    Two floors: decoding to bytes (the least any reader can do) and to float
+    (what ``read_image`` returns by default). Runs interleave, medians."""
     size = 512 if quick else 1024
     folder = os.path.join(work, "speed")
     synth(folder, SynthOptions(size=size, lights=49, format="jpg", shadows=False, test_lights=1))
     runs = 3 if quick else 5
-    decode, built = [], []
+    to_bytes, to_float, built = [], [], []
     for _ in range(runs):
-        decode.append(decode_only(folder))
+        to_bytes.append(decode_only(folder, oiio.UINT8))
+        to_float.append(decode_only(folder, oiio.FLOAT))
         start = time.perf_counter()
         build(folder, os.path.join(work, "speed.face"))
         built.append(time.perf_counter() - start)
-    d, b = statistics.median(decode), statistics.median(built)
-    rows = [(f"49 x {size}x{size} JPEG", runs, f"{d:.3f}", f"{b:.3f}", f"{b / d:.2f}")]
-    return table(("stack", "runs", "decode-only median s", "build median s", "build / decode"), rows)
+    d8, df, b = (statistics.median(v) for v in (to_bytes, to_float, built))
+    rows = [(f"49 x {size}x{size} JPEG", runs, f"{d8:.3f}", f"{df:.3f}", f"{b:.3f}", f"{b / d8:.2f}", f"{b / df:.2f}")]
+    return table(("stack", "runs", "decode to bytes s", "decode to float s", "build s", "build / bytes",
+                  "build / float"), rows)
 
 
 def memory(quick, work):

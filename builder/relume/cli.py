@@ -156,10 +156,15 @@ def _info(args):
     from .manifest import read_face
 
     face = read_face(args.face)
-    summary = face_summary(face)
     if args.json:
-        print(json.dumps(summary, indent=1))
-        return
+        print(json.dumps(face_summary(face), indent=1))
+    else:
+        print_info(face)
+
+
+def print_info(face):
+    """What a face holds, one line per topic."""
+    summary = face_summary(face)
     print(f"face      {face.path}")
     print(f"size      {face.width} x {face.height} px")
     print(f"basis     {face.basis.name} ({face.basis.family}, {face.basis.colorspace}, {face.basis.terms} terms), "
@@ -226,7 +231,7 @@ def _demo(args):
     face = read_face(face_dir)
     preview = os.path.join(args.out, "preview.png")
     write_rgba(preview, render(face, (0.5, 0.5, 0.707)))
-    _info(argparse.Namespace(face=face_dir, json=False))
+    print_info(face)
     print(f"preview   {preview} (light from the upper right)")
 
 
