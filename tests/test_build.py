@@ -95,6 +95,7 @@ def test_stacks_of_every_pixel_format_build(tmp_path, bits, fmt):
     face = tmp_path / "f"
     info = build(str(stack), str(face), Options(basis="ptm", tile_size=16))
     assert info["relume"]["stack"]["pixel_format"] == {8: "uint8", 16: "uint16", 32: "float"}[bits]
+    assert info["relume"]["stack"]["encoding"] == ("linear" if fmt == "exr" else "srgb")
     rgba = render(read_face(str(face)), (0.2, 0.3, 0.93))
     assert rgba[24, 24, :3].max() > 20
 

@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from relume.derive import colour_albedo, luminance_bytes, surface, trim_counts
+from relume.derive import colour_albedo, light_table, luminance_bytes, surface, trim_counts
+from relume.encoding import from_linear
 from relume.fit import luminance
 from relume.synth import light_directions, make_coin, render_coin
 
@@ -15,9 +16,10 @@ def stack_of(coin, lights, shadows):
     return np.stack([render_coin(coin, l, shadows) for l in lights]).astype(np.float32)
 
 
-def derive(band, lights):
-    normal, albedo_y = surface(*luminance_bytes(band, 1.0), lights)
-    return normal, colour_albedo(albedo_y, band.mean(axis=0))
+def derive(band, lights, encoding="linear"):
+    y8, step = luminance_bytes(band, 1.0)
+    normal, albedo_y = surface(y8, light_table(step, encoding), lights)
+    return normal, colour_albedo(albedo_y, band.mean(axis=0), encoding)
 
 
 @pytest.fixture(scope="module")
@@ -86,3 +88,19 @@ def test_hdr_luminance_keeps_its_scale():
     n, albedo = derive(band, lights)
     assert np.degrees(np.arccos(np.clip(n[0, 0] @ normal, -1, 1))) < 1.0
     np.testing.assert_allclose(albedo[0, 0], 40.0, rtol=0.02)
+
+
+def test_srgb_stacks_are_linearised_for_the_normals(coin):
+    lambertian = type(coin)(coin.height, coin.normals, coin.albedo, coin.specular * 0, coin.shininess, coin.mask)
+    lights = light_directions(36, "dome")
+    linear = stack_of(lambertian, lights, shadows=False)
+    encoded = np.rint(from_linear(linear, "srgb") * 255).astype(np.uint8)
+    y8, step = luminance_bytes(encoded, 255.0)
+    right, albedo_y = surface(y8, light_table(step, "srgb"), lights)
+    wrong, _ = surface(y8, light_table(step, "linear"), lights)
+    e_right = angular_error(right, coin.normals, coin.mask).mean()
+    e_wrong = angular_error(wrong, coin.normals, coin.mask).mean()
+    assert e_right < 1.5 and e_right < 0.5 * e_wrong
+    albedo = colour_albedo(albedo_y, encoded.mean(axis=0) / 255.0, "srgb")  # stored like the stack: encoded
+    target = from_linear(coin.albedo, "srgb")
+    assert np.median(np.abs(albedo - target)[coin.mask]) < 0.03

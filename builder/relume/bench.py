@@ -21,7 +21,7 @@ import OpenImageIO as oiio
 
 from .bases import get_basis
 from .build import Options, build
-from .derive import luminance_bytes, surface
+from .derive import light_table, luminance_bytes, surface
 from .fit import fit_band, luminance, solver
 from .lights import read_lp
 from .manifest import read_face
@@ -118,25 +118,45 @@ def accuracy(data, quick, work):
     return table(("stack", "basis", "tiles", "float64 PSNR", "built PSNR", "loss dB", "bits/px"), rows)
 
 
-def normals(quick, work):
-    """Mean angular error (degrees) of derived normals against ground truth."""
-    rows = []
+def normals(data, quick, work):
+    """Angular error (degrees) of derived normals against ground truth:
+    ``relume synth`` coins under three light sets, and SynthRTI's normal maps."""
+    cases = []
     for light_set, count in (("dome", 49), ("free", 36), ("ring", 24)):
         folder = os.path.join(work, f"normals-{light_set}")
         synth(folder, SynthOptions(size=256 if quick else 512, lights=count, light_set=light_set, test_lights=1))
-        stack = open_stack(folder)
         truth = read_image(os.path.join(folder, "truth", "normals.exr"))
         mask = read_image(os.path.join(folder, "truth", "mask.png"))[..., 0] > 0.5
-        peak = native_type(stack)[2]
-        est = []
-        for _, _, band in bands(stack):
-            est.append(surface(*luminance_bytes(band, peak), stack.lights)[0])
-        est = np.concatenate(est)
-        cos = np.clip((est * truth).sum(axis=2), -1, 1)
-        err = np.degrees(np.arccos(cos))[mask]
-        rows.append((light_set, count, f"{err.mean():.2f}", f"{np.median(err):.2f}", f"{np.percentile(err, 95):.2f}"))
-        shutil.rmtree(folder)
-    return table(("light set", "lights", "mean error deg", "median deg", "95th pct deg"), rows)
+        cases.append((f"relume synth, {light_set}", folder, truth, mask))
+    synthrti = os.path.join(data, "synthrti-single-object1")
+    if os.path.isdir(synthrti):
+        for m in sorted(os.listdir(synthrti))[: 2 if quick else None]:
+            truth = read_image(os.path.join(synthrti, m, "Test", "normals.png"))[..., :3] * 2 - 1
+            truth /= np.linalg.norm(truth, axis=2, keepdims=True)
+            cases.append((f"SynthRTI {m}", os.path.join(synthrti, m, "Dome"), truth, None))
+    rows = []
+    for name, folder, truth, mask in cases:
+        stack = open_stack(folder)
+        err = angular_error(derived_normals(stack), truth)
+        err = err[mask] if mask is not None else err.ravel()
+        rows.append((name, stack.count, stack.encoding, f"{err.mean():.2f}", f"{np.median(err):.2f}",
+                     f"{np.percentile(err, 95):.2f}"))
+    return table(("stack", "lights", "encoding", "mean error deg", "median deg", "95th pct deg"), rows)
+
+
+def derived_normals(stack):
+    """(H, W, 3) normals of a stack, as ``relume build`` derives them."""
+    peak = native_type(stack)[2]
+    out = []
+    for _, _, band in bands(stack):
+        y8, step = luminance_bytes(band, peak)
+        out.append(surface(y8, light_table(step, stack.encoding), stack.lights)[0])
+    return np.concatenate(out)
+
+
+def angular_error(a, b):
+    """(H, W) angle in degrees between two unit normal maps."""
+    return np.degrees(np.arccos(np.clip((a * b).sum(axis=2), -1, 1)))
 
 
 def decode_only(stack_dir, pixel_type):
@@ -200,7 +220,7 @@ def workdir():
 def run(quick=False, data=None, only=None):
     """Run the chosen sections and print their tables as Markdown."""
     data = data or default_data()
-    sections = {"accuracy": lambda w: accuracy(data, quick, w), "normals": lambda w: normals(quick, w),
+    sections = {"accuracy": lambda w: accuracy(data, quick, w), "normals": lambda w: normals(data, quick, w),
                 "speed": lambda w: speed(quick, w), "memory": lambda w: memory(quick, w)}
     out = [f"relume bench{' --quick' if quick else ''}, {time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores"]
     for name, section in sections.items():

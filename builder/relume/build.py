@@ -17,7 +17,7 @@ import numpy as np
 
 from . import __version__
 from .bases import THETA_MAX, get_basis
-from .derive import colour_albedo, luminance_bytes, surface
+from .derive import colour_albedo, light_table, luminance_bytes, surface
 from .errors import InputError
 from .fit import LUMA, fit_band, luminance, solver, unit_float
 from .manifest import DEQUANTISE, MANIFEST, encode_tiles, openlime_material, write_manifest
@@ -38,6 +38,8 @@ class Options:
     mask: str = None  # a mask image, 'auto', or 'none'
     tile_size: int = TILE_SIZE
     band_rows: int = None
+    encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
+
 
 
 def build(stack_path, out, options=Options()):
@@ -45,7 +47,7 @@ def build(stack_path, out, options=Options()):
     if options.format not in FORMATS:
         raise InputError(out, f"unknown tile format {options.format!r} (known: {', '.join(FORMATS)})")
     basis = _basis(stack_path, options.basis)
-    stack = open_stack(stack_path)
+    stack = open_stack(stack_path, options.encoding)
     given_mask = _given_mask(options.mask, stack)
     _check_destination(out)
     solve = solver(basis.weights(stack.lights), basis.name)
@@ -157,9 +159,11 @@ class _BandFitter:
     def fit(self, band):
         """(rows (h, W, planes) float32, mean colour (h, W, 3)) of one band."""
         fitted = self.pool.submit(self._coefficients, band)
-        normal, albedo_y = surface(*luminance_bytes(band, self.peak), self.stack.lights)
+        y8, step = luminance_bytes(band, self.peak)
+        normal, albedo_y = surface(y8, light_table(step, self.stack.encoding), self.stack.lights)
         coef, colour = fitted.result()
-        return np.concatenate([coef, normal, colour_albedo(albedo_y, colour)], axis=2), colour
+        albedo = colour_albedo(albedo_y, colour, self.stack.encoding)
+        return np.concatenate([coef, normal, albedo], axis=2), colour
 
     def _coefficients(self, band):
         samples = self.buffer = unit_float(band, self.peak, self.buffer)
@@ -242,7 +246,7 @@ def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, l
         for name, layer in layers.items()
     }
     relume_layers["normals"]["encoding"] = "unit normal xyz (x right, y up, z toward the camera)"
-    relume_layers["albedo"]["encoding"] = "rgb reflectance, as stored values"
+    relume_layers["albedo"]["encoding"] = f"rgb reflectance, {stack.encoding} like the stack"
     relume_layers["relight"]["rule"] = basis.name
     return {
         "width": stack.width, "height": stack.height, "format": options.format,
@@ -261,7 +265,8 @@ def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, l
                     "regularisation": solve.regularisation, "warnings": solve.warnings},
             "quantisation": {"rms": [float(v) for v in rms],
                              "relit_psnr_estimate": _relit_psnr(basis, stack.lights, rms[:nrelight])},
-            "stack": {"images": stack.count, "pixel_format": stack.bits, "channels": stack.channels},
+            "stack": {"images": stack.count, "pixel_format": stack.bits, "channels": stack.channels,
+                      "encoding": stack.encoding},
         },
     }
 

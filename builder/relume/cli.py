@@ -64,6 +64,7 @@ def _quiet_libraries():
 
 def _parser():
     from .bases import BASES
+    from .encoding import ENCODINGS
     from .synth import LIGHT_SETS
     from .tiles import FORMATS
 
@@ -77,6 +78,8 @@ def _parser():
     b.add_argument("--format", default="jpg", choices=FORMATS, help="tile image format")
     b.add_argument("--mask", default="auto", help="'auto', 'none', or a mask image (non-zero = object)")
     b.add_argument("--tile-size", type=int, default=256)
+    b.add_argument("--encoding", default="auto", choices=ENCODINGS,
+                   help="how the images encode light (auto: from their metadata; for the normals)")
     b.set_defaults(run=_build)
 
     r = sub.add_parser("render", help="relight a face from its tiles")
@@ -122,7 +125,8 @@ def _build(args):
     out = args.out or default_face(args.stack)
     if args.tile_size < 16 or args.tile_size & (args.tile_size - 1):
         raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {args.tile_size}")
-    info = build(args.stack, out, Options(args.basis, args.format, args.mask, args.tile_size))
+    info = build(args.stack, out, Options(args.basis, args.format, args.mask, args.tile_size,
+                                          encoding=args.encoding))
     print(f"{out}: {_summary_line(info)}")
 
 

@@ -8,6 +8,7 @@ the samples that break the Lambertian model, and they are at the two ends.
 import cv2
 import numpy as np
 
+from .encoding import from_linear, to_linear
 from .fit import LUMA
 
 DARK_FRACTION = 0.20   # share of each pixel's samples dropped as shadow
@@ -45,13 +46,19 @@ def luminance_bytes(band, peak):
     return cv2.convertScaleAbs(y.reshape(n, -1), alpha=1.0 / step).reshape(n, h, w), step / peak
 
 
-def surface(y8, step, lights):
-    """Normals and luminance albedo of one band.
+def light_table(step, encoding):
+    """(256,) float32: the linear luminance of each byte value of ``luminance_bytes``."""
+    return to_linear(np.arange(256, dtype=np.float32) * np.float32(step), encoding)
 
-    y8: (N, h, W) uint8 luminance, ``step`` the luminance of one byte;
-    lights: (N, 3) unit vectors. Returns normals (h, W, 3) unit vectors
-    ((0, 0, 1) where undetermined) and the luminance albedo (h, W), both
-    float32. Works per pixel on the row of its N samples.
+
+def surface(y8, table, lights):
+    """Normals and linear luminance albedo of one band.
+
+    y8: (N, h, W) uint8 luminance; table: (256,) the linear luminance of
+    each byte (``light_table``); lights: (N, 3) unit vectors. Returns
+    normals (h, W, 3) unit vectors ((0, 0, 1) where undetermined) and the
+    luminance albedo (h, W), both float32. Works per pixel on the row of its
+    N samples; ranking is the same before and after linearising.
     """
     n, h, w = y8.shape
     rows = np.ascontiguousarray(y8.reshape(n, -1).T)  # (P, N)
@@ -59,19 +66,21 @@ def surface(y8, step, lights):
     lights = lights.astype(np.float32)
     pairs = np.stack([lights[:, i] * lights[:, j] for i, j in _PAIRS], axis=1)  # (N, 6)
     a = keep @ pairs  # (P, 6): the 3x3 normal equations, upper triangle
-    b = (rows * keep) @ (lights * np.float32(step))  # (P, 3)
+    b = (table[rows] * keep) @ lights  # (P, 3)
     g = _solve_sym3(a, b)
     length = np.linalg.norm(g, axis=1)
     normal = np.where((length > 1e-6)[:, None], g / np.maximum(length, 1e-12)[:, None], np.float32([0, 0, 1]))
     return normal.reshape(h, w, 3).astype(np.float32), length.reshape(h, w).astype(np.float32)
 
 
-def colour_albedo(albedo_y, mean):
-    """(h, W, 3) albedo: the luminance albedo times the pixel's colour, the
-    ratio of its mean colour over the lights to its mean luminance."""
+def colour_albedo(albedo_y, mean, encoding):
+    """(h, W, 3) albedo in the stack's encoding: the linear luminance albedo
+    times the pixel's colour, the ratio of its (linearised) mean colour over
+    the lights to its mean luminance."""
+    mean = to_linear(mean, encoding)
     mean_y = mean @ LUMA
     colour = np.where(mean_y[..., None] > 1e-6, mean / np.maximum(mean_y, 1e-6)[..., None], 0.0)
-    return (colour * albedo_y[..., None]).astype(np.float32)
+    return from_linear(colour * albedo_y[..., None], encoding)
 
 
 _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))

@@ -14,6 +14,7 @@ import os
 import numpy as np
 import OpenImageIO as oiio
 
+from .encoding import detect
 from .errors import InputError
 from .lights import read_lp
 
@@ -39,6 +40,7 @@ class Stack:
     height: int
     channels: int
     bits: str
+    encoding: str  # 'srgb' or 'linear' (see encoding.detect)
 
     @property
     def count(self):
@@ -61,8 +63,11 @@ def find_lp(stack):
     return stack
 
 
-def open_stack(stack):
-    """Find, parse and check a stack without decoding its pixels."""
+def open_stack(stack, encoding="auto"):
+    """Find, parse and check a stack without decoding its pixels.
+
+    encoding: 'auto' (from the first image's metadata), 'srgb' or 'linear'.
+    """
     lp = read_lp(find_lp(stack))
     folder = os.path.dirname(os.path.abspath(lp.path))
     listing = _listing(folder)
@@ -75,7 +80,13 @@ def open_stack(stack):
         if spec.nchannels != first.nchannels:
             raise InputError(path, f"image has {spec.nchannels} channels, but {os.path.basename(paths[0])} has {first.nchannels}")
     channels = 3 if first.nchannels >= 3 else 1
-    return Stack(lp.path, tuple(paths), lp.directions, first.width, first.height, channels, str(first.format))
+    if encoding == "auto":
+        encoding = detect(first.getattribute("oiio:ColorSpace"), first.format.basetype in _FLOATS)
+    return Stack(lp.path, tuple(paths), lp.directions, first.width, first.height, channels, str(first.format),
+                 encoding)
+
+
+_FLOATS = (oiio.FLOAT, oiio.HALF, oiio.DOUBLE)
 
 
 def _listing(folder):

@@ -4,7 +4,8 @@ A coin is a height field (rim, a relief portrait, a legend around the rim)
 with spatially varying metal: a diffuse colour with patina and a specular
 (Blinn-Phong) lobe, optional cast shadows, on a dark backdrop. It is lit
 from a dome, a ring or free-form light set; the stack, held-out test images
-and the true normals, albedo and mask are written as a capture tool would.
+and the true normals, albedo and mask are written as a capture tool would:
+8- and 16-bit images sRGB-encoded, EXR linear.
 """
 
 from dataclasses import dataclass
@@ -15,6 +16,7 @@ import cv2
 import numpy as np
 import OpenImageIO as oiio
 
+from .encoding import from_linear
 from .errors import InputError
 from .lights import write_lp
 
@@ -158,8 +160,13 @@ def _shadow(height, light, steps=24):
     return cv2.GaussianBlur(lit, (0, 0), 0.7)
 
 
-def write_image(path, pixels, bits):
-    """Write (H, W, C) float pixels as 8- or 16-bit (or float for .exr)."""
+def write_image(path, pixels, bits, encode=False):
+    """Write (H, W, C) float pixels as 8- or 16-bit (or float for .exr).
+
+    encode: sRGB-encode linear pixels first, as a camera does for integer
+    files (EXR stays linear)."""
+    if encode and not path.endswith(".exr"):
+        pixels = from_linear(pixels, "srgb")
     if path.endswith(".exr"):
         fmt, data = oiio.FLOAT, np.ascontiguousarray(pixels, np.float32)
     else:
@@ -192,12 +199,12 @@ def synth(out, options=SynthOptions(), progress=lambda it, total: it):
             image = render_coin(coin, light, options.shadows)
             if options.noise:
                 image = image + rng.normal(0, options.noise, image.shape).astype(np.float32)
-            write_image(os.path.join(folder, name), image, options.bits)
+            write_image(os.path.join(folder, name), image, options.bits, encode=True)
         write_lp(os.path.join(folder, lp), names, dirs)
     truth = os.path.join(out, "truth")
     write_image(os.path.join(truth, "normals.exr"), coin.normals, 32)
     write_image(os.path.join(truth, "normals.png"), coin.normals * 0.5 + 0.5, 8)
-    write_image(os.path.join(truth, "albedo.png"), coin.albedo, 8)
+    write_image(os.path.join(truth, "albedo.png"), coin.albedo, 8, encode=True)
     write_image(os.path.join(truth, "mask.png"), coin.mask[..., None].astype(np.float32), 8)
     return out
 
