@@ -3,7 +3,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from relume.bases import get_basis
-from relume.fit import CONDITION_LIMIT, fit_band, luminance, solver
+from relume.fit import CONDITION_LIMIT, LUMA, fit_band, luminance, solver
 from relume.render import relight
 from relume.synth import light_directions
 
@@ -31,7 +31,7 @@ def test_lrgb_recovers_colour_and_luminance():
     lights = light_directions(40, "dome")
     rng = np.random.default_rng(4)
     colour = rng.uniform(0.5, 1.5, (4, 4, 3)).astype(np.float32)
-    colour /= (colour @ np.float32([0.2126, 0.7152, 0.0722]))[..., None]  # unit luminance
+    colour /= (colour @ LUMA)[..., None]  # unit luminance
     lum = rng.normal(0, 0.3, (4, 4, 6)).astype(np.float32)
     lum[..., 0] += 1.0  # the constant term (stored first) keeps the pixel lit
     planes = np.concatenate([colour, lum], axis=2)

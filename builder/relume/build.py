@@ -17,7 +17,7 @@ import numpy as np
 
 from . import __version__
 from .bases import THETA_MAX, get_basis
-from .derive import colour_albedo, light_table, luminance_bytes, surface
+from .derive import Scratch, colour_albedo, light_table, luminance_bytes, surface
 from .errors import InputError
 from .fit import LUMA, fit_band, luminance, solver, unit_float
 from .manifest import DEQUANTISE, MANIFEST, encode_tiles, openlime_material, write_manifest
@@ -155,12 +155,13 @@ class _BandFitter:
         self.stack, self.basis, self.solve, self.pool = stack, basis, solve, pool
         self.peak = native_type(stack)[2]
         self.buffer = None
+        self.scratch = Scratch()
 
     def fit(self, band):
         """(rows (h, W, planes) float32, mean colour (h, W, 3)) of one band."""
         fitted = self.pool.submit(self._coefficients, band)
-        y8, step = luminance_bytes(band, self.peak)
-        normal, albedo_y = surface(y8, light_table(step, self.stack.encoding), self.stack.lights)
+        y8, step = luminance_bytes(band, self.peak, self.scratch)
+        normal, albedo_y = surface(y8, light_table(step, self.stack.encoding), self.stack.lights, self.scratch)
         coef, colour = fitted.result()
         albedo = colour_albedo(albedo_y, colour, self.stack.encoding)
         return np.concatenate([coef, normal, albedo], axis=2), colour

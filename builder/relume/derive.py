@@ -27,19 +27,35 @@ def trim_counts(n):
     return dark, bright
 
 
-def luminance_bytes(band, peak):
+class Scratch:
+    """Arrays reused from band to band: on these machines fresh ones cost
+    more in page faults than the arithmetic done in them."""
+
+    def __init__(self):
+        self._arrays = {}
+
+    def get(self, name, shape, dtype):
+        array = self._arrays.get(name)
+        if array is None or array.shape != shape or array.dtype != dtype:
+            array = self._arrays[name] = np.empty(shape, dtype)
+        return array
+
+
+def luminance_bytes(band, peak, scratch=None):
     """(N, h, W) uint8 luminance of a band in its native type, and the value
     of one step (luminance = byte * step).
 
-    From an 8-bit band the bytes come in one OpenCV pass; other bands are
-    scaled so that their brightest sample (HDR ones included) is 255.
+    From an 8-bit band the bytes come in one OpenCV pass (its RGB-to-grey
+    weights are LUMA); other bands are scaled so that their brightest sample
+    (HDR ones included) is 255.
     """
     n, h, w, c = band.shape
     if band.dtype == np.uint8:
         if c == 1:
             return band[..., 0], 1.0 / 255
-        y8 = cv2.transform(band.reshape(-1, 1, 3), LUMA[None].astype(np.float64))
-        return y8.reshape(n, h, w), 1.0 / 255
+        out = (scratch or Scratch()).get("luma", (n * h, w), np.uint8)
+        cv2.cvtColor(band.reshape(n * h, w, 3), cv2.COLOR_RGB2GRAY, dst=out)
+        return out.reshape(n, h, w), 1.0 / 255
     samples = band.astype(np.float32)
     y = samples[..., 0] if c == 1 else samples @ LUMA
     step = max(float(y.max()) if y.size else 0.0, 1e-12) / 255
@@ -51,23 +67,25 @@ def light_table(step, encoding):
     return to_linear(np.arange(256, dtype=np.float32) * np.float32(step), encoding)
 
 
-def surface(y8, table, lights):
+def surface(y8, table, lights, scratch=None):
     """Normals and linear luminance albedo of one band.
 
-    y8: (N, h, W) uint8 luminance; table: (256,) the linear luminance of
-    each byte (``light_table``); lights: (N, 3) unit vectors. Returns
-    normals (h, W, 3) unit vectors ((0, 0, 1) where undetermined) and the
-    luminance albedo (h, W), both float32. Works per pixel on the row of its
-    N samples; ranking is the same before and after linearising.
+    y8: (N, h, W) uint8 luminance; table: (256,) float32, the linear
+    luminance of each byte (``light_table``); lights: (N, 3) unit vectors.
+    Returns normals (h, W, 3) unit vectors ((0, 0, 1) where undetermined)
+    and the luminance albedo (h, W), both float32. Works per pixel on the
+    row of its N samples; ranking is the same before and after linearising.
     """
+    scratch = scratch or Scratch()
     n, h, w = y8.shape
-    rows = np.ascontiguousarray(y8.reshape(n, -1).T)  # (P, N)
-    keep = _kept(rows)
+    rows = scratch.get("rows", (h * w, n), np.uint8)  # (P, N): one row per pixel
+    np.copyto(rows, y8.reshape(n, -1).T)
+    keep = _kept(rows, scratch)
+    values = cv2.LUT(rows, table, dst=scratch.get("values", rows.shape, np.float32))
+    np.multiply(values, keep, out=values)
     lights = lights.astype(np.float32)
     pairs = np.stack([lights[:, i] * lights[:, j] for i, j in _PAIRS], axis=1)  # (N, 6)
-    a = keep @ pairs  # (P, 6): the 3x3 normal equations, upper triangle
-    b = (table[rows] * keep) @ lights  # (P, 3)
-    g = _solve_sym3(a, b)
+    g = _solve_sym3(keep @ pairs, values @ lights)  # the 3x3 normal equations per pixel
     length = np.linalg.norm(g, axis=1)
     normal = np.where((length > 1e-6)[:, None], g / np.maximum(length, 1e-12)[:, None], np.float32([0, 0, 1]))
     return normal.reshape(h, w, 3).astype(np.float32), length.reshape(h, w).astype(np.float32)
@@ -86,7 +104,7 @@ def colour_albedo(albedo_y, mean, encoding):
 _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 
-def _kept(rows):
+def _kept(rows, scratch):
     """(P, N) float32 mask of each pixel's samples left after trimming both ends.
 
     rows: (P, N) uint8. Ranks come from sorting each row (ties are kept
@@ -94,13 +112,20 @@ def _kept(rows):
     in float.
     """
     p, n = rows.shape
+    keep = scratch.get("keep", rows.shape, np.float32)
     dark, bright = trim_counts(n)
     if dark == 0 and bright == 0:
-        return np.ones(rows.shape, np.float32)
-    ranked = np.sort(rows, axis=1, kind="stable")
+        keep.fill(1)
+        return keep
+    ranked = scratch.get("ranked", rows.shape, np.uint8)
+    np.copyto(ranked, rows)
+    ranked.sort(axis=1, kind="stable")
     low, high = ranked[:, dark : dark + 1], ranked[:, n - 1 - bright : n - bright]
     # One wrapping subtraction: bytes below `low` wrap past `high - low`.
-    return ((rows - low) <= (high - low)).astype(np.float32)
+    shifted = np.subtract(rows, low, out=scratch.get("shifted", rows.shape, np.uint8))
+    inside = np.less_equal(shifted, high - low, out=scratch.get("inside", rows.shape, bool))
+    np.copyto(keep, inside)
+    return keep
 
 
 def _solve_sym3(a, b):

@@ -15,7 +15,8 @@ import numpy as np
 # more than the coefficients' own range: regularise down to it.
 CONDITION_LIMIT = 1e3
 
-LUMA = np.array([0.2126, 0.7152, 0.0722], np.float32)  # Rec. 709
+# Luma as JPEG and OpenCV weigh it (BT.601), so that 8-bit bands take OpenCV's fast path.
+LUMA = np.array([0.299, 0.587, 0.114], np.float32)
 
 
 @dataclass
