@@ -52,21 +52,21 @@ def test_info_and_render_commands_on_the_openlime_face(tmp_path):
 
 
 @pytest.mark.parametrize("material", ["material1", "material4", "material8"])
-@pytest.mark.parametrize("basis", ["hsh3", "ptm"])
+@pytest.mark.parametrize("basis", ["hsh3", "hsh4", "ptm"])
 def test_synthrti_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, material, basis):
     root = shared("synthrti-single-object1", material)
-    fitted, built, _ = accuracy_row(os.path.join(root, "Dome"), os.path.join(root, "Test"), basis, "jpg",
+    fitted, built, _ = accuracy_row(os.path.join(root, "Dome"), os.path.join(root, "Test"), basis, "auto",
                                     str(tmp_path))
     assert fitted > 20
     assert fitted - built <= 0.3
 
 
-@pytest.mark.parametrize("bits", [8, 16])
-def test_synthetic_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, bits):
+@pytest.mark.parametrize("bits, basis", [(8, "hsh3"), (16, "hsh3"), (8, "hsh4"), (8, "lptm")])
+def test_synthetic_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, bits, basis):
     from relume.synth import SynthOptions, synth
     stack = tmp_path / "s"
     synth(str(stack), SynthOptions(size=192, lights=36, test_lights=8, bits=bits))
-    fitted, built, _ = accuracy_row(str(stack), str(stack / "Test"), "hsh3", "jpg", str(tmp_path))
+    fitted, built, _ = accuracy_row(str(stack), str(stack / "Test"), basis, "auto", str(tmp_path))
     assert fitted - built <= 0.3
 
 

@@ -20,7 +20,7 @@ import numpy as np
 import OpenImageIO as oiio
 
 from .bases import get_basis
-from .build import Options, build
+from .build import Options, build, tile_format
 from .derive import light_table, luminance_bytes, surface
 from .fit import fit_band, luminance, solver
 from .lights import read_lp
@@ -111,9 +111,10 @@ def accuracy(data, quick, work):
     rows = []
     for name, stack_dir, test_dir in cases:
         for basis in (("hsh3", "ptm") if quick else BASES):
-            for fmt in (("jpg",) if quick else ("jpg", "png")):
+            for fmt in (("auto",) if quick else ("auto", "jpg", "png")):
                 f, b, bpp = accuracy_row(stack_dir, test_dir, basis, fmt, work)
-                rows.append((name, basis, fmt, f"{f:.2f}", f"{b:.2f}", f"{f - b:+.2f}", f"{bpp:.1f}"))
+                label = f"auto: {tile_format(get_basis(basis))}" if fmt == "auto" else fmt
+                rows.append((name, basis, label, f"{f:.2f}", f"{b:.2f}", f"{f - b:+.2f}", f"{bpp:.1f}"))
                 print(f"  {name} {basis} {fmt}: float {f:.2f} dB, built {b:.2f} dB", file=sys.stderr)
     return table(("stack", "basis", "tiles", "float64 PSNR", "built PSNR", "loss dB", "bits/px"), rows)
 

@@ -75,7 +75,8 @@ def _parser():
     b.add_argument("stack", help=".lp light file, or a folder holding exactly one")
     b.add_argument("--out", help="face folder (default: STACK's folder name + '.face')")
     b.add_argument("--basis", default="hsh3", choices=list(BASES))
-    b.add_argument("--format", default="jpg", choices=FORMATS, help="tile image format")
+    b.add_argument("--format", default="auto", choices=("auto",) + FORMATS,
+                   help="tile image format (auto: jpg, or lossless webp for hsh4)")
     b.add_argument("--mask", default="auto", help="'auto', 'none', or a mask image (non-zero = object)")
     b.add_argument("--tile-size", type=int, default=256)
     b.add_argument("--encoding", default="auto", choices=ENCODINGS,
