@@ -1,6 +1,6 @@
 """Derived maps: surface normals and albedo by robust photometric stereo.
 
-Lambertian photometric stereo on the same stack, per pixel, after trimming
+Lambertian photometric stereo on the same stack, linearised, per pixel, after trimming
 the darkest and brightest samples: cast shadows and specular highlights are
 the samples that break the Lambertian model, and they are at the two ends.
 """
