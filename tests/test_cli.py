@@ -190,3 +190,41 @@ def test_synth_writes_stack_test_and_truth(tmp_path):
     assert sorted(os.listdir(tmp_path / "s" / "truth")) == ["albedo.png", "mask.png", "normals.exr", "normals.png"]
     assert len(os.listdir(tmp_path / "s" / "Test")) == 4
     assert_refused(relume("synth", tmp_path / "j", "--format", "jpg", "--bits", "16"), "JPEG")
+
+
+def test_capture_tool_paths_with_spaces_build(tmp_path, stack):
+    lines = lp_lines(stack)
+    name = lines[1].split()[0]
+    os.rename(stack / name, stack / f"coin face {name}")
+    vector = " ".join(lines[1].split()[-3:])
+    lines[1] = f"C:\\Captures\\Dome 2\\coin face {name} {vector}"
+    write_lp(stack, lines)
+    result = relume("build", stack / "stack.lp", "--out", tmp_path / "face", "--tile-size", "32")
+    assert result.returncode == 0, result.stderr
+
+
+def test_an_interrupted_build_leaves_nothing_behind(tmp_path, stack, monkeypatch):
+    import relume.build as build_module
+    from relume.build import Options, build
+    build(str(stack), str(tmp_path / "face"), Options(basis="hsh2", tile_size=32))
+
+    def interrupt(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(build_module, "_write_levels", interrupt)
+    with pytest.raises(KeyboardInterrupt):
+        build(str(stack), str(tmp_path / "face"), Options(basis="ptm", tile_size=32))
+    assert sorted(os.listdir(tmp_path)) == ["face", "stack"]
+    from relume.manifest import read_face
+    assert read_face(str(tmp_path / "face")).basis.name == "hsh2"
+
+
+def test_demo_builds_a_face_and_says_what_it_holds(tmp_path):
+    result = relume("demo", "--out", tmp_path / "demo")
+    assert result.returncode == 0, result.stderr
+    assert "512 x 512" in result.stdout and "hsh3" in result.stdout and "preview" in result.stdout
+    from relume.manifest import read_face
+    from relume.stack import read_image
+    assert read_face(str(tmp_path / "demo" / "face")).basis.name == "hsh3"
+    preview = read_image(str(tmp_path / "demo" / "preview.png"))
+    assert preview.shape == (512, 512, 4) and preview[256, 256, :3].mean() > 0.1
