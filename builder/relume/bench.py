@@ -180,17 +180,20 @@ def speed(quick, work):
     folder = os.path.join(work, "speed")
     synth(folder, SynthOptions(size=size, lights=49, format="jpg", shadows=False, test_lights=1))
     runs = 3 if quick else 5
-    to_bytes, to_float, built = [], [], []
+    to_bytes, to_float, built, stages = [], [], [], []
     for _ in range(runs):
         to_bytes.append(decode_only(folder, oiio.UINT8))
         to_float.append(decode_only(folder, oiio.FLOAT))
+        stages.append({})
         start = time.perf_counter()
-        build(folder, os.path.join(work, "speed.face"))
+        build(folder, os.path.join(work, "speed.face"), timings=stages[-1])
         built.append(time.perf_counter() - start)
     d8, df, b = (statistics.median(v) for v in (to_bytes, to_float, built))
     rows = [(f"49 x {size}x{size} JPEG", runs, f"{d8:.3f}", f"{df:.3f}", f"{b:.3f}", f"{b / d8:.2f}", f"{b / df:.2f}")]
-    return table(("stack", "runs", "decode to bytes s", "decode to float s", "build s", "build / bytes",
-                  "build / float"), rows)
+    split = [(stage, f"{statistics.median(s[stage] for s in stages):.3f}") for stage in stages[0]]
+    return (table(("stack", "runs", "decode to bytes s", "decode to float s", "build s", "build / bytes",
+                   "build / float"), rows)
+            + "\n\nMedian seconds per stage of the build:\n\n" + table(("stage", "s"), split))
 
 
 def memory(quick, work):

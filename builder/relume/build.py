@@ -12,6 +12,7 @@ import math
 import os
 import shutil
 import tempfile
+import time
 
 import numpy as np
 
@@ -28,7 +29,7 @@ from .quantise import choose_ranges, dequantise, quantise
 from .stack import band_rows, bands, native_type, open_stack
 from .tiles import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, tile_box, tile_path, write_tile
 
-SAMPLES = 2**16  # pixels sampled to choose the quantisation ranges
+SAMPLES = 2**14  # pixels sampled to choose the quantisation ranges
 
 
 @dataclass(frozen=True)
@@ -42,8 +43,11 @@ class Options:
 
 
 
-def build(stack_path, out, options=Options()):
-    """Build the face of ``stack_path`` into folder ``out``; returns its manifest."""
+def build(stack_path, out, options=Options(), timings=None):
+    """Build the face of ``stack_path`` into folder ``out``; returns its manifest.
+
+    timings: a dict to receive the seconds spent in each stage (for ``bench``).
+    """
     if options.format not in ("auto",) + FORMATS:
         raise InputError(out, f"unknown tile format {options.format!r} (known: auto, {', '.join(FORMATS)})")
     basis = _basis(stack_path, options.basis)
@@ -58,7 +62,7 @@ def build(stack_path, out, options=Options()):
     os.makedirs(parent, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(os.path.abspath(out))}.", dir=parent)
     try:
-        info = _build_into(tmp, stack, basis, solve, given_mask, options)
+        info = _build_into(tmp, stack, basis, solve, given_mask, options, _Clock(timings))
         _replace(tmp, out)
         return info
     except BaseException:
@@ -110,20 +114,37 @@ def _replace(tmp, out):
         shutil.rmtree(old, ignore_errors=True)
 
 
-def _build_into(folder, stack, basis, solve, given_mask, options):
+class _Clock:
+    """Adds the seconds since the last lap to a named stage, when asked to."""
+
+    def __init__(self, timings):
+        self.timings, self.last = timings, time.perf_counter()
+
+    def lap(self, stage):
+        now = time.perf_counter()
+        if self.timings is not None:
+            self.timings[stage] = self.timings.get(stage, 0.0) + now - self.last
+        self.last = now
+
+
+def _build_into(folder, stack, basis, solve, given_mask, options, clock):
     work = os.path.join(folder, ".work")
     os.makedirs(work)
     nrelight = 3 * basis.images
     planes = Planes(os.path.join(work, "level.f32"), stack.height, stack.width, nrelight + 6)
     mean, sampled, stride = _fit_pass(stack, basis, solve, planes, options)
+    clock.lap("decode, fit, normals")
     mask = given_mask if given_mask is not None else auto_mask(mean)
     del mean
     scale, bias, rms = _ranges(sampled, mask, stride, nrelight)
     del sampled
+    clock.lap("mask, quantisation ranges")
     levels = build_levels(planes, work)
     masks = mask_levels(mask)
     layers = _layers(basis)
+    clock.lap("pyramid")
     level_info = _write_levels(folder, levels, masks, layers, scale, bias, options)
+    clock.lap("quantise, tiles")
     for level in levels:
         level.remove()
     shutil.rmtree(work)
@@ -132,6 +153,7 @@ def _build_into(folder, stack, basis, solve, given_mask, options):
         with open(os.path.join(folder, f"{name}.dzi"), "w") as f:
             f.write(dzi_xml(stack.width, stack.height, options.format, options.tile_size, OVERLAP))
     write_manifest(folder, info)
+    clock.lap("manifest")
     return info
 
 

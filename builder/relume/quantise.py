@@ -20,23 +20,17 @@ def choose_ranges(samples):
     Returns three (P,) float64 arrays.
     """
     samples = np.asarray(samples, np.float32)
-    scale = np.empty(samples.shape[1])
-    bias = np.empty(samples.shape[1])
-    rms = np.empty(samples.shape[1])
-    for p in range(samples.shape[1]):
-        scale[p], bias[p], rms[p] = _best_range(samples[:, p])
-    return scale, bias, rms
-
-
-def _best_range(values):
-    best = None
-    bounds = np.percentile(values, [p for pair in CANDIDATES for p in pair])
-    for lo, hi in bounds.reshape(-1, 2):
-        scale = hi - lo
-        error = np.sqrt(np.mean((dequantise(quantise(values, scale, lo), scale, lo) - values) ** 2))
-        if best is None or error < best[2] - 1e-12:
-            best = (scale, lo, error)
-    return best
+    bounds = np.percentile(samples, [p for pair in CANDIDATES for p in pair], axis=0).reshape(-1, 2, samples.shape[1])
+    errors = []
+    for lo, hi in bounds:
+        back = dequantise(quantise(samples, hi - lo, lo), hi - lo, lo)
+        errors.append(np.sqrt(np.mean((back - samples) ** 2, axis=0)))
+    errors = np.array(errors)  # (candidates, P)
+    # The first candidate (min/max) wins ties: argmin takes the first minimum.
+    best = np.argmin(errors - 1e-12 * (np.arange(len(CANDIDATES)) == 0)[:, None], axis=0)
+    planes = np.arange(samples.shape[1])
+    lo, hi = bounds[best, 0, planes], bounds[best, 1, planes]
+    return (hi - lo).astype(np.float64), lo.astype(np.float64), errors[best, planes].astype(np.float64)
 
 
 def quantise(values, scale, bias):
