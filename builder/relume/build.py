@@ -42,7 +42,6 @@ class Options:
     encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
 
 
-
 def build(stack_path, out, options=Options(), timings=None):
     """Build the face of ``stack_path`` into folder ``out``; returns its manifest.
 
