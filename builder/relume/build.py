@@ -256,18 +256,21 @@ def _write_levels(folder, levels, masks, layers, scale, bias, options):
 
 
 def _write_row(pool, folder, number, level, row, have, images, scale, bias, options):
+    """Quantise and write one row of tiles, a tile per worker; the row's rows
+    are read once and shared (workers only read them)."""
     size = options.tile_size
     y0 = max(0, row * size - OVERLAP)
     rows = level.read(y0, (row + 1) * size + OVERLAP)
-    jobs = []
-    for col in np.flatnonzero(have):
+
+    def write(col):
         x0, _, x1, _ = tile_box(col, row, level.width, level.height, size, OVERLAP)
         tile = quantise(rows[:, x0:x1], scale, bias)
         for name, first in images:
-            path = tile_path(folder, name, number, col, row, options.format)
-            jobs.append(pool.submit(write_tile, path, tile[..., first : first + 3], options.format))
-    for job in jobs:
-        job.result()
+            write_tile(tile_path(folder, name, number, col, row, options.format), tile[..., first : first + 3],
+                       options.format)
+
+    for done in [pool.submit(write, col) for col in np.flatnonzero(have)]:
+        done.result()
 
 
 def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, levels, options):
