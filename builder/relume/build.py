@@ -189,18 +189,24 @@ class _BandFitter:
         self.scratch = Scratch()
 
     def fit(self, band):
-        """(rows (h, W, planes) float32, mean colour (h, W, 3)) of one band."""
-        fitted = self.pool.submit(self._coefficients, band)
+        """(rows (h, W, planes) float32, mean colour (h, W, 3)) of one band.
+
+        The rows are a buffer reused by the next call: copy what you keep.
+        """
+        n, h, w, _ = band.shape
+        rows = self.scratch.get("planes", (h, w, 3 * self.basis.images + 6), np.float32)
+        fitted = self.pool.submit(self._coefficients, band, rows)
         y8, step = luminance_bytes(band, self.peak, self.scratch)
         normal, albedo_y = surface(y8, light_table(step, self.stack.encoding), self.stack.lights, self.scratch)
-        coef, colour = fitted.result()
-        albedo = colour_albedo(albedo_y, colour, self.stack.encoding)
-        return np.concatenate([coef, normal, albedo], axis=2), colour
+        rows[..., -6:-3] = normal
+        colour = fitted.result()
+        rows[..., -3:] = colour_albedo(albedo_y, colour, self.stack.encoding)
+        return rows, colour
 
-    def _coefficients(self, band):
+    def _coefficients(self, band, rows):
         samples = self.buffer = unit_float(band, self.peak, self.buffer)
         y = luminance(samples) if self.basis.colorspace == "lrgb" else None
-        return fit_band(samples, y, self.basis, self.solve)
+        return fit_band(samples, y, self.basis, self.solve, out=rows)[1]
 
 
 def _band_total(stack, options):

@@ -73,29 +73,33 @@ def unit_float(band, peak, out=None):
     return np.multiply(band, np.float32(1.0 / peak), out=out, casting="unsafe")
 
 
-def fit_band(samples, y, basis, solve):
+def fit_band(samples, y, basis, solve, out=None):
     """Coefficient planes of one band, in the basis' storage order.
 
-    samples: (N, h, W, C) float32; y: (N, h, W) their luminance.
-    Returns planes (h, W, 3 * images) float32 and the mean colour over the
-    lights (h, W, 3). For 'rgb', plane 3j + c is colour c of stored term j;
-    for 'lrgb', planes 0-2 are the pixel's colour and 3 + j the stored
-    luminance term j.
+    samples: (N, h, W, C) float32; y: (N, h, W) their luminance (used by
+    'lrgb' only). Returns planes (h, W, 3 * images) float32, written into
+    ``out`` when given (an (h, W, >= 3 * images) array; extra planes are left
+    alone), and the mean colour over the lights (h, W, 3). For 'rgb', plane
+    3j + c is colour c of stored term j; for 'lrgb', planes 0-2 are the
+    pixel's colour and 3 + j the stored luminance term j.
     """
     n, h, w, c = samples.shape
-    order = list(basis.storage)
+    k = basis.terms
+    planes = 3 * basis.images
+    if out is None:
+        out = np.empty((h, w, planes), np.float32)
     flat = samples.reshape(n, -1)
+    stored = solve.matrix[list(basis.storage)]
+    mean_row = np.full((1, n), 1.0 / n, np.float32)
     if basis.colorspace == "lrgb":
-        mean = (np.full((1, n), 1.0 / n, np.float32) @ flat).reshape(h, w, c)
-        coef = (solve.matrix @ y.reshape(n, -1))[order].T.reshape(h, w, -1)
-        mean = _rgb(mean)
-        return np.concatenate([_colour(mean), coef], axis=2), mean
-    out = np.vstack([solve.matrix, np.full((1, n), 1.0 / n, np.float32)]) @ flat
-    coef = out[:-1][order].reshape(basis.terms, h, w, c).transpose(1, 2, 0, 3)
-    mean = out[-1].reshape(h, w, c)
-    if c == 1:
-        coef = np.repeat(coef, 3, axis=3)
-    return np.ascontiguousarray(coef).reshape(h, w, -1), _rgb(mean)
+        mean = _rgb((mean_row @ flat).reshape(h, w, c))
+        out[..., :3] = _colour(mean)
+        out[..., 3:planes] = (stored @ y.reshape(n, -1)).T.reshape(h, w, k)
+        return out[..., :planes], mean
+    product = np.vstack([stored, mean_row]) @ flat  # (K + 1, h * W * C)
+    coef = product[:-1].reshape(k, h, w, c).transpose(1, 2, 0, 3)  # a view: (h, W, K, C)
+    np.copyto(out[..., :planes].reshape(h, w, k, 3), coef)  # one strided copy; grey broadcasts to RGB
+    return out[..., :planes], _rgb(product[-1].reshape(h, w, c))
 
 
 def _rgb(values):
