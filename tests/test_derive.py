@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from relume.derive import colour_albedo, light_table, luminance_bytes, surface, trim_counts
+from relume.derive import band_surface, colour_albedo, light_table, luminance_bytes, surface, trim_counts
 from relume.encoding import from_linear
 from relume.fit import luminance
 from relume.synth import light_directions, make_coin, render_coin
@@ -17,8 +17,7 @@ def stack_of(coin, lights, shadows):
 
 
 def derive(band, lights, encoding="linear"):
-    y8, step = luminance_bytes(band, 1.0)
-    normal, albedo_y = surface(y8, light_table(step, encoding), lights)
+    normal, albedo_y = band_surface(band, 1.0, encoding, lights)
     return normal, colour_albedo(albedo_y, band.mean(axis=0), encoding)
 
 

@@ -21,7 +21,7 @@ import OpenImageIO as oiio
 
 from .bases import get_basis
 from .build import Options, build, tile_format
-from .derive import light_table, luminance_bytes, surface
+from .derive import band_surface
 from .fit import fit_band, luminance, solver
 from .lights import read_lp
 from .manifest import read_face
@@ -148,11 +148,7 @@ def normals(data, quick, work):
 def derived_normals(stack):
     """(H, W, 3) normals of a stack, as ``relume build`` derives them."""
     peak = native_type(stack)[2]
-    out = []
-    for _, _, band in bands(stack):
-        y8, step = luminance_bytes(band, peak)
-        out.append(surface(y8, light_table(step, stack.encoding), stack.lights)[0])
-    return np.concatenate(out)
+    return np.concatenate([band_surface(band, peak, stack.encoding, stack.lights)[0] for _, _, band in bands(stack)])
 
 
 def angular_error(a, b):

@@ -18,13 +18,14 @@ import numpy as np
 
 from . import __version__
 from .bases import THETA_MAX, get_basis
-from .derive import Scratch, colour_albedo, light_table, luminance_bytes, surface
+from .derive import band_surface, colour_albedo
 from .errors import InputError
 from .fit import LUMA, fit_band, luminance, solver, unit_float
 from .manifest import DEQUANTISE, MANIFEST, encode_tiles, openlime_material, write_manifest
 from .mask import auto_mask, file_mask
 from .progress import bar, warn
 from .pyramid import Planes, build_levels, mask_levels
+from .scratch import Scratch
 from .quantise import choose_ranges, dequantise, quantise
 from .stack import band_rows, bands, native_type, open_stack
 from .tiles import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, tile_box, tile_path, write_tile
@@ -185,8 +186,8 @@ class _BandFitter:
     def __init__(self, stack, basis, solve, pool):
         self.stack, self.basis, self.solve, self.pool = stack, basis, solve, pool
         self.peak = native_type(stack)[2]
-        self.buffer = None
-        self.scratch = Scratch()
+        self.scratch = Scratch()  # the calling thread's
+        self.worker_scratch = Scratch()  # the fit worker's
 
     def fit(self, band):
         """(rows (h, W, planes) float32, mean colour (h, W, 3)) of one band.
@@ -196,15 +197,14 @@ class _BandFitter:
         n, h, w, _ = band.shape
         rows = self.scratch.get("planes", (h, w, 3 * self.basis.images + 6), np.float32)
         fitted = self.pool.submit(self._coefficients, band, rows)
-        y8, step = luminance_bytes(band, self.peak, self.scratch)
-        normal, albedo_y = surface(y8, light_table(step, self.stack.encoding), self.stack.lights, self.scratch)
+        normal, albedo_y = band_surface(band, self.peak, self.stack.encoding, self.stack.lights, self.scratch)
         rows[..., -6:-3] = normal
         colour = fitted.result()
         rows[..., -3:] = colour_albedo(albedo_y, colour, self.stack.encoding)
         return rows, colour
 
     def _coefficients(self, band, rows):
-        samples = self.buffer = unit_float(band, self.peak, self.buffer)
+        samples = unit_float(band, self.peak, self.worker_scratch.get("samples", band.shape, np.float32))
         y = luminance(samples) if self.basis.colorspace == "lrgb" else None
         return fit_band(samples, y, self.basis, self.solve, out=rows)[1]
 

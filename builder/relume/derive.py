@@ -9,7 +9,8 @@ import cv2
 import numpy as np
 
 from .encoding import from_linear, to_linear
-from .fit import LUMA
+from .fit import LUMA, colour_ratio
+from .scratch import Scratch
 
 DARK_FRACTION = 0.20   # share of each pixel's samples dropped as shadow
 BRIGHT_FRACTION = 0.30  # share dropped as highlight (metal lobes are broad)
@@ -25,20 +26,6 @@ def trim_counts(n):
         else:
             bright -= 1
     return dark, bright
-
-
-class Scratch:
-    """Arrays reused from band to band: on these machines fresh ones cost
-    more in page faults than the arithmetic done in them."""
-
-    def __init__(self):
-        self._arrays = {}
-
-    def get(self, name, shape, dtype):
-        array = self._arrays.get(name)
-        if array is None or array.shape != shape or array.dtype != dtype:
-            array = self._arrays[name] = np.empty(shape, dtype)
-        return array
 
 
 def luminance_bytes(band, peak, scratch=None):
@@ -60,6 +47,13 @@ def luminance_bytes(band, peak, scratch=None):
     y = samples[..., 0] if c == 1 else samples @ LUMA
     step = max(float(y.max()) if y.size else 0.0, 1e-12) / 255
     return cv2.convertScaleAbs(y.reshape(n, -1), alpha=1.0 / step).reshape(n, h, w), step / peak
+
+
+def band_surface(band, peak, encoding, lights, scratch=None):
+    """Normals (h, W, 3) and linear luminance albedo (h, W) of a band in its
+    native type (``peak`` its full scale, ``encoding`` how it encodes light)."""
+    y8, step = luminance_bytes(band, peak, scratch)
+    return surface(y8, light_table(step, encoding), lights, scratch)
 
 
 def light_table(step, encoding):
@@ -95,9 +89,7 @@ def colour_albedo(albedo_y, mean, encoding):
     """(h, W, 3) albedo in the stack's encoding: the linear luminance albedo
     times the pixel's colour, the ratio of its (linearised) mean colour over
     the lights to its mean luminance."""
-    mean = to_linear(mean, encoding)
-    mean_y = mean @ LUMA
-    colour = np.where(mean_y[..., None] > 1e-6, mean / np.maximum(mean_y, 1e-6)[..., None], 0.0)
+    colour = colour_ratio(to_linear(mean, encoding), fallback=0.0)
     return from_linear(colour * albedo_y[..., None], encoding)
 
 

@@ -63,12 +63,11 @@ def luminance(samples):
 def unit_float(band, peak, out=None):
     """(N, h, W, C) float32 samples in [0, 1] from a band in its native type.
 
-    ``out``, a float32 array of the band's shape, is reused when given: a
-    fresh array per band costs more in page faults than the conversion.
+    ``out``: a float32 array of the band's shape to write into (see Scratch).
     """
     if band.dtype == np.float32 and peak == 1.0:
         return band
-    if out is None or out.shape != band.shape:
+    if out is None:
         out = np.empty(band.shape, np.float32)
     return np.multiply(band, np.float32(1.0 / peak), out=out, casting="unsafe")
 
@@ -93,7 +92,7 @@ def fit_band(samples, y, basis, solve, out=None):
     mean_row = np.full((1, n), 1.0 / n, np.float32)
     if basis.colorspace == "lrgb":
         mean = _rgb((mean_row @ flat).reshape(h, w, c))
-        out[..., :3] = _colour(mean)
+        out[..., :3] = colour_ratio(mean, fallback=1.0)
         out[..., 3:planes] = (stored @ y.reshape(n, -1)).T.reshape(h, w, k)
         return out[..., :planes], mean
     product = np.vstack([stored, mean_row]) @ flat  # (K + 1, h * W * C)
@@ -106,8 +105,9 @@ def _rgb(values):
     return np.repeat(values, 3, axis=-1) if values.shape[-1] == 1 else values
 
 
-def _colour(mean):
-    """Per-pixel colour k with I_c = k_c Y: the ratio of mean colour to mean
-    luminance (exact when the light changes brightness, not hue)."""
+def colour_ratio(mean, fallback):
+    """Per-pixel colour k with I_c = k_c Y: the ratio of mean colour (..., 3)
+    to its luminance (exact when the light changes brightness, not hue);
+    ``fallback`` where the pixel is black."""
     y = mean @ LUMA
-    return np.where(y[..., None] > 1e-6, mean / np.maximum(y, 1e-6)[..., None], 1.0).astype(np.float32)
+    return np.where(y[..., None] > 1e-6, mean / np.maximum(y, 1e-6)[..., None], fallback).astype(np.float32)

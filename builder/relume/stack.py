@@ -81,12 +81,10 @@ def open_stack(stack, encoding="auto"):
             raise InputError(path, f"image has {spec.nchannels} channels, but {os.path.basename(paths[0])} has {first.nchannels}")
     channels = 3 if first.nchannels >= 3 else 1
     if encoding == "auto":
-        encoding = detect(first.getattribute("oiio:ColorSpace"), first.format.basetype in _FLOATS)
+        encoding = detect(first.getattribute("oiio:ColorSpace"), str(first.format) not in INTEGER_PEAKS)
     return Stack(lp.path, tuple(paths), lp.directions, first.width, first.height, channels, str(first.format),
                  encoding)
 
-
-_FLOATS = (oiio.FLOAT, oiio.HALF, oiio.DOUBLE)
 
 
 def _listing(folder):
@@ -132,14 +130,18 @@ def band_rows(stack, budget=BAND_BYTES):
     return int(max(1, min(stack.height, budget // row)))
 
 
+# Pixel formats decoded as integers, with their full scale; all others as float.
+INTEGER_PEAKS = {"uint8": 255.0, "uint16": 65535.0}
+
+
 def native_type(stack):
     """(numpy dtype, OpenImageIO type, peak) in which the stack is decoded:
-    8- and 16-bit images stay integers (the fit folds 1/peak into its matrix),
-    anything else is decoded as float."""
+    8- and 16-bit images stay integers (divided by ``peak`` only when the fit
+    converts them), anything else is decoded as float."""
     if stack.bits == "uint8":
-        return np.uint8, oiio.UINT8, 255.0
+        return np.uint8, oiio.UINT8, INTEGER_PEAKS["uint8"]
     if stack.bits == "uint16":
-        return np.uint16, oiio.UINT16, 65535.0
+        return np.uint16, oiio.UINT16, INTEGER_PEAKS["uint16"]
     return np.float32, oiio.FLOAT, 1.0
 
 
