@@ -3,7 +3,7 @@ import pytest
 
 from relume.derive import band_surface, colour_albedo, light_table, luminance_bytes, surface, trim_counts
 from relume.encoding import from_linear
-from relume.fit import luminance
+from relume.fit import LUMA
 from relume.synth import light_directions, make_coin, render_coin
 
 
@@ -69,7 +69,7 @@ def test_bytes_from_an_8_bit_band_match_the_float_luminance():
     rng = np.random.default_rng(0)
     band = rng.integers(0, 256, (5, 4, 6, 3), dtype=np.uint8)
     y8, step = luminance_bytes(band, 255.0)
-    np.testing.assert_allclose(y8 * step, luminance(band.astype(np.float32) / 255), atol=0.5 / 255 + 1e-6)
+    np.testing.assert_allclose(y8 * step, band.astype(np.float32) / 255 @ LUMA, atol=0.5 / 255 + 1e-6)
 
 
 def test_16_bit_bytes_keep_the_scale():

@@ -3,7 +3,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from relume.bases import get_basis
-from relume.fit import CONDITION_LIMIT, LUMA, fit_band, luminance, solver
+from relume.fit import CONDITION_LIMIT, LUMA, fit_band, solver
 from relume.render import relight
 from relume.synth import light_directions
 
@@ -21,7 +21,7 @@ def test_fit_recovers_the_planes_it_was_rendered_from(name):
     lights = light_directions(60, "dome")
     band = images_from(planes, basis, lights)
     solve = solver(basis.weights(lights), name)
-    got, _ = fit_band(band, luminance(band), basis, solve)
+    got, _ = fit_band(band, 1.0, basis, solve)
     assert solve.warnings == []
     np.testing.assert_allclose(got, planes, atol=2e-4)
 
@@ -36,7 +36,7 @@ def test_lrgb_recovers_colour_and_luminance():
     lum[..., 0] += 1.0  # the constant term (stored first) keeps the pixel lit
     planes = np.concatenate([colour, lum], axis=2)
     band = images_from(planes, basis, lights)
-    got, _ = fit_band(band, luminance(band), basis, solver(basis.weights(lights)))
+    got, _ = fit_band(band, 1.0, basis, solver(basis.weights(lights)))
     np.testing.assert_allclose(got[..., 3:], lum, atol=1e-4)
     np.testing.assert_allclose(got[..., :3], colour, rtol=1e-3)
 
@@ -53,7 +53,7 @@ def test_ill_conditioned_light_sets_warn_and_stay_bounded(lights, why):
     assert len(solve.warnings) == 1 and why in solve.warnings[0] and "Tikhonov" in solve.warnings[0]
     rng = np.random.default_rng(5)
     band = rng.uniform(0, 1, (len(lights), 3, 3, 3)).astype(np.float32)
-    planes, _ = fit_band(band, luminance(band), basis, solve)
+    planes, _ = fit_band(band, 1.0, basis, solve)
     assert np.isfinite(planes).all()
     # Regularised to the limit: coefficients cannot exceed what the limit allows.
     bound = np.abs(solve.matrix).sum(axis=1).max()
@@ -77,7 +77,7 @@ def test_random_light_sets_recover_random_coefficients(seed, name, count):
     planes = rng.normal(0, 0.2, (2, 3, 3 * basis.images)).astype(np.float32)
     solve = solver(basis.weights(lights), name)
     band = images_from(planes, basis, lights)
-    got, _ = fit_band(band, luminance(band), basis, solve)
+    got, _ = fit_band(band, 1.0, basis, solve)
     assert np.isfinite(got).all()
     if solve.regularisation == 0:
         np.testing.assert_allclose(got, planes, atol=1e-3 * max(1.0, solve.condition))

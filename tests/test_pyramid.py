@@ -1,7 +1,7 @@
 import numpy as np
 
 from relume.bases import get_basis
-from relume.fit import fit_band, luminance, solver
+from relume.fit import fit_band, solver
 from relume.pyramid import Planes, build_levels, halve, halve_mask, level_count, level_size, mask_levels
 from relume.synth import light_directions
 
@@ -12,9 +12,9 @@ def test_averaged_coefficients_equal_the_fit_of_averaged_images():
     rng = np.random.default_rng(1)
     band = rng.uniform(0, 1, (30, 8, 6, 3)).astype(np.float32)
     solve = solver(basis.weights(lights))
-    fit_then_halve = halve(fit_band(band, luminance(band), basis, solve)[0])
+    fit_then_halve = halve(fit_band(band, 1.0, basis, solve)[0])
     halved = np.stack([halve(img) for img in band])
-    halve_then_fit = fit_band(halved, luminance(halved), basis, solve)[0]
+    halve_then_fit = fit_band(halved, 1.0, basis, solve)[0]
     np.testing.assert_allclose(fit_then_halve, halve_then_fit, atol=1e-5)
 
 

@@ -22,7 +22,7 @@ import OpenImageIO as oiio
 from .bases import get_basis
 from .build import Options, build, tile_format
 from .derive import band_surface
-from .fit import fit_band, luminance, solver
+from .fit import fit_band, solver
 from .lights import read_lp
 from .manifest import read_face
 from .render import relight, render_float
@@ -51,8 +51,7 @@ def float_fit(stack, basis):
     peak = native_type(stack)[2]
     rows = []
     for _, _, band in bands(stack):
-        samples = band.astype(np.float64) / peak
-        rows.append(fit_band(samples, luminance(samples), basis, solve)[0])
+        rows.append(fit_band(band, peak, basis, solve)[0])
     return np.concatenate(rows, axis=0)
 
 

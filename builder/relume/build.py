@@ -15,12 +15,13 @@ import tempfile
 import time
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from . import __version__
 from .bases import THETA_MAX, get_basis
 from .derive import band_surface, colour_albedo
 from .errors import InputError
-from .fit import LUMA, fit_band, luminance, solver, unit_float
+from .fit import LUMA, fit_band, solver
 from .manifest import DEQUANTISE, MANIFEST, encode_tiles, openlime_material, write_manifest
 from .mask import auto_mask, file_mask
 from .progress import bar, warn
@@ -62,7 +63,10 @@ def build(stack_path, out, options=Options(), timings=None):
     os.makedirs(parent, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(os.path.abspath(out))}.", dir=parent)
     try:
-        info = _build_into(tmp, stack, basis, solve, given_mask, options, _Clock(timings))
+        # The build already keeps the cores busy with its own threads (reader,
+        # fit, normals, tiles); BLAS threads on top of them halve the speed.
+        with threadpool_limits(limits=1, user_api="blas"):
+            info = _build_into(tmp, stack, basis, solve, given_mask, options, _Clock(timings))
         _replace(tmp, out)
         return info
     except BaseException:
@@ -187,7 +191,6 @@ class _BandFitter:
         self.stack, self.basis, self.solve, self.pool = stack, basis, solve, pool
         self.peak = native_type(stack)[2]
         self.scratch = Scratch()  # the calling thread's
-        self.worker_scratch = Scratch()  # the fit worker's
 
     def fit(self, band):
         """(rows (h, W, planes) float32, mean colour (h, W, 3)) of one band.
@@ -204,9 +207,7 @@ class _BandFitter:
         return rows, colour
 
     def _coefficients(self, band, rows):
-        samples = unit_float(band, self.peak, self.worker_scratch.get("samples", band.shape, np.float32))
-        y = luminance(samples) if self.basis.colorspace == "lrgb" else None
-        return fit_band(samples, y, self.basis, self.solve, out=rows)[1]
+        return fit_band(band, self.peak, self.basis, self.solve, out=rows)[1]
 
 
 def _band_total(stack, options):

@@ -53,56 +53,57 @@ def solver(weights, name="basis"):
     return Solver(matrix.astype(np.float32), condition, lam, notes)
 
 
-def luminance(samples):
-    """(N, h, W) luminance of (N, h, W, C) samples (grey passes through)."""
-    if samples.shape[-1] == 1:
-        return samples[..., 0]
-    return samples @ LUMA
+# Pixels fitted per step: their float copy stays in cache between the
+# conversion and the matrix product (twice as fast as converting a band).
+CHUNK = 4096
 
 
-def unit_float(band, peak, out=None):
-    """(N, h, W, C) float32 samples in [0, 1] from a band in its native type.
-
-    ``out``: a float32 array of the band's shape to write into (see Scratch).
-    """
-    if band.dtype == np.float32 and peak == 1.0:
-        return band
-    if out is None:
-        out = np.empty(band.shape, np.float32)
-    return np.multiply(band, np.float32(1.0 / peak), out=out, casting="unsafe")
-
-
-def fit_band(samples, y, basis, solve, out=None):
+def fit_band(band, peak, basis, solve, out=None):
     """Coefficient planes of one band, in the basis' storage order.
 
-    samples: (N, h, W, C) float32; y: (N, h, W) their luminance (used by
-    'lrgb' only). Returns planes (h, W, 3 * images) float32, written into
-    ``out`` when given (an (h, W, >= 3 * images) array; extra planes are left
-    alone), and the mean colour over the lights (h, W, 3). For 'rgb', plane
-    3j + c is colour c of stored term j; for 'lrgb', planes 0-2 are the
-    pixel's colour and 3 + j the stored luminance term j.
+    band: (N, h, W, C) samples in their native type, ``peak`` their full
+    scale (255 for bytes, 1 for float). Returns planes (h, W, 3 * images)
+    float32, written into ``out`` when given (an (h, W, >= 3 * images) array;
+    extra planes are left alone), and the mean colour over the lights
+    (h, W, 3) on a 0-1 scale. For 'rgb', plane 3j + c is colour c of stored
+    term j; for 'lrgb', planes 0-2 are the pixel's colour and 3 + j the stored
+    luminance term j. Computed in the solve matrix's precision.
     """
-    n, h, w, c = samples.shape
-    k = basis.terms
+    n, h, w, c = band.shape
     planes = 3 * basis.images
     if out is None:
         out = np.empty((h, w, planes), np.float32)
-    flat = samples.reshape(n, -1)
-    stored = solve.matrix[list(basis.storage)]
-    mean_row = np.full((1, n), 1.0 / n, np.float32)
+    dtype = solve.matrix.dtype
+    matrix = np.vstack([solve.matrix[list(basis.storage)], np.full((1, n), 1.0 / n, dtype)]) / dtype.type(peak)
+    pixels, rows = band.reshape(n, h * w, c), out.reshape(h * w, -1)
+    mean = np.empty((h * w, 3), np.float32)
+    buffer = np.empty((n, min(CHUNK, h * w), c), dtype)
+    fit = _fit_luminance if basis.colorspace == "lrgb" else _fit_rgb
+    for p0 in range(0, h * w, CHUNK):
+        p1 = min(h * w, p0 + CHUNK)
+        samples = buffer[:, : p1 - p0]
+        np.copyto(samples, pixels[:, p0:p1])
+        fit(samples, matrix, rows[p0:p1, :planes], mean[p0:p1])
     if basis.colorspace == "lrgb":
-        mean = _rgb((mean_row @ flat).reshape(h, w, c))
-        out[..., :3] = colour_ratio(mean, fallback=1.0)
-        out[..., 3:planes] = (stored @ y.reshape(n, -1)).T.reshape(h, w, k)
-        return out[..., :planes], mean
-    product = np.vstack([stored, mean_row]) @ flat  # (K + 1, h * W * C)
-    coef = product[:-1].reshape(k, h, w, c).transpose(1, 2, 0, 3)  # a view: (h, W, K, C)
-    np.copyto(out[..., :planes].reshape(h, w, k, 3), coef)  # one strided copy; grey broadcasts to RGB
-    return out[..., :planes], _rgb(product[-1].reshape(h, w, c))
+        out[..., :3] = colour_ratio(mean.reshape(h, w, 3), fallback=1.0)
+    return out[..., :planes], mean.reshape(h, w, 3)
 
 
-def _rgb(values):
-    return np.repeat(values, 3, axis=-1) if values.shape[-1] == 1 else values
+def _fit_rgb(samples, matrix, rows, mean):
+    """Each colour channel (grey broadcasts to RGB) of (N, m, C) samples."""
+    n, m, c = samples.shape
+    k = matrix.shape[0] - 1
+    product = matrix @ samples.reshape(n, m * c)  # (K + 1, m * C)
+    np.copyto(rows.reshape(m, k, 3), product[:-1].reshape(k, m, c).transpose(1, 0, 2))
+    mean[...] = product[-1].reshape(m, c)
+
+
+def _fit_luminance(samples, matrix, rows, mean):
+    """The luminance of (N, m, C) samples; rows 0-2 (colour) are left to the caller."""
+    n, m, c = samples.shape
+    mean[...] = (matrix[-1] @ samples.reshape(n, m * c)).reshape(m, c)
+    y = samples[..., 0] if c == 1 else samples @ LUMA.astype(samples.dtype)
+    rows[:, 3:] = (matrix[:-1] @ y).T
 
 
 def colour_ratio(mean, fallback):
