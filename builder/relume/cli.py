@@ -14,6 +14,7 @@ import sys
 import numpy as np
 
 from .errors import InputError
+from .render import MODES, SPECULAR
 
 
 class _Parser(argparse.ArgumentParser):
@@ -88,7 +89,9 @@ def _parser():
     r.add_argument("--light", nargs=3, type=float, metavar=("LX", "LY", "LZ"), default=(0.0, 0.0, 1.0))
     r.add_argument("-o", "--output", required=True, help="PNG to write")
     r.add_argument("--level", type=int, help="Deep Zoom level (default: full resolution)")
-    r.add_argument("--mode", default="relight", choices=("relight", "normals", "albedo"))
+    r.add_argument("--mode", default="relight", choices=MODES)
+    r.add_argument("--specular", nargs=3, type=float, metavar=("KD", "KS", "EXPONENT"), default=SPECULAR,
+                   help="the specular mode's diffuse and specular weights and exponent")
     r.set_defaults(run=_render)
 
     i = sub.add_parser("info", help="what a face holds")
@@ -152,7 +155,7 @@ def _render(args):
     if not np.all(np.isfinite(light)) or np.linalg.norm(light) < 1e-9:
         raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
     face = read_face(args.face)
-    rgba = render(face, light / np.linalg.norm(light), args.level, args.mode)
+    rgba = render(face, light / np.linalg.norm(light), args.level, args.mode, args.specular)
     write_rgba(args.output, rgba)
     print(f"{args.output}: {rgba.shape[1]}x{rgba.shape[0]}")
 

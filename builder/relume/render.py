@@ -1,10 +1,12 @@
 """Relighting: the numpy reference of what the shader draws.
 
 ``plane_weights`` turns a light into one weight per stored plane and output
-channel (the uniforms the shader gets); ``relight`` applies them to
-dequantised planes. ``relume render`` reads a level back from its tiles and
-relights it with exactly the shader's arithmetic: bytes / 255, times
-(weight * scale), plus the summed (weight * bias), clamped, rounded to 8 bit.
+channel; ``relight`` applies them to dequantised planes. ``shader_uniforms``
+folds them into the dequantisation, as the viewer does before each frame
+(web/viewer/light.js), and ``shade`` is the fragment shader's arithmetic
+(web/shaders/relight.frag) on those uniforms: texels (bytes / 255) times
+(weight * scale), plus the summed (weight * bias). ``relume render`` reads a
+level back from its tiles, shades it, clamps and rounds it to 8 bit.
 """
 
 import numpy as np
@@ -13,7 +15,11 @@ from .bases import THETA_MAX
 from .errors import InputError
 from .tiles import read_tile, tile_box, tile_path
 
-MODES = ("relight", "normals", "albedo")
+MODES = ("relight", "normals", "specular", "albedo")
+# Blinn-Phong on the normal layer added to the relit colour: kd, ks, exponent.
+SPECULAR = (1.0, 0.35, 30.0)
+_LAYERS = {"relight": ("relight",), "normals": ("normals",), "specular": ("relight", "normals"),
+           "albedo": ("albedo",)}
 
 
 def plane_weights(basis, light, theta_max=THETA_MAX):
@@ -68,26 +74,34 @@ def read_level(face, layer_name, number=None):
     return out, covered
 
 
-def render_float(face, light, number=None, mode="relight"):
+def render_float(face, light, number=None, mode="relight", specular=SPECULAR):
     """(H, W, 3) float32 of a face at one level before the 8-bit output, and
     the (H, W) bool map of pixels under a stored tile."""
     if mode not in MODES:
         raise ValueError(f"unknown mode {mode!r} (known: {', '.join(MODES)})")
-    data, covered = read_level(face, mode, number)
-    layer = face.layers[mode]
-    texels = data.astype(np.float32) / np.float32(255)
-    if mode == "relight":
-        return shade(texels, layer.scale, layer.bias, face.basis, light, face.theta_max), covered
-    values = texels * layer.scale.astype(np.float32) + layer.bias.astype(np.float32)
-    return (values * 0.5 + 0.5 if mode == "normals" else values), covered
+    texels, covered = {}, None
+    for name in _LAYERS[mode]:
+        data, covered = read_level(face, name, number)
+        texels[name] = data.astype(np.float32) / np.float32(255)
+    if "normals" in texels:
+        normals = dequantised(texels["normals"], face.layers["normals"])
+    if mode == "normals":
+        return normals * np.float32(0.5) + np.float32(0.5), covered
+    if mode == "albedo":
+        return dequantised(texels["albedo"], face.layers["albedo"]), covered
+    layer = face.layers["relight"]
+    rgb = shade(texels["relight"], layer.scale, layer.bias, face.basis, light, face.theta_max)
+    if mode == "specular":
+        rgb = blinn_phong(rgb, normals, light, specular)
+    return rgb, covered
 
 
-def render(face, light, number=None, mode="relight"):
+def render(face, light, number=None, mode="relight", specular=SPECULAR):
     """(H, W, 4) uint8 RGBA of a face at one level, as the shader draws it.
 
     Pixels under no stored tile are transparent black.
     """
-    rgb, covered = render_float(face, light, number, mode)
+    rgb, covered = render_float(face, light, number, mode, specular)
     rgba = np.zeros(rgb.shape[:2] + (4,), np.uint8)
     rgba[..., :3] = np.rint(np.clip(rgb, 0, 1) * 255)
     rgba[..., 3] = covered * 255
@@ -95,16 +109,68 @@ def render(face, light, number=None, mode="relight"):
     return rgba
 
 
-def shade(texels, scale, bias, basis, light, theta_max):
-    """The shader's arithmetic on texels in [0, 1]: (H, W, 3) float32.
+def dequantised(texels, layer):
+    """(H, W, 3) values of a one-image layer from its texels in [0, 1]."""
+    return texels * layer.scale.astype(np.float32) + layer.bias.astype(np.float32)
 
-    colour = texels . (weight * scale) + sum(weight * bias); for LRGB the
-    same on the luminance planes, times the dequantised colour.
+
+def shader_uniforms(basis, scale, bias, light, theta_max):
+    """The relight pass's uniforms for one light.
+
+    Returns matrices (images, 3, 3) float32, M[j, c_in, c_out] (flattened in
+    C order, GLSL's column-major mat3), and bias (3,) float32, such that
+    colour = sum_j texel_j @ M[j] + bias (times the colour image for LRGB).
     """
-    w = plane_weights(basis, light, theta_max)
-    ws = (w * scale).astype(np.float32)
-    wb = (w @ bias).astype(np.float32)
-    out = texels @ ws.T + wb
+    w = plane_weights(basis, light, theta_max)  # (3 outputs, P planes)
+    ws = w * np.asarray(scale)
+    matrices = ws.reshape(3, -1, 3).transpose(1, 2, 0)
+    return matrices.astype(np.float32), (w @ np.asarray(bias)).astype(np.float32)
+
+
+def shade(texels, scale, bias, basis, light, theta_max):
+    """The shader's relighting of texels (H, W, P) in [0, 1]: (H, W, 3) float32."""
+    matrices, offset = shader_uniforms(basis, scale, bias, light, theta_max)
+    out = texels @ matrices.reshape(-1, 3) + offset
     if basis.colorspace == "lrgb":
         out = out * (texels[..., :3] * scale[:3].astype(np.float32) + bias[:3].astype(np.float32))
     return out
+
+
+def blinn_phong(rgb, normals, light, specular=SPECULAR):
+    """kd * rgb plus a white Blinn-Phong lobe ks * (n.h)^exponent, the viewer
+    at +z; normals (H, W, 3) need not be unit length."""
+    kd, ks, exponent = (np.float32(v) for v in specular)
+    half = np.asarray(light, np.float32) + np.float32([0, 0, 1])
+    half /= np.linalg.norm(half)
+    length = np.maximum(np.linalg.norm(normals, axis=-1), np.float32(1e-6))
+    lobe = np.maximum(normals @ half / length, 0) ** exponent
+    return kd * rgb + ks * lobe[..., None]
+
+
+def reference_uniforms():
+    """Lights -> relight uniforms for every basis on a made-up layer, for the JS tests."""
+    from .bases import BASES, vector_lights
+
+    out = {"theta_max": THETA_MAX, "lights": vector_lights().round(12).tolist(), "bases": {}}
+    for name, basis in BASES.items():
+        planes = 3 * basis.images
+        scale = 0.5 + 0.1 * np.arange(planes)
+        bias = -0.2 + 0.03 * np.arange(planes)
+        cases = [shader_uniforms(basis, scale, bias, light, THETA_MAX) for light in vector_lights()]
+        out["bases"][name] = {
+            "storage": list(basis.storage), "colorspace": basis.colorspace,
+            "scale": scale.round(12).tolist(), "bias": bias.round(12).tolist(),
+            "matrices": [m.ravel().astype(float).round(6).tolist() for m, _ in cases],
+            "offsets": [b.astype(float).round(6).tolist() for _, b in cases],
+        }
+    return out
+
+
+if __name__ == "__main__":
+    # python -m relume.render tests/vectors/uniforms.json
+    import json
+    import sys
+
+    with open(sys.argv[1], "w") as f:
+        json.dump(reference_uniforms(), f)
+        f.write("\n")

@@ -1,0 +1,96 @@
+// A face: its manifest (Relume's info.json or a Relight/OpenLIME one) read
+// into one model in Relume's conventions, as builder/relume/manifest.py does.
+//
+// Model: {base, width, height, basis, storage, colorspace, thetaMax, tileSize,
+// overlap, format, levels (coarse first), layers: {name: {images, scale, bias}}}
+// where a plane's value is byte / 255 * scale + bias.
+
+// OpenLIME's viewer clamps the HSH zenith at pi/2 - 0.15: its faces are shown so.
+export const OPENLIME_THETA_MAX = Math.PI / 2 - 0.15;
+const PTM_STORAGE = [5, 3, 4, 0, 2, 1];
+
+/**
+ * Fetch and read the face whose manifest is at `url` (a face folder or its
+ * info.json). `load(url, kind)` returns the parsed JSON ('json') or text ('text').
+ */
+export async function openFace(url, load) {
+  const manifest = url.endsWith('.json') ? url : `${url.replace(/\/?$/, '/')}info.json`;
+  const base = manifest.slice(0, manifest.lastIndexOf('/') + 1);
+  const info = await load(manifest, 'json');
+  if (info.relume) return relumeFace(base, info);
+  const dzi = parseDzi(await load(`${base}plane_0.dzi`, 'text'), `${base}plane_0.dzi`);
+  return openlimeFace(base, info, dzi);
+}
+
+export function relumeFace(base, info) {
+  const r = info.relume;
+  const layers = {};
+  for (const [name, spec] of Object.entries(r.layers)) {
+    layers[name] = { images: spec.images, scale: spec.scale, bias: spec.bias };
+  }
+  const levels = r.levels.map((l) => level(l.level, l.width, l.height, r.tile_size, l.tiles));
+  return {
+    base, width: info.width, height: info.height, format: info.format,
+    basis: r.basis, storage: r.storage, colorspace: info.colorspace, thetaMax: r.theta_max,
+    tileSize: r.tile_size, overlap: r.overlap, levels, layers,
+  };
+}
+
+export function openlimeFace(base, info, dzi) {
+  const nplanes = info.nplanes;
+  const basis = openlimeBasis(info);
+  const { scale: s, bias: b } = info.materials[0];
+  const images = Array.from({ length: Math.ceil(nplanes / 3) }, (_, j) => `plane_${j}`);
+  const scale = s.slice(0, nplanes);
+  const bias = b.slice(0, nplanes).map((v, p) => -v * s[p]);
+  // Relight's pyramids start at the level that fits one tile, not at 1x1 px.
+  const finest = Math.max(0, Math.ceil(Math.log2(Math.max(info.width, info.height) / dzi.tileSize)));
+  const levels = [];
+  for (let n = 0; n <= finest; n++) {
+    const f = 2 ** (finest - n);
+    levels.push(level(n, Math.ceil(info.width / f), Math.ceil(info.height / f), dzi.tileSize, null));
+  }
+  return {
+    base, width: info.width, height: info.height, format: info.format ?? dzi.format,
+    basis, storage: basis.startsWith('hsh') ? range(nplanes / 3) : PTM_STORAGE,
+    colorspace: info.colorspace ?? 'rgb', thetaMax: OPENLIME_THETA_MAX,
+    tileSize: dzi.tileSize, overlap: dzi.overlap, levels, layers: { relight: { images, scale, bias } },
+  };
+}
+
+function openlimeBasis(info) {
+  const colorspace = info.colorspace ?? 'rgb';
+  if (info.type === 'hsh' && colorspace === 'rgb') return `hsh${Math.round(Math.sqrt(info.nplanes / 3))}`;
+  if (info.type === 'ptm') return colorspace === 'lrgb' ? 'lptm' : 'ptm';
+  throw new Error(`type ${info.type} with colorspace ${colorspace} is not supported`);
+}
+
+function range(n) {
+  return Array.from({ length: n }, (_, k) => k);
+}
+
+/** One level: tiles present as Relume lists them (rows of '0'/'1'), or all. */
+function level(number, width, height, tileSize, tiles) {
+  const cols = Math.ceil(width / tileSize);
+  const rows = Math.ceil(height / tileSize);
+  const present = tiles ? (col, row) => tiles[row]?.[col] === '1' : () => true;
+  return { number, width, height, cols, rows, present };
+}
+
+/** {format, overlap, tileSize, width, height} of a Deep Zoom descriptor. */
+export function parseDzi(text, name = 'descriptor') {
+  const attr = (key) => {
+    const m = text.match(new RegExp(`${key}="([^"]+)"`));
+    if (!m) throw new Error(`${name}: Deep Zoom descriptor lacks ${key}`);
+    return m[1];
+  };
+  return {
+    format: attr('Format'), overlap: Number(attr('Overlap')), tileSize: Number(attr('TileSize')),
+    width: Number(attr('Width')), height: Number(attr('Height')),
+  };
+}
+
+/** URL of one tile image. */
+export function tileUrl(face, image, number, col, row) {
+  return `${face.base}${image}_files/${number}/${col}_${row}.${face.format}`;
+}

@@ -1,0 +1,109 @@
+// The light: basis weights for a light direction, and the per-image uniforms
+// the relight shader takes. The numbers follow builder/relume/bases.py (the
+// reference); tests/js/light.test.mjs checks them against its test vectors.
+//
+// Lights are unit vectors: x right, y up in the image, z toward the camera.
+
+/** Weights of every term of `basis` ('hsh1'..'hsh4', 'ptm', 'lptm') for one light. */
+export function basisWeights(basis, light, thetaMax) {
+  if (basis.startsWith('hsh')) return hshWeights(light, Number(basis.slice(3)), thetaMax);
+  if (basis === 'ptm' || basis === 'lptm') return ptmWeights(light);
+  throw new Error(`unknown basis ${basis}`);
+}
+
+/** Hemispherical harmonics of `order` (1..4): order^2 weights, term l(l+1)+m. */
+export function hshWeights([x, y, z], order, thetaMax) {
+  const length = Math.hypot(x, y, z);
+  const theta = Math.min(Math.acos(Math.max(-1, Math.min(1, z / length))), thetaMax);
+  let phi = Math.atan2(y, x);
+  if (phi < 0) phi += 2 * Math.PI;
+  const c = Math.cos(theta);
+  const t = 2 * c - 1;
+  const sinT = 2 * Math.sqrt(Math.max(c - c * c, 0));
+  const out = new Array(order * order);
+  for (let l = 0; l < order; l++) {
+    for (let m = -l; m <= l; m++) {
+      const a = Math.abs(m);
+      const norm = Math.sqrt(((2 * l + 1) / (2 * Math.PI)) * factorial(l - a) / factorial(l + a));
+      let value = norm * legendre(l, a, t, sinT);
+      if (a) value *= Math.SQRT2 * (m < 0 ? Math.cos(a * phi) : Math.sin(a * phi)) * (a % 2 ? 1 : -1);
+      out[l * (l + 1) + m] = value;
+    }
+  }
+  return out;
+}
+
+/** PTM in .ptm file order: lu^2, lv^2, lu lv, lu, lv, 1. */
+export function ptmWeights([u, v]) {
+  return [u * u, v * v, u * v, u, v, 1];
+}
+
+function factorial(n) {
+  let f = 1;
+  for (let k = 2; k <= n; k++) f *= k;
+  return f;
+}
+
+// Associated Legendre P_l^m(x) without the Condon-Shortley phase.
+function legendre(l, m, x, sinX) {
+  let pmm = 1;
+  for (let k = 1; k < 2 * m; k += 2) pmm *= k;
+  pmm *= sinX ** m;
+  if (l === m) return pmm;
+  let prev = pmm;
+  let cur = x * (2 * m + 1) * pmm;
+  for (let n = m + 2; n <= l; n++) [prev, cur] = [cur, ((2 * n - 1) * x * cur - (n + m - 1) * prev) / (n - m)];
+  return cur;
+}
+
+/**
+ * Uniforms of the relight pass for one light.
+ *
+ * layer: {scale, bias} per stored plane (3 per image); face: {basis, storage,
+ * colorspace, thetaMax}. Returns {matrices: Float32Array(9 * images), bias:
+ * [r, g, b]}: output = sum_j M_j * texel_j + bias (texels in 0..1, M_j column-
+ * major as GLSL wants), times the colour image for 'lrgb' (see colourUniforms).
+ */
+export function relightUniforms(face, layer, light) {
+  const w = basisWeights(face.basis, light, face.thetaMax);
+  const stored = face.storage.map((k) => w[k]);
+  const images = layer.scale.length / 3;
+  const matrices = new Float32Array(9 * images);
+  const bias = [0, 0, 0];
+  for (let p = 0; p < 3 * images; p++) {
+    const j = Math.floor(p / 3);
+    const channel = p % 3;
+    const lrgb = face.colorspace === 'lrgb';
+    if (lrgb && j === 0) continue; // the colour image is multiplied, not summed
+    const weight = lrgb ? stored[p - 3] : stored[j];
+    // rgb: plane p feeds output `channel`; lrgb: every output gets the luminance.
+    for (let out = 0; out < 3; out++) {
+      if (!lrgb && out !== channel) continue;
+      matrices[9 * j + 3 * channel + out] = weight * layer.scale[p];
+      bias[out] += weight * layer.bias[p];
+    }
+  }
+  return { matrices, bias };
+}
+
+/** Dequantisation of one image (3 planes) as a vec3 scale and bias. */
+export function imageUniforms(layer, image = 0) {
+  return {
+    scale: layer.scale.slice(3 * image, 3 * image + 3),
+    bias: layer.bias.slice(3 * image, 3 * image + 3),
+  };
+}
+
+/** The unit light for a point (dx, dy) of the unit disc (y up); outside it, on the rim. */
+export function lightFromDisc(dx, dy) {
+  const r = Math.hypot(dx, dy);
+  if (r >= 1) return [dx / r, dy / r, 0];
+  return [dx, dy, Math.sqrt(1 - r * r)];
+}
+
+/** A light turned by `radians` about the view axis (counter-clockwise, y up). */
+export function rotateLight([x, y, z], radians) {
+  const c = Math.cos(radians);
+  const s = Math.sin(radians);
+  return [c * x - s * y, s * x + c * y, z];
+}
