@@ -220,7 +220,7 @@ def test_an_interrupted_build_leaves_nothing_behind(tmp_path, stack, monkeypatch
 
 
 def test_demo_builds_a_face_and_says_what_it_holds(tmp_path):
-    result = relume("demo", "--out", tmp_path / "demo")
+    result = relume("demo", "--out", tmp_path / "demo", "--no-serve")
     assert result.returncode == 0, result.stderr
     assert "512 x 512" in result.stdout and "hsh3" in result.stdout and "preview" in result.stdout
     from relume.manifest import read_face

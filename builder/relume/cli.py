@@ -111,9 +111,16 @@ def _parser():
     s.add_argument("--seed", type=int, default=1)
     s.set_defaults(run=_synth)
 
-    d = sub.add_parser("demo", help="synthesise a coin, build it, and show what it holds")
+    d = sub.add_parser("demo", help="synthesise a coin, build it, and serve it in the viewer")
     d.add_argument("--out", default="relume-demo", help="working folder (default: ./relume-demo)")
+    d.add_argument("--port", type=int, default=8000)
+    d.add_argument("--no-serve", action="store_true", help="build only")
     d.set_defaults(run=_demo)
+
+    v = sub.add_parser("serve", help="serve a face (in the viewer) or a site on 127.0.0.1")
+    v.add_argument("path")
+    v.add_argument("--port", type=int, default=8000, help="0 picks a free port")
+    v.set_defaults(run=_serve)
 
     bench = sub.add_parser("bench", help="accuracy, speed and memory of the builder")
     bench.add_argument("--quick", action="store_true", help="a run of a few minutes")
@@ -241,6 +248,17 @@ def _demo(args):
     write_rgba(preview, render(face, (0.5, 0.5, 0.707)))
     print_info(face)
     print(f"preview   {preview} (light from the upper right)")
+    if not args.no_serve:
+        _serve(argparse.Namespace(path=face_dir, port=args.port))
+
+
+def _serve(args):
+    from .serve import serve
+
+    def ready(url):
+        print(f"serving {os.path.abspath(args.path)} at {url} (Ctrl-C to stop)", flush=True)
+
+    serve(args.path, args.port, ready)
 
 
 def _bench(args):

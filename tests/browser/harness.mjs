@@ -1,0 +1,74 @@
+// Shared set-up of the browser tests: Debian's Chromium through
+// playwright-core (WebGL2 on SwiftShader), and `relume serve` in a child process.
+
+import { spawn, spawnSync } from 'node:child_process';
+import { mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+
+import { chromium } from 'playwright-core';
+
+export const ROOT = new URL('../../', import.meta.url).pathname;
+const PYTHON = process.env.RELUME_PYTHON ?? join(ROOT, '.venv/bin/python');
+
+export function launch() {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--no-sandbox'],
+  });
+}
+
+/** Run the relume command line; throws with its stderr if it fails. */
+export function relume(...args) {
+  const result = spawnSync(PYTHON, ['-m', 'relume', ...args.map(String)], { encoding: 'utf8', cwd: ROOT });
+  if (result.status !== 0) throw new Error(`relume ${args.join(' ')}: ${result.stderr}`);
+  return result.stdout;
+}
+
+export function tempDir(prefix = 'relume-browser-') {
+  return mkdtempSync(join(tmpdir(), prefix));
+}
+
+/** Start `relume serve PATH` on a free port; resolves to {url, stop()}. */
+export function serve(path) {
+  const child = spawn(PYTHON, ['-m', 'relume', 'serve', path, '--port', '0'], { cwd: ROOT });
+  return new Promise((resolve, reject) => {
+    let out = '';
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/at (http:\/\/127\.0\.0\.1:\d+\/)/);
+      if (m) resolve({ url: m[1], stop: () => child.kill() });
+    });
+    child.on('exit', (code) => reject(new Error(`relume serve exited ${code}: ${out}`)));
+  });
+}
+
+/** Open the face page at a given CSS size; resolves once the viewer is idle. */
+export async function openFacePage(browser, url, { width = 512, height = 512, query = '', touch = false } = {}) {
+  const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: 1, hasTouch: touch });
+  const page = await context.newPage();
+  const requests = [];
+  page.on('request', (r) => requests.push(r.url()));
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(`${url}${query}`);
+  await page.waitForFunction(() => window.viewer?.face);
+  await page.evaluate(() => window.viewer.whenIdle());
+  return { context, page, requests, errors };
+}
+
+/** The canvas pixels as {width, height, data (RGBA bytes)}. */
+export async function canvasPixels(page) {
+  const { width, height, data } = await page.evaluate(() => {
+    const canvas = document.querySelector('canvas');
+    const gl = canvas.getContext('webgl2');
+    const pixels = new Uint8Array(canvas.width * canvas.height * 4);
+    gl.readPixels(0, 0, canvas.width, canvas.height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    return { width: canvas.width, height: canvas.height, data: Array.from(pixels) };
+  });
+  // readPixels is bottom-up: flip to rows top to bottom, as images are.
+  const flipped = new Uint8Array(data.length);
+  const row = width * 4;
+  for (let y = 0; y < height; y++) flipped.set(data.slice((height - 1 - y) * row, (height - y) * row), y * row);
+  return { width, height, data: flipped };
+}

@@ -1,0 +1,191 @@
+// The viewer in Debian's Chromium: parity with `relume render`, the tiles it
+// fetches, gestures through real input events, and broken tiles.
+
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, readFileSync, rmSync, unlinkSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+
+import { canvasPixels, launch, openFacePage, relume, serve, tempDir } from './harness.mjs';
+
+const SIZE = 256;
+const TILE = 32;
+let work;
+let face;
+let browser;
+let server;
+
+before(async () => {
+  work = tempDir();
+  face = join(work, 'coin.face');
+  relume('synth', join(work, 'coin'), '--size', SIZE, '--lights', 25, '--test-lights', 1);
+  // Small tiles: several levels, seams, and corner tiles outside the coin's mask.
+  relume('build', join(work, 'coin'), '--out', face, '--tile-size', TILE);
+  browser = await launch();
+  server = await serve(face);
+});
+
+after(async () => {
+  await browser?.close();
+  server?.stop();
+  rmSync(work, { recursive: true, force: true });
+});
+
+/** PSNR (dB) over the pixels both images cover, and how many those are. */
+async function psnrAgainstRender(page, light, mode = 'relight') {
+  const reference = join(face, `reference-${Date.now()}.png`);
+  relume('render', face, '--light', ...light, '--mode', mode, '-o', reference);
+  const ours = await canvasPixels(page);
+  const theirs = await page.evaluate(async (url) => {
+    const bitmap = await createImageBitmap(await (await fetch(url)).blob(),
+      { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
+    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+    const context = canvas.getContext('2d');
+    context.drawImage(bitmap, 0, 0);
+    return Array.from(context.getImageData(0, 0, bitmap.width, bitmap.height).data);
+  }, `${server.url}face/${reference.split('/').pop()}`);
+  unlinkSync(reference);
+  let sum = 0;
+  let count = 0;
+  for (let i = 0; i < theirs.length; i += 4) {
+    if (theirs[i + 3] !== 255) continue;
+    assert.equal(ours.data[i + 3], 255, `pixel ${i / 4} covered by the face but not drawn`);
+    for (let c = 0; c < 3; c++) sum += (ours.data[i + c] - theirs[i + c]) ** 2;
+    count += 3;
+  }
+  const mse = sum / count;
+  return { psnr: mse === 0 ? Infinity : 10 * Math.log10((255 * 255) / mse), pixels: count / 3 };
+}
+
+test('a light set through the API draws what relume render draws', async (t) => {
+  const { context, page, errors } = await openFacePage(browser, server.url, { width: SIZE, height: SIZE });
+  for (const light of [[0.5, 0.3, 0.81], [-0.7, -0.2, 0.69]]) {
+    await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
+    const { psnr, pixels } = await psnrAgainstRender(page, light);
+    t.diagnostic(`light ${light}: ${psnr.toFixed(1)} dB over ${pixels} pixels`);
+    assert.ok(pixels > SIZE * SIZE * 0.9, `${pixels} pixels compared`);
+    assert.ok(psnr >= 45, `PSNR ${psnr.toFixed(1)} dB for light ${light}`);
+  }
+  await page.evaluate(() => { window.viewer.setMode('normals'); return window.viewer.whenIdle(); });
+  assert.ok((await psnrAgainstRender(page, [0, 0, 1], 'normals')).psnr >= 45);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('dragging with the mouse moves the light to the point under it', async () => {
+  const { context, page } = await openFacePage(browser, server.url, { width: SIZE, height: SIZE });
+  await page.mouse.move(128, 128);
+  await page.mouse.down();
+  await page.mouse.move(200, 70, { steps: 8 });
+  await page.mouse.up();
+  const light = await page.evaluate(async () => { await window.viewer.whenIdle(); return window.viewer.light; });
+  const dx = (200 - 128) / 128;
+  const dy = -(70 - 128) / 128;
+  const expected = [dx, dy, Math.sqrt(1 - dx * dx - dy * dy)];
+  light.forEach((v, i) => assert.ok(Math.abs(v - expected[i]) < 1e-9, `light ${light} != ${expected}`));
+  assert.ok((await psnrAgainstRender(page, light)).psnr >= 45);
+  await context.close();
+});
+
+test('only visible, existing tiles are fetched, and none twice', async () => {
+  // Half size: the fit view draws the level below the finest, zoom 4 the finest.
+  const { context, page, requests } = await openFacePage(browser, server.url, { width: SIZE / 2, height: SIZE / 2 });
+  await page.evaluate(() => { window.viewer.setView({ zoom: 4, center: [40, 40] }); return window.viewer.whenIdle(); });
+  const tiles = requests.filter((u) => u.includes('_files/'));
+  assert.equal(new Set(tiles).size, tiles.length, 'a tile was fetched twice');
+  const info = JSON.parse(readFileSync(join(face, 'info.json')));
+  const levels = info.relume.levels;
+  const finest = levels[levels.length - 1].level;
+  for (const url of tiles) {
+    const [, image, level, col, row] = url.match(/\/face\/(\w+)_files\/(\d+)\/(\d+)_(\d+)\.\w+$/);
+    const record = levels.find((l) => l.level === Number(level));
+    assert.equal(record.tiles[Number(row)][Number(col)], '1', `${url} is not a stored tile`);
+    assert.ok(existsSync(join(face, `${image}_files`, level, `${col}_${row}.${info.format}`)));
+    const f = 2 ** (finest - Number(level));
+    const [x0, y0] = [Number(col) * TILE * f, Number(row) * TILE * f];
+    const [x1, y1] = [x0 + TILE * f, y0 + TILE * f];
+    // Views: the whole face, then zoom 4 about (40, 40): image x and y in 8..72.
+    const seen = (view) => x0 < view[2] && x1 > view[0] && y0 < view[3] && y1 > view[1];
+    assert.ok(seen([0, 0, SIZE, SIZE]) && (Number(level) !== finest || seen([8, 8, 72, 72])), `${url} was not visible`);
+  }
+  const fine = tiles.filter((u) => u.includes(`_files/${finest}/`));
+  // Of the 3x3 finest tiles under the view, (0, 0) lies outside the mask and is not stored.
+  const images = info.relume.layers.relight.images.length;
+  assert.equal(fine.length, 8 * images);
+  assert.ok(!fine.some((u) => u.endsWith('/0_0.jpg')));
+  await context.close();
+});
+
+test('a two-finger pinch zooms about the point between the fingers', async () => {
+  const { context, page } = await openFacePage(browser, server.url, { width: SIZE, height: SIZE, touch: true });
+  const cdp = await context.newCDPSession(page);
+  const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', {
+    type, touchPoints: points.map(([x, y], id) => ({ x, y, id })),
+  });
+  const before = await page.evaluate(() => window.viewer.view);
+  await touch('touchStart', [[100, 80], [140, 80]]);
+  for (let k = 1; k <= 10; k++) await touch('touchMove', [[100 - 4 * k, 80], [140 + 4 * k, 80]]);
+  await touch('touchEnd', []);
+  const view = await page.evaluate(async () => { await window.viewer.whenIdle(); return window.viewer.view; });
+  assert.ok(Math.abs(view.zoom / before.zoom - 120 / 40) < 0.05, `zoom ${view.zoom}`);
+  // The image point that was under (120, 80) at fit (one image px per CSS px) is still there.
+  const under = await page.evaluate(() => window.viewer.camera.screenToImage([120, 80]));
+  assert.ok(Math.hypot(under[0] - 120, under[1] - 80) < 1.5, `moved to ${under}`);
+  assert.ok(Math.abs(view.rotation) < 1e-6 || Math.abs(view.rotation - 360) < 1e-6);
+  const action = await page.evaluate(() => getComputedStyle(document.querySelector('canvas')).touchAction);
+  assert.equal(action, 'none');
+  await context.close();
+});
+
+test('a missing or corrupt tile leaves its ancestor drawn and raises one error', async () => {
+  const broken = join(work, 'broken.face');
+  relume('build', join(work, 'coin'), '--out', broken, '--tile-size', TILE);
+  const level = JSON.parse(readFileSync(join(broken, 'info.json'))).relume.levels.at(-1).level;
+  unlinkSync(join(broken, 'plane_0_files', String(level), '3_3.jpg')); // 404
+  writeFileSync(join(broken, 'plane_4_files', String(level), '4_4.jpg'), 'not a jpeg'); // garbage
+  const brokenServer = await serve(broken);
+  try {
+    const context = await browser.newContext({ viewport: { width: SIZE, height: SIZE } });
+    const page = await context.newPage();
+    await page.addInitScript(() => {
+      window.relumeErrors = [];
+      addEventListener('DOMContentLoaded', () => {
+        const wait = setInterval(() => {
+          if (!window.viewer) return;
+          clearInterval(wait);
+          window.viewer.on('error', (e) => window.relumeErrors.push(e));
+        });
+      });
+    });
+    await page.goto(brokenServer.url);
+    await page.waitForFunction(() => window.viewer?.face);
+    const errors = await page.evaluate(async () => { await window.viewer.whenIdle(); return window.relumeErrors; });
+    assert.equal(errors.length, 2, JSON.stringify(errors));
+    // Relume's levels start at 1x1 px, so a level's index is its number.
+    assert.deepEqual(errors.map((e) => e.tile).sort(), [`relight:${level}/3_3`, `relight:${level}/4_4`]);
+    const { data } = await canvasPixels(page);
+    for (const [x, y] of [[3 * TILE + 16, 3 * TILE + 16], [4 * TILE + 16, 4 * TILE + 16]]) {
+      const i = 4 * (y * SIZE + x);
+      assert.equal(data[i + 3], 255, `hole at ${x}, ${y}`);
+      assert.ok(data[i] + data[i + 1] + data[i + 2] > 30, `black at ${x}, ${y}`);
+    }
+    await context.close();
+  } finally {
+    brokenServer.stop();
+  }
+});
+
+test('without WebGL2 the viewer says so on screen', async () => {
+  const context = await browser.newContext({ viewport: { width: SIZE, height: SIZE } });
+  const page = await context.newPage();
+  await page.addInitScript(() => {
+    const original = HTMLCanvasElement.prototype.getContext;
+    HTMLCanvasElement.prototype.getContext = function (kind, ...rest) {
+      return kind === 'webgl2' ? null : original.call(this, kind, ...rest);
+    };
+  });
+  await page.goto(server.url);
+  await page.waitForFunction(() => document.querySelector('.relume-message')?.textContent);
+  assert.match(await page.textContent('.relume-message'), /needs WebGL2/);
+  await context.close();
+});

@@ -1,0 +1,131 @@
+"""Shader parity: web/shaders rendered with moderngl (headless EGL) on the
+tiles of built faces match ``relume render`` of the same light, level and mode."""
+
+import os
+
+import numpy as np
+import pytest
+
+from relume.build import Options, build
+from relume.manifest import read_face
+from relume.render import MODES, SPECULAR, render, shader_uniforms
+from relume.tiles import read_tile, tile_box, tile_path
+
+from conftest import ROOT, shared
+
+moderngl = pytest.importorskip("moderngl", reason="moderngl is a test dependency (pip install -e .[test])")
+
+SHADERS = os.path.join(ROOT, "web", "shaders")
+MAX_IMAGES = 16
+LIGHTS = [(0, 0, 1), (0.6, 0.3, 0.74), (-0.5, -0.7, 0.5), (0.95, 0.05, 0.3), (-0.2, 0.9, 0.1)]
+MODE_NUMBER = {"relight": 0, "normals": 1, "specular": 2, "albedo": 3}
+MODE_LAYERS = {"relight": ("relight",), "normals": ("normals",), "specular": ("relight", "normals"),
+               "albedo": ("albedo",)}
+
+
+@pytest.fixture(scope="module")
+def gl():
+    ctx = moderngl.create_standalone_context(backend="egl")
+    with open(os.path.join(SHADERS, "tile.vert")) as v, open(os.path.join(SHADERS, "relight.frag")) as f:
+        program = ctx.program(vertex_shader=v.read(), fragment_shader=f.read())
+    quad = ctx.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], "f4").tobytes())
+    vao = ctx.vertex_array(program, [(quad, "2f", "a_corner")])
+    yield ctx, program, vao
+    ctx.release()
+
+
+@pytest.fixture(scope="module", params=["hsh3", "hsh4", "ptm", "lptm", "hsh1"])
+def face(request, small_stack, tmp_path_factory):
+    out = tmp_path_factory.mktemp("parity") / f"{request.param}.face"
+    build(str(small_stack), str(out), Options(basis=request.param, tile_size=32))
+    return read_face(str(out))
+
+
+def shader_render(gl, face, light, number, mode):
+    """(H, W, 4) uint8: what the shader draws for one level, one texel per pixel."""
+    ctx, program, vao = gl
+    level = face.level(number)
+    f = 2 ** (face.levels[-1].number - level.number)
+    fbo = ctx.simple_framebuffer((level.width, level.height), components=4)
+    fbo.use()
+    fbo.clear(0, 0, 0, 0)
+    set_shading(program, face, light, mode)
+    # image pixels -> clip space, y up (column-major mat3)
+    sx, sy = 2 / (f * level.width), -2 / (f * level.height)
+    program["u_clip"].write(np.array([sx, 0, 0, 0, sy, 0, -1, 1, 1], "f4").tobytes())
+    size = face.tile_size
+    for row, col in zip(*np.nonzero(level.present)):
+        x0, y0, x1, y1 = tile_box(col, row, level.width, level.height, size, face.overlap)
+        cx0, cy0 = col * size, row * size
+        cx1, cy1 = min(level.width, cx0 + size), min(level.height, cy0 + size)
+        textures = []
+        for unit, name in enumerate(("relight", "normals", "albedo")):
+            if name not in MODE_LAYERS[mode]:
+                continue
+            images = [read_tile(tile_path(face.path, image, level.number, col, row, face.format))
+                      for image in face.layers[name].images]
+            rgba = np.concatenate([np.stack(images), np.full(images[0].shape[:2] + (1,), 255, np.uint8)[None]
+                                   .repeat(len(images), 0)], axis=3)
+            texture = ctx.texture_array((x1 - x0, y1 - y0, len(images)), 4, np.ascontiguousarray(rgba).tobytes())
+            texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            texture.repeat_x = texture.repeat_y = False
+            texture.use(unit)
+            textures.append(texture)
+        program["u_rect"].value = (cx0 * f, cy0 * f, cx1 * f, cy1 * f)
+        w, h = x1 - x0, y1 - y0
+        program["u_uv"].value = ((cx0 - x0) / w, (cy0 - y0) / h, (cx1 - x0) / w, (cy1 - y0) / h)
+        vao.render(moderngl.TRIANGLE_STRIP)
+        for texture in textures:
+            texture.release()
+    pixels = np.frombuffer(fbo.read(components=4), np.uint8).reshape(level.height, level.width, 4)[::-1]
+    fbo.release()
+    return pixels
+
+
+def set_shading(program, face, light, mode):
+    relight = face.layers["relight"]
+    matrices, bias = shader_uniforms(face.basis, relight.scale, relight.bias, light, face.theta_max)
+    padded = np.zeros((MAX_IMAGES, 3, 3), "f4")
+    padded[: len(matrices)] = matrices
+    program["u_weights"].write(padded.tobytes())
+    program["u_bias"].value = tuple(bias)
+    program["u_images"].value = len(relight.images)
+    program["u_lrgb"].value = face.basis.colorspace == "lrgb"
+    program["u_colour_scale"].value = tuple(relight.scale[:3])
+    program["u_colour_bias"].value = tuple(relight.bias[:3])
+    other = face.layers.get("albedo" if mode == "albedo" else "normals")
+    program["u_layer_scale"].value = tuple(other.scale[:3]) if other else (1, 1, 1)
+    program["u_layer_bias"].value = tuple(other.bias[:3]) if other else (0, 0, 0)
+    program["u_light"].value = tuple(light)
+    program["u_specular"].value = SPECULAR
+    program["u_mode"].value = MODE_NUMBER[mode]
+    for unit, name in enumerate(("relight", "normals", "albedo")):
+        program[f"u_{name}"].value = unit
+
+
+def assert_parity(gl, face, light, number, mode):
+    light = np.asarray(light, np.float64) / np.linalg.norm(light)
+    expected = render(face, light, number, mode)
+    got = shader_render(gl, face, light, number, mode)
+    covered = expected[..., 3] == 255
+    assert covered.any()
+    diff = np.abs(got[covered].astype(int) - expected[covered].astype(int))[:, :3]
+    assert diff.max() <= 1, f"{face.basis.name} {mode} level {number} light {light}: max diff {diff.max()}"
+    assert (got[~covered] == 0).all()  # nothing drawn where the face stores no tile
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_every_mode_matches_the_numpy_renderer_for_a_spread_of_lights(gl, face, mode):
+    for light in LIGHTS:
+        assert_parity(gl, face, light, None, mode)
+
+
+def test_coarser_levels_match_too(gl, face):
+    for level in face.levels[-3:-1]:
+        assert_parity(gl, face, LIGHTS[1], level.number, "relight")
+
+
+def test_the_openlime_sample_matches(gl):
+    face = read_face(shared("openlime-hsh-sample"))
+    for light in LIGHTS[:3]:
+        assert_parity(gl, face, light, face.levels[-2].number, "relight")

@@ -1,0 +1,356 @@
+// Relume's viewer: an embeddable, relightable view of one coin face.
+//
+//   const viewer = new Viewer(container, options);
+//   await viewer.open('face/info.json');
+//   viewer.setLight(x, y[, z]); viewer.setView({zoom, center, rotation});
+//   viewer.setMode('specular', {kd, ks, exponent}); await viewer.whenIdle();
+//
+// Data flows one way: input -> camera and light -> scheduler -> loader ->
+// texture cache -> renderer. A frame is drawn only when something changed.
+
+import { TextureCache } from './cache.js';
+import { Camera } from './camera.js';
+import { openFace, tileUrl } from './face.js';
+import { Input } from './input.js';
+import { imageUniforms, lightFromDisc, relightUniforms, rotateLight } from './light.js';
+import { TileLoader, fetchImages } from './loader.js';
+import { texCoords, tileKey } from './pyramid.js';
+import { MODE_LAYERS, Renderer } from './renderer.js';
+import { drawList, plan } from './scheduler.js';
+
+const SHADERS = new URL('../shaders/', import.meta.url);
+const DEFAULT_LIGHT = [0.4, 0.4, Math.sqrt(1 - 0.32)];
+export const SPECULAR = { kd: 1.0, ks: 0.35, exponent: 30.0 }; // as relume render's default
+const RADIANS = Math.PI / 180;
+
+export class Viewer {
+  /**
+   * container: the element to fill. options: {light, mode, cacheBytes
+   * (texture budget, default 256 MB), maxInFlight (tile jobs, default 4),
+   * retries (default 3), indicator (default true)}.
+   */
+  constructor(container, options = {}) {
+    this.options = options;
+    this.container = container;
+    this.handlers = {};
+    this.face = null;
+    this.camera = null;
+    this.mode = options.mode ?? 'relight';
+    this.specular = { ...SPECULAR };
+    this.objectLight = normalise(options.light ?? DEFAULT_LIGHT);
+    this.frameRequested = false;
+    this.idleWaiters = [];
+    this.build();
+    this.resize();
+    this.input = new Input(container, this.actions());
+    this.observer = new ResizeObserver(() => this.resize());
+    this.observer.observe(container);
+  }
+
+  build() {
+    addStylesheet();
+    this.container.classList.add('relume-viewer');
+    if (!this.container.hasAttribute('tabindex')) this.container.tabIndex = 0;
+    this.canvas = element('canvas', 'relume-canvas', this.container);
+    this.overlay = element('div', 'relume-overlay', this.container);
+    if (this.options.indicator !== false) {
+      this.indicator = element('div', 'relume-light', this.container);
+      this.indicator.setAttribute('aria-hidden', 'true');
+      this.indicatorDot = element('div', 'relume-light-dot', this.indicator);
+    }
+    this.message = element('div', 'relume-message', this.container);
+    this.message.setAttribute('role', 'status');
+  }
+
+  /** Open the face whose manifest is at `url`; resolves to the face model. */
+  async open(url) {
+    try {
+      this.renderer ??= new Renderer(this.canvas, await loadShaders());
+    } catch (e) {
+      this.showMessage(e.message);
+      this.emit('error', { message: e.message });
+      throw e;
+    }
+    const face = await openFace(new URL(url, document.baseURI).href, fetchResource).catch((e) => {
+      this.emit('error', { message: e.message, url });
+      throw e;
+    });
+    this.close();
+    this.face = face;
+    this.camera = new Camera(face);
+    this.cache = new TextureCache(this.options.cacheBytes ?? 256 * 2 ** 20, (key, tex) => {
+      this.renderer.release(tex.texture);
+      this.loader.forget(key);
+    });
+    this.loader = new TileLoader({
+      fetchJob: fetchImages, maxInFlight: this.options.maxInFlight ?? 4, retries: this.options.retries ?? 3,
+      onLoad: (key, bitmaps) => this.loaded(key, bitmaps), onError: (key, error) => this.failed(key, error),
+    });
+    this.resize(); // sizes the camera's viewport, then asks for the tiles
+    return face;
+  }
+
+  close() {
+    this.cache?.clear();
+    this.loader?.want([]);
+    this.face = null;
+  }
+
+  destroy() {
+    this.close();
+    this.input.destroy();
+    this.observer.disconnect();
+    this.container.replaceChildren();
+  }
+
+  get light() {
+    return [...this.objectLight];
+  }
+
+  /** Set the object-space light; z defaults to what makes it unit length. */
+  setLight(x, y, z) {
+    this.objectLight = normalise([x, y, z ?? Math.sqrt(Math.max(0, 1 - x * x - y * y))]);
+    this.emit('light', { light: this.light });
+    this.redraw();
+  }
+
+  get view() {
+    return this.camera ? structuredClone(this.camera.view) : null;
+  }
+
+  /** Change any of {zoom, center, rotation}; the light stays where it is on screen. */
+  setView(view) {
+    if (!this.camera) return;
+    const before = this.camera.view.rotation;
+    this.camera.set(view);
+    this.turnLight(this.camera.view.rotation - before);
+    this.viewChanged();
+  }
+
+  setMode(name, params = {}) {
+    if (!MODE_LAYERS[name]) throw new Error(`unknown mode ${name} (known: ${Object.keys(MODE_LAYERS).join(', ')})`);
+    if (name !== 'relight' && this.face && !MODE_LAYERS[name].every((l) => this.face.layers[l])) {
+      throw new Error(`this face has no ${MODE_LAYERS[name].join(' and ')} layer for mode ${name}`);
+    }
+    this.mode = name;
+    Object.assign(this.specular, params);
+    this.update();
+  }
+
+  /** Resolves once every tile the current view needs is drawn (or has failed). */
+  whenIdle() {
+    if (this.isIdle()) return Promise.resolve();
+    return new Promise((resolve) => this.idleWaiters.push(resolve));
+  }
+
+  /** The canvas as a PNG Blob. */
+  snapshot() {
+    this.frame();
+    return new Promise((resolve) => this.canvas.toBlob(resolve, 'image/png'));
+  }
+
+  /** Listen to 'light', 'view', 'idle' or 'error'; returns a function that stops listening. */
+  on(event, handler) {
+    (this.handlers[event] ??= new Set()).add(handler);
+    return () => this.handlers[event].delete(handler);
+  }
+
+  emit(event, detail) {
+    for (const handler of this.handlers[event] ?? []) handler(detail);
+  }
+
+  // --- internals ---
+
+  actions() {
+    const screenLight = () => rotateLight(this.objectLight, -(this.camera?.view.rotation ?? 0) * RADIANS);
+    const fromScreen = (light) => rotateLight(light, (this.camera?.view.rotation ?? 0) * RADIANS);
+    const centre = () => [this.camera.viewport.width / 2, this.camera.viewport.height / 2];
+    const withCamera = (f) => (...args) => { if (this.camera) f(...args); };
+    return {
+      light: ([dx, dy]) => this.setLight(...fromScreen(lightFromDisc(dx, dy))),
+      lightBy: ([ddx, ddy]) => {
+        const [x, y] = screenLight();
+        this.setLight(...fromScreen(lightFromDisc(x + ddx, y + ddy)));
+      },
+      gesture: withCamera((g) => {
+        const before = this.camera.view.rotation;
+        this.camera.gesture(g);
+        this.turnLight(this.camera.view.rotation - before);
+        this.viewChanged();
+      }),
+      zoomAt: withCamera((factor, at) => { this.camera.zoomAt(factor, at); this.viewChanged(); }),
+      zoomBy: withCamera((factor) => { this.camera.zoomAt(factor, centre()); this.viewChanged(); }),
+      pan: withCamera(([dx, dy]) => {
+        const c = centre();
+        this.camera.set(this.camera.anchored(this.camera.view, this.camera.screenToImage(c), [c[0] + dx, c[1] + dy]));
+        this.viewChanged();
+      }),
+      rotateBy: withCamera((degrees) => this.setView({ rotation: this.camera.view.rotation + degrees })),
+      reset: withCamera(() => {
+        this.setView(this.camera.home());
+        this.setLight(...normalise(this.options.light ?? DEFAULT_LIGHT));
+      }),
+    };
+  }
+
+  // Rotating the coin on screen turns the object-space light with it, so that
+  // the light stays put on screen.
+  turnLight(degrees) {
+    if (!degrees) return;
+    this.objectLight = rotateLight(this.objectLight, degrees * RADIANS);
+    this.emit('light', { light: this.light });
+  }
+
+  viewChanged() {
+    this.emit('view', { view: this.view });
+    this.update();
+  }
+
+  resize() {
+    const { clientWidth: w, clientHeight: h } = this.container;
+    const dpr = window.devicePixelRatio || 1;
+    this.canvas.width = Math.max(1, Math.round(w * dpr));
+    this.canvas.height = Math.max(1, Math.round(h * dpr));
+    if (this.camera) {
+      this.camera.setViewport(w, h);
+      this.update();
+    }
+  }
+
+  /** Work out what the view needs, ask the loader for what is missing, and redraw. */
+  update() {
+    if (!this.face) return;
+    const dpr = window.devicePixelRatio || 1;
+    const p = plan(this.face, this.camera.visiblePolygon(), this.camera.view.center, this.camera.scale() * dpr);
+    const layers = MODE_LAYERS[this.mode];
+    this.targets = p.targets;
+    this.keep = new Set(p.wanted.flatMap((t) => layers.map((l) => `${l}:${tileKey(t)}`)));
+    const jobs = [];
+    for (const tile of p.wanted) {
+      for (const layer of layers) {
+        const key = `${layer}:${tileKey(tile)}`;
+        if (this.cache.has(key)) continue;
+        const number = this.face.levels[tile.index].number;
+        const urls = this.face.layers[layer].images.map((image) => tileUrl(this.face, image, number, tile.col, tile.row));
+        jobs.push({ key, urls });
+      }
+    }
+    this.loader.want(jobs);
+    this.redraw();
+  }
+
+  loaded(key, bitmaps) {
+    const texture = this.renderer.upload(bitmaps);
+    for (const b of bitmaps) b.close();
+    this.cache.put(key, texture, texture.bytes, this.keep);
+    this.redraw();
+  }
+
+  failed(key, error) {
+    this.emit('error', { tile: key, message: String(error?.message ?? error) });
+    this.redraw();
+  }
+
+  redraw() {
+    if (this.frameRequested) return;
+    this.frameRequested = true;
+    requestAnimationFrame(() => this.frame());
+  }
+
+  frame() {
+    this.frameRequested = false;
+    if (!this.face || !this.renderer) return;
+    const layers = MODE_LAYERS[this.mode];
+    const key = (tile, layer) => `${layer}:${tileKey(tile)}`;
+    const ready = (tile) => layers.every((l) => this.cache.has(key(tile, l)));
+    const items = drawList(this.face, this.targets, ready).map(({ tile, rect }) => ({
+      rect,
+      uv: texCoords(this.face, tile.index, tile.col, tile.row, rect),
+      textures: Object.fromEntries(layers.map((l) => [l, this.cache.get(key(tile, l)).texture])),
+    }));
+    this.renderer.draw({
+      width: this.canvas.width, height: this.canvas.height, clip: this.camera.clipMatrix(),
+      mode: this.mode, shading: this.shading(), items,
+    });
+    this.updateIndicator();
+    this.settle();
+  }
+
+  shading() {
+    const face = this.face;
+    const relight = face.layers.relight;
+    const { matrices, bias } = relightUniforms(face, relight, this.objectLight);
+    const colour = imageUniforms(relight, 0);
+    const other = face.layers[this.mode === 'albedo' ? 'albedo' : 'normals'];
+    const layer = other ? imageUniforms(other, 0) : { scale: [1, 1, 1], bias: [0, 0, 0] };
+    return {
+      images: relight.images.length, matrices, bias, lrgb: face.colorspace === 'lrgb',
+      colourScale: colour.scale, colourBias: colour.bias, layerScale: layer.scale, layerBias: layer.bias,
+      light: this.objectLight, specular: [this.specular.kd, this.specular.ks, this.specular.exponent],
+    };
+  }
+
+  isIdle() {
+    return Boolean(this.face && this.loader.idle && !this.frameRequested);
+  }
+
+  settle() {
+    if (!this.isIdle()) {
+      this.loader.whenIdle().then(() => this.redraw());
+      return;
+    }
+    this.message.textContent = '';
+    this.emit('idle', {});
+    for (const resolve of this.idleWaiters.splice(0)) resolve();
+  }
+
+  updateIndicator() {
+    if (!this.indicator) return;
+    const [x, y] = rotateLight(this.objectLight, -(this.camera.view.rotation) * RADIANS);
+    this.indicatorDot.style.left = `${50 + 50 * x}%`;
+    this.indicatorDot.style.top = `${50 - 50 * y}%`;
+  }
+
+  showMessage(text) {
+    this.message.textContent = text;
+  }
+}
+
+function element(tag, className, parent) {
+  const e = document.createElement(tag);
+  e.className = className;
+  parent.appendChild(e);
+  return e;
+}
+
+function normalise([x, y, z]) {
+  const n = Math.hypot(x, y, z) || 1;
+  return [x / n, y / n, z / n];
+}
+
+function addStylesheet() {
+  const href = new URL('viewer.css', import.meta.url).href;
+  if ([...document.styleSheets].some((s) => s.href === href)) return;
+  const link = document.createElement('link');
+  link.rel = 'stylesheet';
+  link.href = href;
+  document.head.appendChild(link);
+}
+
+let shaders;
+function loadShaders() {
+  shaders ??= Promise.all(['tile.vert', 'relight.frag'].map((name) => fetchResource(new URL(name, SHADERS).href, 'text')))
+    .then(([vertex, fragment]) => ({ vertex, fragment }));
+  return shaders;
+}
+
+async function fetchResource(url, kind) {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  if (kind === 'text') return response.text();
+  try {
+    return await response.json();
+  } catch (e) {
+    throw new Error(`${url}: not valid JSON (${e.message})`);
+  }
+}

@@ -1,0 +1,126 @@
+// The renderer: WebGL2 state, tile textures, and one draw per frame of the
+// tiles the scheduler lists, all through web/shaders (the one copy).
+
+export const MODES = { relight: 0, normals: 1, specular: 2, albedo: 3 };
+// The layers each mode reads: a mode fetches only these.
+export const MODE_LAYERS = {
+  relight: ['relight'], normals: ['normals'], specular: ['relight', 'normals'], albedo: ['albedo'],
+};
+const UNITS = { relight: 0, normals: 1, albedo: 2 };
+
+export class Renderer {
+  /** canvas: an HTMLCanvasElement; shaders: {vertex, fragment} GLSL ES 3.00 sources. */
+  constructor(canvas, shaders) {
+    const gl = canvas.getContext('webgl2', { antialias: false, preserveDrawingBuffer: true, premultipliedAlpha: false });
+    if (!gl) throw new Error('This viewer needs WebGL2, which this browser does not provide.');
+    this.gl = gl;
+    this.program = link(gl, shaders.vertex, shaders.fragment);
+    this.uniforms = locations(gl, this.program);
+    this.quad = unitQuad(gl, gl.getAttribLocation(this.program, 'a_corner'));
+  }
+
+  /** An array texture holding one tile's images (ImageBitmaps of one size); {texture, bytes}. */
+  upload(bitmaps) {
+    const gl = this.gl;
+    const { width, height } = bitmaps[0];
+    const texture = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D_ARRAY, texture);
+    gl.texStorage3D(gl.TEXTURE_2D_ARRAY, 1, gl.RGBA8, width, height, bitmaps.length);
+    gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+    gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
+    gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
+    bitmaps.forEach((bitmap, layer) => {
+      gl.texSubImage3D(gl.TEXTURE_2D_ARRAY, 0, 0, 0, layer, width, height, 1, gl.RGBA, gl.UNSIGNED_BYTE, bitmap);
+    });
+    for (const [key, value] of [[gl.TEXTURE_MIN_FILTER, gl.LINEAR], [gl.TEXTURE_MAG_FILTER, gl.LINEAR],
+      [gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE], [gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE]]) {
+      gl.texParameteri(gl.TEXTURE_2D_ARRAY, key, value);
+    }
+    return { texture, bytes: width * height * 4 * bitmaps.length };
+  }
+
+  release(texture) {
+    this.gl.deleteTexture(texture);
+  }
+
+  /**
+   * Draw a frame. frame: {width, height (device px), clip (mat3), mode, shading
+   * (uniform values from the viewer), items: [{textures: {layer: texture}, rect, uv}]}.
+   */
+  draw(frame) {
+    const gl = this.gl;
+    const u = this.uniforms;
+    gl.viewport(0, 0, frame.width, frame.height);
+    gl.clearColor(0, 0, 0, 0);
+    gl.clear(gl.COLOR_BUFFER_BIT);
+    if (!frame.items.length) return;
+    gl.useProgram(this.program);
+    gl.bindVertexArray(this.quad);
+    gl.uniformMatrix3fv(u.u_clip, false, frame.clip);
+    gl.uniform1i(u.u_mode, MODES[frame.mode]);
+    for (const [layer, unit] of Object.entries(UNITS)) gl.uniform1i(u[`u_${layer}`], unit);
+    setShading(gl, u, frame.shading);
+    for (const item of frame.items) {
+      for (const [layer, texture] of Object.entries(item.textures)) {
+        gl.activeTexture(gl.TEXTURE0 + UNITS[layer]);
+        gl.bindTexture(gl.TEXTURE_2D_ARRAY, texture);
+      }
+      gl.uniform4fv(u.u_rect, item.rect);
+      gl.uniform4fv(u.u_uv, item.uv);
+      gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
+    }
+  }
+}
+
+function setShading(gl, u, s) {
+  gl.uniform1i(u.u_images, s.images);
+  if (s.matrices.length) gl.uniformMatrix3fv(u['u_weights[0]'], false, s.matrices);
+  gl.uniform3fv(u.u_bias, s.bias);
+  gl.uniform1i(u.u_lrgb, s.lrgb ? 1 : 0);
+  gl.uniform3fv(u.u_colour_scale, s.colourScale);
+  gl.uniform3fv(u.u_colour_bias, s.colourBias);
+  gl.uniform3fv(u.u_layer_scale, s.layerScale);
+  gl.uniform3fv(u.u_layer_bias, s.layerBias);
+  gl.uniform3fv(u.u_light, s.light);
+  gl.uniform3fv(u.u_specular, s.specular);
+}
+
+function link(gl, vertexSource, fragmentSource) {
+  const program = gl.createProgram();
+  for (const [type, source] of [[gl.VERTEX_SHADER, vertexSource], [gl.FRAGMENT_SHADER, fragmentSource]]) {
+    const shader = gl.createShader(type);
+    gl.shaderSource(shader, source);
+    gl.compileShader(shader);
+    if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS)) {
+      throw new Error(`shader does not compile: ${gl.getShaderInfoLog(shader)}`);
+    }
+    gl.attachShader(program, shader);
+  }
+  gl.linkProgram(program);
+  if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
+    throw new Error(`shaders do not link: ${gl.getProgramInfoLog(program)}`);
+  }
+  return program;
+}
+
+function locations(gl, program) {
+  const out = {};
+  const count = gl.getProgramParameter(program, gl.ACTIVE_UNIFORMS);
+  for (let i = 0; i < count; i++) {
+    const { name } = gl.getActiveUniform(program, i);
+    out[name] = gl.getUniformLocation(program, name);
+  }
+  return out;
+}
+
+function unitQuad(gl, attribute) {
+  const vao = gl.createVertexArray();
+  gl.bindVertexArray(vao);
+  const buffer = gl.createBuffer();
+  gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+  gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([0, 0, 1, 0, 0, 1, 1, 1]), gl.STATIC_DRAW);
+  gl.enableVertexAttribArray(attribute);
+  gl.vertexAttribPointer(attribute, 2, gl.FLOAT, false, 0, 0);
+  gl.bindVertexArray(null);
+  return vao;
+}
