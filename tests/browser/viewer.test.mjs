@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { existsSync, readFileSync, rmSync, unlinkSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
-import { canvasPixels, launch, openFacePage, relume, serve, tempDir } from './harness.mjs';
+import { ROOT, canvasPixels, launch, openFacePage, relume, serve, tempDir } from './harness.mjs';
 
 const SIZE = 256;
 const TILE = 32;
@@ -188,4 +188,105 @@ test('without WebGL2 the viewer says so on screen', async () => {
   await page.waitForFunction(() => document.querySelector('.relume-message')?.textContent);
   assert.match(await page.textContent('.relume-message'), /needs WebGL2/);
   await context.close();
+});
+
+test('the keyboard moves the light, zooms, rotates with the light fixed on screen, and resets', async () => {
+  const { context, page } = await openFacePage(browser, server.url, { width: SIZE, height: SIZE });
+  await page.focus('.relume-viewer');
+  const state = () => page.evaluate(() => ({ light: window.viewer.light, view: window.viewer.view }));
+  const start = await state();
+  await page.keyboard.press('ArrowRight');
+  const moved = await state();
+  assert.ok(moved.light[0] > start.light[0] + 0.02, `${moved.light} after ArrowRight from ${start.light}`);
+  await page.keyboard.press('+');
+  assert.ok((await state()).view.zoom > 1.2);
+  await page.keyboard.press('r');
+  const turned = await state();
+  assert.equal(turned.view.rotation, 15);
+  // The object-space light turned with the coin, so on screen it did not move.
+  const a = (15 * Math.PI) / 180;
+  const screen = [Math.cos(-a) * turned.light[0] - Math.sin(-a) * turned.light[1],
+    Math.sin(-a) * turned.light[0] + Math.cos(-a) * turned.light[1]];
+  assert.ok(Math.abs(screen[0] - moved.light[0]) < 1e-9 && Math.abs(screen[1] - moved.light[1]) < 1e-9);
+  await page.keyboard.press('0');
+  const reset = await state();
+  assert.deepEqual(reset.view, start.view);
+  reset.light.forEach((v, i) => assert.ok(Math.abs(v - start.light[i]) < 1e-12));
+  await context.close();
+});
+
+test('the wheel zooms at the cursor, and an idle viewer draws nothing', async () => {
+  const { context, page } = await openFacePage(browser, server.url, { width: SIZE, height: SIZE });
+  const before = await page.evaluate(() => window.viewer.camera.screenToImage([60, 190]));
+  await page.mouse.move(60, 190);
+  await page.mouse.wheel(0, -300);
+  const after = await page.evaluate(async () => {
+    await window.viewer.whenIdle();
+    return { under: window.viewer.camera.screenToImage([60, 190]), zoom: window.viewer.view.zoom };
+  });
+  assert.ok(after.zoom > 1.2, `zoom ${after.zoom}`);
+  assert.ok(Math.hypot(after.under[0] - before[0], after.under[1] - before[1]) < 1e-6);
+  const frames = await page.evaluate(async () => {
+    let count = 0;
+    const draw = window.viewer.renderer.draw.bind(window.viewer.renderer);
+    window.viewer.renderer.draw = (frame) => { count += 1; draw(frame); };
+    await new Promise((r) => setTimeout(r, 500));
+    return count;
+  });
+  assert.equal(frames, 0);
+  await context.close();
+});
+
+test('a drag that starts on an overlay moves the light; a double tap zooms in', async () => {
+  const { context, page } = await openFacePage(browser, server.url, { width: SIZE, height: SIZE, touch: true });
+  await page.evaluate(() => {
+    const button = document.createElement('button');
+    button.textContent = 'hotspot';
+    Object.assign(button.style, { position: 'absolute', left: '100px', top: '100px', width: '56px', height: '56px' });
+    window.viewer.overlay.appendChild(button);
+  });
+  const start = await page.evaluate(() => window.viewer.light);
+  await page.mouse.move(128, 128);
+  await page.mouse.down();
+  await page.mouse.move(40, 200, { steps: 6 });
+  await page.mouse.up();
+  const light = await page.evaluate(() => window.viewer.light);
+  assert.ok(light[0] < -0.5 && light[1] < -0.4, `light ${light} (from ${start})`);
+  const cdp = await context.newCDPSession(page);
+  const tap = async () => {
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: 200, y: 60, id: 0 }] });
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  };
+  await tap();
+  await tap();
+  const view = await page.evaluate(() => window.viewer.view);
+  assert.ok(Math.abs(view.zoom - 2) < 1e-9, `zoom ${view.zoom}`);
+  await context.close();
+});
+
+test('the Relight/OpenLIME sample opens and draws what relume render draws', { skip: !existsSync(join(ROOT, '../shared/data/openlime-hsh-sample')) && 'shared test data not present' }, async () => {
+  const sample = join(ROOT, '../shared/data/openlime-hsh-sample');
+  const sampleServer = await serve(sample);
+  try {
+    const { context, page, errors } = await openFacePage(browser, sampleServer.url, { width: 1024, height: 1024 });
+    const light = [0.3, -0.4, 0.866];
+    await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
+    const reference = join(work, 'openlime.png');
+    relume('render', sample, '--light', ...light, '-o', reference);
+    const ours = await canvasPixels(page);
+    const theirs = await page.evaluate(async (bytes) => {
+      const bitmap = await createImageBitmap(new Blob([new Uint8Array(bytes)]), { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
+      const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+      canvas.getContext('2d').drawImage(bitmap, 0, 0);
+      return Array.from(canvas.getContext('2d').getImageData(0, 0, bitmap.width, bitmap.height).data);
+    }, Array.from(readFileSync(reference)));
+    let sum = 0;
+    for (let i = 0; i < theirs.length; i += 4) for (let c = 0; c < 3; c++) sum += (ours.data[i + c] - theirs[i + c]) ** 2;
+    const psnr = 10 * Math.log10((255 * 255) / (sum / ((theirs.length / 4) * 3)));
+    assert.ok(psnr >= 45, `PSNR ${psnr.toFixed(1)} dB`);
+    assert.deepEqual(errors, []);
+    await context.close();
+  } finally {
+    sampleServer.stop();
+  }
 });
