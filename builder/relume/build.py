@@ -11,13 +11,13 @@ from dataclasses import dataclass, replace
 import math
 import os
 import shutil
-import tempfile
 import time
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
 from . import __version__
+from .atomic import folder_beside
 from .bases import THETA_MAX, get_basis
 from .derive import band_surface, colour_albedo
 from .errors import InputError
@@ -59,19 +59,10 @@ def build(stack_path, out, options=Options(), timings=None):
     solve = solver(basis.weights(stack.lights), basis.name)
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
-    parent = os.path.dirname(os.path.abspath(out))
-    os.makedirs(parent, exist_ok=True)
-    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(os.path.abspath(out))}.", dir=parent)
-    try:
-        # The build already keeps the cores busy with its own threads (reader,
-        # fit, normals, tiles); BLAS threads on top of them halve the speed.
-        with threadpool_limits(limits=1, user_api="blas"):
-            info = _build_into(tmp, stack, basis, solve, given_mask, options, _Clock(timings))
-        _replace(tmp, out)
-        return info
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    # The build already keeps the cores busy with its own threads (reader,
+    # fit, normals, tiles); BLAS threads on top of them halve the speed.
+    with folder_beside(out) as tmp, threadpool_limits(limits=1, user_api="blas"):
+        return _build_into(tmp, stack, basis, solve, given_mask, options, _Clock(timings))
 
 
 def tile_format(basis, requested="auto"):
@@ -102,20 +93,6 @@ def _check_destination(out):
     if os.path.exists(out) and not (os.path.isdir(out) and (not os.listdir(out) or
                                                             os.path.exists(os.path.join(out, MANIFEST)))):
         raise InputError(out, "exists and is not a face; refusing to replace it")
-
-
-def _replace(tmp, out):
-    """Move the finished face into place, then drop the old one."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp made it private
-    old = None
-    if os.path.exists(out):
-        old = tmp + ".old"
-        os.rename(out, old)
-    os.rename(tmp, out)
-    if old:
-        shutil.rmtree(old, ignore_errors=True)
 
 
 class _Clock:

@@ -13,6 +13,7 @@ import sys
 
 import numpy as np
 
+from .content import ContentErrors
 from .errors import InputError
 from .render import MODES, SPECULAR
 
@@ -30,6 +31,9 @@ def main(argv=None):
             return args.run(args) or 0
     except InputError as e:
         print(f"relume: {e}", file=sys.stderr)
+        return 2
+    except ContentErrors as e:
+        print(str(e), file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("relume: interrupted; nothing was written", file=sys.stderr)
@@ -111,11 +115,20 @@ def _parser():
     s.add_argument("--seed", type=int, default=1)
     s.set_defaults(run=_synth)
 
-    d = sub.add_parser("demo", help="synthesise a coin, build it, and serve it in the viewer")
+    d = sub.add_parser("demo", help="make the demo collection (synthetic coins), build its site and serve the kiosk")
     d.add_argument("--out", default="relume-demo", help="working folder (default: ./relume-demo)")
     d.add_argument("--port", type=int, default=8000)
     d.add_argument("--no-serve", action="store_true", help="build only")
     d.set_defaults(run=_demo)
+
+    c = sub.add_parser("validate", help="check a collection XML: schema, references, media, hotspots, languages")
+    c.add_argument("content")
+    c.set_defaults(run=_validate)
+
+    t = sub.add_parser("site", help="validate a collection, build its faces and write the static site")
+    t.add_argument("content")
+    t.add_argument("--out", required=True)
+    t.set_defaults(run=_site)
 
     v = sub.add_parser("serve", help="serve a face (in the viewer) or a site on 127.0.0.1")
     v.add_argument("path")
@@ -231,25 +244,28 @@ def _synth(args):
 
 
 def _demo(args):
-    from .build import build
-    from .manifest import read_face
+    from .demo import make_demo
     from .progress import bar
-    from .render import render
-    from .synth import SynthOptions, synth, write_rgba
 
-    stack = os.path.join(args.out, "stack")
-    face_dir = os.path.join(args.out, "face")
-    print(f"synthesising a demo coin in {stack} ...")
-    synth(stack, SynthOptions(size=512, lights=49), progress=lambda items, total: bar(items, total, "render"))
-    print(f"building {face_dir} ...")
-    build(stack, face_dir)
-    face = read_face(face_dir)
-    preview = os.path.join(args.out, "preview.png")
-    write_rgba(preview, render(face, (0.5, 0.5, 0.707)))
-    print_info(face)
-    print(f"preview   {preview} (light from the upper right)")
+    print(f"making the demo collection in {args.out} (synthetic coins: demo content) ...")
+    site, summary = make_demo(args.out, progress=lambda items, total: bar(items, total, "render"))
+    print(f"{site}: {summary}")
     if not args.no_serve:
-        _serve(argparse.Namespace(path=face_dir, port=args.port))
+        _serve(argparse.Namespace(path=site, port=args.port))
+
+
+def _validate(args):
+    from .content import read_collection
+
+    collection = read_collection(args.content)
+    print(f"{args.content}: valid ({len(collection.faces)} faces, {len(collection.media)} media files)")
+
+
+def _site(args):
+    from .site import build_site
+
+    summary = build_site(args.content, args.out)
+    print(f"{args.out}: {summary}")
 
 
 def _serve(args):

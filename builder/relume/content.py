@@ -1,0 +1,286 @@
+"""The collection XML that curators write: safe parsing, the schema, and the
+cross-checks a schema cannot make. ``relume validate`` prints every problem as
+``FILE:LINE:COL: message``; ``relume site`` builds from what ``read_collection``
+returns.
+
+Parsing never resolves entities, loads a DTD or touches the network.
+"""
+
+from dataclasses import dataclass, field
+import json
+import os
+import re
+
+from lxml import etree
+
+from .bases import BASES
+from .errors import InputError
+
+SCHEMA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "kiosk-content", "collection.xsd")
+XML_LANG = "{http://www.w3.org/XML/1998/namespace}lang"
+# Elements whose children are text per language, and those children's names.
+TEXTS = {
+    "collection": ("title", "introduction"), "category": ("name", "description"),
+    "coin": ("name", "date", "mint", "material", "description", "credits"),
+    "hotspot": ("title", "story"), "media": ("caption", "transcript"),
+}
+
+
+@dataclass
+class Problem:
+    line: int
+    column: int
+    message: str
+
+
+@dataclass
+class FaceSource:
+    """One coin face to put in the site: built from a stack, or a built face."""
+
+    coin: str
+    side: str
+    stack: str = None  # absolute path of a .lp file or a folder with one
+    face: str = None  # absolute path of a built face
+    basis: str = "hsh3"
+
+    @property
+    def name(self):
+        return f"{self.coin}-{self.side}"
+
+
+@dataclass
+class Collection:
+    path: str
+    faces: list = field(default_factory=list)
+    media: list = field(default_factory=list)  # paths relative to the XML's folder
+
+
+class ContentErrors(Exception):
+    """Every problem of a collection file, one ``FILE:LINE:COL: message`` line each."""
+
+    def __init__(self, path, problems):
+        self.path, self.problems = path, problems
+        super().__init__("\n".join(f"{path}:{p.line}:{p.column}: {p.message}" for p in problems))
+
+
+def read_collection(path, check_faces=True):
+    """The validated collection at ``path``; ContentErrors lists every problem.
+
+    check_faces: also open each face's stack or manifest (to check hotspots
+    against its size); ``relume site`` needs that, an editor's quick check may not.
+    """
+    tree, problems = parse(path)
+    if tree is None:
+        raise ContentErrors(path, problems)
+    schema = _schema()
+    if not schema.validate(tree):
+        problems += [Problem(e.line, e.column or 1, _schema_message(e.message)) for e in schema.error_log]
+        raise ContentErrors(path, problems)
+    lines = _source_lines(path)
+    collection = Collection(os.path.abspath(path))
+    problems += _cross_check(tree.getroot(), collection, lines, check_faces)
+    if problems:
+        raise ContentErrors(path, sorted(problems, key=lambda p: (p.line, p.column)))
+    return collection
+
+
+def parse(path):
+    """(tree or None, problems): well-formedness, with entities and DTDs refused."""
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
+                             huge_tree=False)
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as e:
+        raise InputError(path, f"cannot read ({e.strerror})")
+    try:
+        tree = etree.fromstring(data, parser).getroottree()
+    except etree.XMLSyntaxError as e:
+        entries = list(e.error_log) or []
+        problems = [Problem(x.line, x.column or 1, x.message) for x in entries] or \
+            [Problem(e.position[0], e.position[1] or 1, e.msg)]
+        return None, problems
+    if tree.docinfo.doctype:
+        return None, [Problem(1, 1, "a DOCTYPE is not allowed (collections use no DTD or entities)")]
+    return tree, []
+
+
+_SCHEMA = None
+
+
+def _schema():
+    global _SCHEMA
+    if _SCHEMA is None:
+        parser = etree.XMLParser(no_network=True, resolve_entities=False)
+        _SCHEMA = etree.XMLSchema(etree.parse(SCHEMA, parser))
+    return _SCHEMA
+
+
+def _schema_message(message):
+    # lxml quotes the schema's own wording; keep it, dropping the namespace noise.
+    return message.replace("{http://www.w3.org/XML/1998/namespace}", "xml:")
+
+
+def _source_lines(path):
+    with open(path, encoding="utf-8", errors="replace") as f:
+        return f.read().split("\n")
+
+
+def _at(element, lines, attribute=None):
+    """(line, column) of an element's start tag, or of one of its attributes."""
+    line = element.sourceline or 1
+    text = lines[line - 1] if line - 1 < len(lines) else ""
+    tag = etree.QName(element).localname
+    column = text.find(f"<{tag}") + 1 or 1
+    if attribute:
+        found = re.search(rf"\b{re.escape(attribute)}\s*=", text[column - 1:])
+        if found:
+            column += found.start()
+    return line, column
+
+
+def _cross_check(root, collection, lines, check_faces):
+    problems = []
+
+    def problem(element, message, attribute=None):
+        problems.append(Problem(*_at(element, lines, attribute), message))
+
+    default = root.get("default-language")
+    languages = root.find("settings/languages").text.split()
+    if default not in languages:
+        problem(root.find("settings/languages"), f"the default language {default!r} is not among the languages offered")
+    ids = {kind: {e.get("id"): e for e in root.iter(kind)} for kind in ("category", "coin", "hotspot")}
+    for coin in root.iter("coin"):
+        for ref in coin.get("categories").split():
+            if ref not in ids["category"]:
+                problem(coin, f"coin {coin.get('id')!r} names category {ref!r}, which is not a category", "categories")
+    featured = root.find("settings/featured")
+    for ref in featured.get("coins").split():
+        if ref not in ids["coin"]:
+            problem(featured, f"featured {ref!r} is not a coin", "coins")
+    for link in root.iter("link"):
+        target = [(k, link.get(k)) for k in ("coin", "hotspot") if link.get(k)]
+        if len(target) != 1:
+            problem(link, "a link names exactly one of coin= or hotspot=")
+        for kind, ref in target:
+            if ref not in ids[kind]:
+                problem(link, f"link to {kind} {ref!r}, which is not a {kind}", kind)
+    for parent, tags in ((e, TEXTS[e.tag]) for e in root.iter(*TEXTS)):
+        for tag in tags:
+            _check_languages(parent, tag, default, languages, problem)
+    folder = os.path.dirname(os.path.abspath(collection.path))
+    for media in root.iter("media"):
+        for attribute in ("src", "captions"):
+            if media.get(attribute) is not None:
+                relative = _relative_file(media, attribute, folder, problem)
+                if relative:
+                    collection.media.append(relative)
+    for coin in root.iter("coin"):
+        sides = [f.get("side") for f in coin.findall("face")]
+        for side in set(sides):
+            if sides.count(side) > 1:
+                problem(coin, f"coin {coin.get('id')!r} has two {side} faces")
+        for face in coin.findall("face"):
+            source = _face_source(coin, face, folder, problem)
+            if source:
+                collection.faces.append(source)
+                size = _face_size(source, face, problem) if check_faces else None
+                for hotspot in face.findall("hotspot"):
+                    _check_hotspot(hotspot, size, problem)
+    return problems
+
+
+def _check_languages(parent, tag, default, languages, problem):
+    texts = parent.findall(tag)
+    if not texts:
+        return
+    seen = {}
+    for text in texts:
+        lang = text.get(XML_LANG)
+        if lang in seen:
+            problem(text, f"<{tag}> in {lang!r} is given twice")
+        elif lang not in languages:
+            problem(text, f"<{tag}> in {lang!r}, which is not among the languages offered ({' '.join(languages)})")
+        seen[lang] = text
+    if default not in seen:
+        where = parent.get("id") or parent.tag
+        problem(texts[0], f"<{tag}> of {where} has no text in the default language {default!r}")
+
+
+def _relative_file(element, attribute, folder, problem):
+    """The file an attribute names, relative to the collection's folder, or None."""
+    value = element.get(attribute)
+    full = os.path.realpath(os.path.join(folder, value))
+    if not full.startswith(os.path.realpath(folder) + os.sep):
+        problem(element, f"{attribute}={value!r} lies outside the collection's folder", attribute)
+        return None
+    if not os.path.isfile(full):
+        problem(element, f"{attribute}={value!r}: no such file", attribute)
+        return None
+    return os.path.relpath(full, os.path.realpath(folder))
+
+
+def _face_source(coin, face, folder, problem):
+    source = face.find("source")
+    given = [k for k in ("stack", "face") if source.get(k)]
+    if len(given) != 1:
+        problem(source, "a source names exactly one of stack= or face=")
+        return None
+    kind = given[0]
+    path = os.path.normpath(os.path.join(folder, source.get(kind)))
+    basis = source.get("basis", "hsh3")
+    if basis not in BASES:
+        problem(source, f"unknown basis {basis!r} (known: {', '.join(BASES)})", "basis")
+        return None
+    if kind == "stack" and not (os.path.isfile(path) or os.path.isdir(path)):
+        problem(source, f"stack={source.get(kind)!r}: no such file or folder", kind)
+        return None
+    if kind == "face" and not os.path.isfile(os.path.join(path, "info.json")):
+        problem(source, f"face={source.get(kind)!r}: not a built face (no info.json)", kind)
+        return None
+    return FaceSource(coin.get("id"), face.get("side"), basis=basis, **{kind: path})
+
+
+def _face_size(source, face, problem):
+    """(width, height) of a face's images, or None (with a problem) if unreadable."""
+    from .stack import open_stack
+
+    element = face.find("source")
+    try:
+        if source.face:
+            with open(os.path.join(source.face, "info.json"), encoding="utf-8") as f:
+                info = json.load(f)
+            return int(info["width"]), int(info["height"])
+        stack = open_stack(source.stack)
+        return stack.width, stack.height
+    except InputError as e:
+        problem(element, f"{e}")
+    except (OSError, ValueError, KeyError) as e:
+        problem(element, f"cannot read the face ({e})")
+    return None
+
+
+def _check_hotspot(hotspot, size, problem):
+    region = hotspot[0]
+    name = hotspot.get("id")
+    if region.tag == "circle":
+        x, y, r = (float(region.get(k)) for k in ("x", "y", "r"))
+        corners = [(x - r, y - r), (x + r, y + r)]
+    elif region.tag == "rect":
+        x, y, w, h = (float(region.get(k)) for k in ("x", "y", "width", "height"))
+        corners = [(x, y), (x + w, y + h)]
+    else:
+        corners = [tuple(float(v) for v in p.split(",")) for p in region.get("points").split()]
+    if size and not all(0 <= px <= size[0] and 0 <= py <= size[1] for px, py in corners):
+        problem(region, f"hotspot {name!r} reaches outside its face ({size[0]}x{size[1]} px)")
+    show = hotspot.find("show")
+    if show is None:
+        return
+    if show.get("light"):
+        lx, ly, lz = (float(v) for v in show.get("light").split())
+        if lz <= 0 or (lx * lx + ly * ly + lz * lz) < 1e-12:
+            problem(show, f"hotspot {name!r}: the light must point toward the viewer (z > 0)", "light")
+    if show.get("center") and size:
+        cx, cy = (float(v) for v in show.get("center").split())
+        if not (0 <= cx <= size[0] and 0 <= cy <= size[1]):
+            problem(show, f"hotspot {name!r}: the view's center lies outside its face", "center")

@@ -1,0 +1,108 @@
+"""``relume site``: a collection XML in, a static site out.
+
+The site is the web app (``web/``: kiosk, viewer, shaders) plus the content
+(``content/``: the XML and its media, at the same relative paths) plus every
+face it names (``faces/COIN-SIDE/``) and a thumbnail of each
+(``thumbs/COIN-SIDE.png``). Nothing in it points outside it. A face whose
+stack, basis and builder are unchanged since the last build of the same site
+is reused, not rebuilt. The site is written atomically, like a face.
+"""
+
+import json
+import os
+import shutil
+
+import numpy as np
+
+from . import __version__
+from .atomic import folder_beside
+from .build import Options, build
+from .content import read_collection
+from .manifest import read_face
+from .progress import bar
+from .render import render
+from .serve import WEB
+from .stack import open_stack
+from .synth import write_rgba
+
+STAMP = "source.json"  # in each built face: what it was built from
+THUMB_PX = 384  # the largest level at most this size becomes the thumbnail
+THUMB_LIGHT = (0.45, 0.45, 0.77)
+
+
+def build_site(content_path, out):
+    """Validate, build and write the site; returns a one-line summary."""
+    collection = read_collection(content_path)
+    out = os.path.abspath(out)
+    built = reused = 0
+    with folder_beside(out) as tmp:
+        shutil.copytree(WEB, tmp, dirs_exist_ok=True, ignore=shutil.ignore_patterns("*.test.*"))
+        _copy_content(collection, os.path.join(tmp, "content"))
+        os.makedirs(os.path.join(tmp, "thumbs"))
+        for source in bar(collection.faces, desc="faces"):
+            target = os.path.join(tmp, "faces", source.name)
+            if _reuse(source, os.path.join(out, "faces", source.name), target):
+                reused += 1
+            else:
+                _make_face(source, target)
+                built += 1
+            _thumbnail(target, os.path.join(tmp, "thumbs", f"{source.name}.png"))
+    return f"{len(collection.faces)} faces ({built} built, {reused} reused), {len(collection.media)} media files"
+
+
+def _copy_content(collection, folder):
+    os.makedirs(folder)
+    source = os.path.dirname(collection.path)
+    shutil.copy2(collection.path, os.path.join(folder, "collection.xml"))
+    for relative in collection.media:
+        os.makedirs(os.path.dirname(os.path.join(folder, relative)), exist_ok=True)
+        shutil.copy2(os.path.join(source, relative), os.path.join(folder, relative))
+
+
+def fingerprint(source):
+    """What a face is built from: the builder, the basis, and every input file's size and time."""
+    if source.face:
+        files = [os.path.join(source.face, "info.json")]
+    else:
+        stack = open_stack(source.stack)
+        files = [stack.lp_path, *stack.paths]
+    stat = [(os.path.abspath(f), os.stat(f).st_size, os.stat(f).st_mtime_ns) for f in files]
+    return {"builder": __version__, "basis": source.basis, "stack": source.stack, "face": source.face,
+            "files": [list(s) for s in stat]}
+
+
+def _reuse(source, old, target):
+    """Link the old site's face into the new one if it was built from the same inputs."""
+    try:
+        with open(os.path.join(old, STAMP), encoding="utf-8") as f:
+            stamp = json.load(f)
+    except (OSError, ValueError):
+        return False
+    if stamp != fingerprint(source):
+        return False
+    shutil.copytree(old, target, copy_function=_link_or_copy)
+    return True
+
+
+def _make_face(source, target):
+    if source.face:
+        shutil.copytree(source.face, target, copy_function=_link_or_copy)
+    else:
+        build(source.stack, target, Options(basis=source.basis))
+    with open(os.path.join(target, STAMP), "w", encoding="utf-8") as f:
+        json.dump(fingerprint(source), f, indent=1)
+
+
+def _link_or_copy(src, dst):
+    """Hard links keep a reused face free (same disk); a copy where links cannot be made."""
+    try:
+        os.link(src, dst)
+    except OSError:
+        shutil.copy2(src, dst)
+
+
+def _thumbnail(face_dir, path):
+    face = read_face(face_dir)
+    level = next((l for l in reversed(face.levels) if max(l.width, l.height) <= THUMB_PX), face.levels[0])
+    light = np.array(THUMB_LIGHT) / np.linalg.norm(THUMB_LIGHT)
+    write_rgba(path, render(face, light, level.number))

@@ -1,0 +1,148 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Demo content: three invented coins, rendered by `relume synth`. `relume demo`
+     makes their capture stacks in stacks/ beside this file, then builds the site. -->
+<collection version="1" default-language="en" demo="true">
+  <title xml:lang="en">Coins in a new light</title>
+  <title xml:lang="fr">Des monnaies sous un jour nouveau</title>
+  <introduction xml:lang="en">
+    <p>Touch a coin and move the light across it: the relief comes alive and the <em>worn legend</em> becomes readable.</p>
+  </introduction>
+  <introduction xml:lang="fr">
+    <p>Touchez une monnaie et déplacez la lumière : le relief s'anime et la <em>légende usée</em> redevient lisible.</p>
+  </introduction>
+  <settings>
+    <languages>en fr</languages>
+    <mode>kiosk</mode>
+    <idle timeout="90" countdown="10"/>
+    <featured coins="aurelia moneta"/>
+  </settings>
+  <categories>
+    <category id="silver">
+      <name xml:lang="en">Silver</name>
+      <name xml:lang="fr">Argent</name>
+      <description xml:lang="en"><p>Coins struck in silver.</p></description>
+      <description xml:lang="fr"><p>Monnaies frappées en argent.</p></description>
+    </category>
+    <category id="bronze">
+      <name xml:lang="en">Bronze</name>
+      <name xml:lang="fr">Bronze</name>
+    </category>
+    <category id="relume-mint">
+      <name xml:lang="en">The Relume mint</name>
+      <name xml:lang="fr">L'atelier de Relume</name>
+      <description xml:lang="en"><p>Every coin of this demo comes from one imaginary mint.</p></description>
+      <description xml:lang="fr"><p>Toutes les monnaies de cette démonstration viennent d'un atelier imaginaire.</p></description>
+    </category>
+  </categories>
+  <coins>
+    <coin id="aurelia" categories="silver relume-mint">
+      <name xml:lang="en">Denarius of Aurelia</name>
+      <name xml:lang="fr">Denier d'Aurélia</name>
+      <date xml:lang="en">about 120 (invented)</date>
+      <date xml:lang="fr">vers 120 (inventé)</date>
+      <mint xml:lang="en">Relume</mint>
+      <mint xml:lang="fr">Relume</mint>
+      <material xml:lang="en">Silver</material>
+      <material xml:lang="fr">Argent</material>
+      <weight unit="g">3.4</weight>
+      <diameter unit="mm">19</diameter>
+      <description xml:lang="en"><p>A small silver coin with a portrait and a legend around the rim.<br/>Compare it with the <link coin="moneta">bronze as</link>.</p></description>
+      <description xml:lang="fr"><p>Une petite monnaie d'argent avec un portrait et une légende autour du bord.<br/>Comparez-la avec l'<link coin="moneta">as de bronze</link>.</p></description>
+      <credits xml:lang="en">Synthetic capture by relume synth</credits>
+      <credits xml:lang="fr">Capture synthétique par relume synth</credits>
+      <face side="obverse">
+        <source stack="stacks/aurelia-obverse"/>
+        <hotspot id="aurelia-portrait">
+          <circle x="256" y="256" r="80"/>
+          <title xml:lang="en">The portrait</title>
+          <title xml:lang="fr">Le portrait</title>
+          <story xml:lang="en"><p>Raking light from the side shows the <strong>relief</strong> of the portrait, worn flat where fingers touched it most.</p></story>
+          <story xml:lang="fr"><p>Une lumière rasante montre le <strong>relief</strong> du portrait, usé là où les doigts l'ont le plus touché.</p></story>
+          <show light="-0.85 0.2 0.3" zoom="2" center="256 256"/>
+        </hotspot>
+        <hotspot id="aurelia-legend">
+          <rect x="150" y="24" width="212" height="72"/>
+          <title xml:lang="en">The legend</title>
+          <title xml:lang="fr">La légende</title>
+          <story xml:lang="en"><p>The letters run around the rim: <em>RELVME</em>. The same legend is on the <link hotspot="moneta-legend">bronze as</link>.</p></story>
+          <story xml:lang="fr"><p>Les lettres courent le long du bord : <em>RELVME</em>. La même légende figure sur l'<link hotspot="moneta-legend">as de bronze</link>.</p></story>
+          <media type="image" src="media/legend.svg">
+            <caption xml:lang="en">The legend drawn out flat.</caption>
+            <caption xml:lang="fr">La légende dépliée.</caption>
+          </media>
+          <show light="0.1 0.9 0.42" zoom="2.5" center="256 70"/>
+        </hotspot>
+      </face>
+      <face side="reverse">
+        <source stack="stacks/aurelia-reverse"/>
+        <hotspot id="aurelia-reverse-field">
+          <polygon points="180,180 330,180 330,330 180,330"/>
+          <title xml:lang="en">The field</title>
+          <title xml:lang="fr">Le champ</title>
+          <story xml:lang="en"><p>The flat field between the design and the rim keeps the marks of the die.</p></story>
+          <story xml:lang="fr"><p>Le champ entre le motif et le bord garde les traces du coin.</p></story>
+        </hotspot>
+      </face>
+    </coin>
+    <coin id="moneta" categories="bronze relume-mint">
+      <name xml:lang="en">As of the Moneta</name>
+      <name xml:lang="fr">As de la Moneta</name>
+      <date xml:lang="en">about 150 (invented)</date>
+      <date xml:lang="fr">vers 150 (inventé)</date>
+      <mint xml:lang="en">Relume</mint>
+      <mint xml:lang="fr">Relume</mint>
+      <material xml:lang="en">Bronze</material>
+      <material xml:lang="fr">Bronze</material>
+      <weight unit="g">10.8</weight>
+      <diameter unit="mm">27</diameter>
+      <description xml:lang="en"><p>A heavy bronze coin, its legend worn by long use.</p></description>
+      <description xml:lang="fr"><p>Une lourde monnaie de bronze, sa légende usée par un long usage.</p></description>
+      <credits xml:lang="en">Synthetic capture by relume synth</credits>
+      <credits xml:lang="fr">Capture synthétique par relume synth</credits>
+      <face side="obverse">
+        <source stack="stacks/moneta-obverse"/>
+        <hotspot id="moneta-legend">
+          <rect x="150" y="24" width="212" height="72"/>
+          <title xml:lang="en">A worn legend</title>
+          <title xml:lang="fr">Une légende usée</title>
+          <story xml:lang="en"><p>Move the light low across the rim and the letters <em>MONETA</em> come back.</p></story>
+          <story xml:lang="fr"><p>Passez la lumière au ras du bord et les lettres <em>MONETA</em> reviennent.</p></story>
+          <show light="0 0.95 0.31" zoom="2.5" center="256 70"/>
+        </hotspot>
+      </face>
+      <face side="reverse">
+        <source stack="stacks/moneta-reverse"/>
+      </face>
+    </coin>
+    <coin id="stater" categories="relume-mint">
+      <name xml:lang="en">Stater of the lamp</name>
+      <name xml:lang="fr">Statère de la lampe</name>
+      <date xml:lang="en">about 300 (invented)</date>
+      <date xml:lang="fr">vers 300 (inventé)</date>
+      <mint xml:lang="en">Relume</mint>
+      <mint xml:lang="fr">Relume</mint>
+      <material xml:lang="en">Electrum</material>
+      <material xml:lang="fr">Électrum</material>
+      <weight unit="g">8.1</weight>
+      <diameter unit="mm">21</diameter>
+      <description xml:lang="en"><p>A thick coin whose high rim casts long shadows in low light.</p></description>
+      <description xml:lang="fr"><p>Une monnaie épaisse dont le bord haut projette de longues ombres en lumière rasante.</p></description>
+      <credits xml:lang="en">Synthetic capture by relume synth</credits>
+      <credits xml:lang="fr">Capture synthétique par relume synth</credits>
+      <face side="obverse">
+        <source stack="stacks/stater-obverse"/>
+        <hotspot id="stater-rim">
+          <circle x="470" y="256" r="30"/>
+          <title xml:lang="en">The rim</title>
+          <title xml:lang="fr">Le bord</title>
+          <story xml:lang="en"><p>The raised rim protected the design from wear.</p></story>
+          <story xml:lang="fr"><p>Le bord relevé a protégé le motif de l'usure.</p></story>
+          <show light="0.9 -0.2 0.39" zoom="3" center="440 256"/>
+        </hotspot>
+      </face>
+      <face side="reverse">
+        <source stack="stacks/stater-reverse"/>
+      </face>
+    </coin>
+  </coins>
+</collection>

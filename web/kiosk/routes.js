@@ -1,0 +1,56 @@
+// Screens as hash routes: every screen has a URL, so links, back and forward
+// work, and a link reopens the same light and view.
+//
+//   #/                                  home
+//   #/category/ID                       a category's coins
+//   #/coin/ID/SIDE                      a coin face
+//   #/coin/ID/SIDE/hotspot/HID          a hotspot's story over its face
+//   ...?lang=fr&light=x,y,z&view=zoom,cx,cy,rotation
+
+/** {screen, category?, coin?, side?, hotspot?, lang?, light?, view?} of a location hash. */
+export function parseRoute(hash) {
+  const [path, query = ''] = hash.replace(/^#/, '').split('?');
+  const parts = path.split('/').filter(Boolean).map(decodeURIComponent);
+  const params = new URLSearchParams(query);
+  const route = { screen: 'home' };
+  if (parts[0] === 'category' && parts[1]) Object.assign(route, { screen: 'category', category: parts[1] });
+  if (parts[0] === 'coin' && parts[1]) {
+    Object.assign(route, { screen: 'coin', coin: parts[1], side: parts[2] === 'reverse' ? 'reverse' : 'obverse' });
+    if (parts[3] === 'hotspot' && parts[4]) Object.assign(route, { screen: 'hotspot', hotspot: parts[4] });
+  }
+  if (params.get('lang')) route.lang = params.get('lang');
+  const light = numbers(params.get('light'), 3);
+  if (light) route.light = light;
+  const view = numbers(params.get('view'), 4);
+  if (view) route.view = { zoom: view[0], center: [view[1], view[2]], rotation: view[3] };
+  return route;
+}
+
+/** The location hash of a route (the inverse of parseRoute). */
+export function formatRoute(route) {
+  let path = '/';
+  if (route.screen === 'category') path = `/category/${encodeURIComponent(route.category)}`;
+  if (route.screen === 'coin' || route.screen === 'hotspot') {
+    path = `/coin/${encodeURIComponent(route.coin)}/${route.side ?? 'obverse'}`;
+    if (route.screen === 'hotspot') path += `/hotspot/${encodeURIComponent(route.hotspot)}`;
+  }
+  const params = new URLSearchParams();
+  if (route.lang) params.set('lang', route.lang);
+  if (route.light) params.set('light', route.light.map((v) => round(v, 4)).join(','));
+  if (route.view) {
+    const { zoom, center, rotation } = route.view;
+    params.set('view', [round(zoom, 3), round(center[0], 1), round(center[1], 1), round(rotation, 1)].join(','));
+  }
+  const query = params.toString().replaceAll('%2C', ',');
+  return `#${path}${query ? `?${query}` : ''}`;
+}
+
+function numbers(text, count) {
+  if (!text) return null;
+  const values = text.split(',').map(Number);
+  return values.length === count && values.every(Number.isFinite) ? values : null;
+}
+
+function round(value, digits) {
+  return Number(value.toFixed(digits));
+}

@@ -1,0 +1,42 @@
+// The kiosk's own words (buttons, labels) in the languages a collection may
+// offer; curators' text comes from the XML. English stands in for the rest.
+
+const STRINGS = {
+  en: {
+    language: 'English', home: 'Home', back: 'Back', categories: 'Collections', coins: 'Coins',
+    obverse: 'Obverse', reverse: 'Reverse', flip: 'Turn the coin over', showMe: 'Show me',
+    hotspots: 'Details to discover', close: 'Close', date: 'Date', mint: 'Mint', material: 'Material',
+    weight: 'Weight', diameter: 'Diameter', credits: 'Credits', transcript: 'Transcript',
+    idleTitle: 'Are you still there?', idleBody: 'Touch the screen to keep exploring. Starting over in',
+    seconds: 's', attract: 'Touch to explore', demo: 'Demo content: invented coins rendered by relume synth',
+    hint: 'Drag to move the light · pinch to zoom · two fingers to turn', noWebgl: 'This screen cannot show relightable images.',
+  },
+  fr: {
+    language: 'Français', home: 'Accueil', back: 'Retour', categories: 'Collections', coins: 'Monnaies',
+    obverse: 'Avers', reverse: 'Revers', flip: 'Retourner la monnaie', showMe: 'Montrez-moi',
+    hotspots: 'Détails à découvrir', close: 'Fermer', date: 'Date', mint: 'Atelier', material: 'Métal',
+    weight: 'Poids', diameter: 'Diamètre', credits: 'Crédits', transcript: 'Transcription',
+    idleTitle: 'Êtes-vous toujours là ?', idleBody: "Touchez l'écran pour continuer. Retour à l'accueil dans",
+    seconds: 's', attract: 'Touchez pour explorer', demo: 'Contenu de démonstration : monnaies inventées, rendues par relume synth',
+    hint: 'Glissez pour déplacer la lumière · pincez pour zoomer · deux doigts pour tourner', noWebgl: "Cet écran ne peut pas afficher d'images réilluminables.",
+  },
+  de: {
+    language: 'Deutsch', home: 'Start', back: 'Zurück', categories: 'Sammlungen', coins: 'Münzen',
+    obverse: 'Vorderseite', reverse: 'Rückseite', flip: 'Münze umdrehen', showMe: 'Zeig es mir',
+    hotspots: 'Details entdecken', close: 'Schließen', date: 'Datierung', mint: 'Münzstätte', material: 'Material',
+    weight: 'Gewicht', diameter: 'Durchmesser', credits: 'Nachweis', transcript: 'Transkript',
+    idleTitle: 'Sind Sie noch da?', idleBody: 'Berühren Sie den Bildschirm, um weiterzumachen. Neustart in',
+    seconds: 's', attract: 'Berühren zum Entdecken', demo: 'Demo-Inhalt: erfundene Münzen, gerendert mit relume synth',
+    hint: 'Ziehen bewegt das Licht · Finger spreizen zoomt · zwei Finger drehen', noWebgl: 'Dieser Bildschirm kann keine Bilder mit beweglichem Licht zeigen.',
+  },
+};
+
+/** The kiosk's word `key` in `lang`, in English where a language lacks it. */
+export function say(lang, key) {
+  return STRINGS[lang]?.[key] ?? STRINGS.en[key] ?? key;
+}
+
+/** The language's own name, for the switch. */
+export function languageName(lang) {
+  return STRINGS[lang]?.language ?? lang;
+}
