@@ -39,3 +39,35 @@ def small_face(small_stack, tmp_path_factory):
     out = tmp_path_factory.mktemp("face") / "coin.face"
     build(str(small_stack), str(out), Options(tile_size=32, format="png"))
     return out
+
+
+FIXTURE_COLLECTION = os.path.join(ROOT, "tests", "fixtures", "collection")
+COLLECTION_STACKS = {"alpha-obverse": 1, "alpha-reverse": 2, "beta-obverse": 3}
+
+
+def make_collection(folder):
+    """The test collection (tests/fixtures/collection) with its 128 px stacks; returns its XML."""
+    import shutil
+
+    from relume.synth import SynthOptions, synth
+
+    shutil.copytree(FIXTURE_COLLECTION, folder, dirs_exist_ok=True)
+    for name, seed in COLLECTION_STACKS.items():
+        synth(os.path.join(folder, "stacks", name), SynthOptions(size=128, lights=16, test_lights=0, seed=seed))
+    return os.path.join(folder, "collection.xml")
+
+
+@pytest.fixture(scope="session")
+def collection_source(tmp_path_factory):
+    """A pristine test collection; copy it before changing it."""
+    return make_collection(str(tmp_path_factory.mktemp("collection") / "content"))
+
+
+@pytest.fixture
+def collection(collection_source, tmp_path):
+    """A private copy of the test collection; returns its XML path."""
+    import shutil
+
+    folder = tmp_path / "content"
+    shutil.copytree(os.path.dirname(collection_source), folder)
+    return str(folder / "collection.xml")

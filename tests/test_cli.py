@@ -219,12 +219,13 @@ def test_an_interrupted_build_leaves_nothing_behind(tmp_path, stack, monkeypatch
     assert read_face(str(tmp_path / "face")).basis.name == "hsh2"
 
 
-def test_demo_builds_a_face_and_says_what_it_holds(tmp_path):
+def test_demo_builds_the_demo_collection_into_a_site(tmp_path):
     result = relume("demo", "--out", tmp_path / "demo", "--no-serve")
     assert result.returncode == 0, result.stderr
-    assert "512 x 512" in result.stdout and "hsh3" in result.stdout and "preview" in result.stdout
+    assert "6 faces (6 built, 0 reused)" in result.stdout and "demo content" in result.stdout
+    site = tmp_path / "demo" / "site"
     from relume.manifest import read_face
-    from relume.stack import read_image
-    assert read_face(str(tmp_path / "demo" / "face")).basis.name == "hsh3"
-    preview = read_image(str(tmp_path / "demo" / "preview.png"))
-    assert preview.shape == (512, 512, 4) and preview[256, 256, :3].mean() > 0.1
+    assert read_face(str(site / "faces" / "aurelia-obverse")).basis.name == "hsh3"
+    assert (site / "index.html").is_file() and (site / "thumbs" / "stater-reverse.png").is_file()
+    again = relume("demo", "--out", tmp_path / "demo", "--no-serve")
+    assert "6 faces (0 built, 6 reused)" in again.stdout, again.stdout

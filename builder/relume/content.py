@@ -73,10 +73,10 @@ def read_collection(path, check_faces=True):
     if tree is None:
         raise ContentErrors(path, problems)
     schema = _schema()
-    if not schema.validate(tree):
-        problems += [Problem(e.line, e.column or 1, _schema_message(e.message)) for e in schema.error_log]
-        raise ContentErrors(path, problems)
     lines = _source_lines(path)
+    if not schema.validate(tree):
+        problems += [Problem(e.line, _schema_column(e, lines), _schema_message(e.message)) for e in schema.error_log]
+        raise ContentErrors(path, problems)
     collection = Collection(os.path.abspath(path))
     problems += _cross_check(tree.getroot(), collection, lines, check_faces)
     if problems:
@@ -119,6 +119,13 @@ def _schema():
 def _schema_message(message):
     # lxml quotes the schema's own wording; keep it, dropping the namespace noise.
     return message.replace("{http://www.w3.org/XML/1998/namespace}", "xml:")
+
+
+def _schema_column(error, lines):
+    """libxml2 gives schema errors a line only: point at the element it names."""
+    found = re.match(r"Element '(?:\{[^}]*\})?([\w:-]+)'", error.message)
+    text = lines[error.line - 1] if 0 < error.line <= len(lines) else ""
+    return (text.find(f"<{found.group(1)}") + 1 or 1) if found else (error.column or 1)
 
 
 def _source_lines(path):

@@ -470,6 +470,10 @@ class App {
     if (!this.el.attract.hidden) {
       this.stopAttract();
       this.go({ screen: 'home' }, { replace: true });
+      // The touch that wakes the kiosk must not also press what the home screen puts under it.
+      const swallow = (e) => { e.stopPropagation(); e.preventDefault(); };
+      document.addEventListener('click', swallow, { capture: true, once: true });
+      setTimeout(() => document.removeEventListener('click', swallow, { capture: true }), 600);
     }
     this.idle.activity();
   }

@@ -38,8 +38,9 @@ export class Camera {
     return view.zoom * this.fitScale();
   }
 
+  /** At least 4x the fit, however small the face; beyond that until a pixel covers maxTexelPixels. */
   maxZoom() {
-    return Math.max(this.minZoom, this.maxTexelPixels / this.fitScale());
+    return Math.max(4, this.maxTexelPixels / this.fitScale());
   }
 
   /** `view` with zoom and center kept within bounds and rotation in [0, 360). */

@@ -1,0 +1,165 @@
+// The kiosk and website in Debian's Chromium, on the test collection
+// (tests/fixtures/collection) built by `relume site`.
+
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { rmSync } from 'node:fs';
+import { join } from 'node:path';
+
+import { ROOT, launch, relume, serve, tempDir } from './harness.mjs';
+
+let work;
+let browser;
+let server;
+
+before(async () => {
+  work = tempDir('relume-kiosk-');
+  const made = spawnSync(join(ROOT, '.venv/bin/python'), ['-c',
+    'import sys; sys.path.insert(0, "tests"); from conftest import make_collection; print(make_collection(sys.argv[1]))',
+    join(work, 'content')], { cwd: ROOT, encoding: 'utf8' });
+  if (made.status !== 0) throw new Error(made.stderr);
+  relume('site', made.stdout.trim(), '--out', join(work, 'site'));
+  browser = await launch();
+  server = await serve(join(work, 'site'));
+});
+
+after(async () => {
+  await browser?.close();
+  server?.stop();
+  rmSync(work, { recursive: true, force: true });
+});
+
+async function open(query = '', hash = '', options = {}) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, ...options });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(`${server.url}${query}${hash}`);
+  await page.waitForFunction(() => window.relume);
+  return { context, page, errors };
+}
+
+const idle = (page) => page.evaluate(() => window.relume.viewer.whenIdle());
+/** Whether `text` shows on screen within a few seconds (screens render on the next hash change). */
+const visible = (page, text) => page.getByText(text, { exact: false }).filter({ visible: true }).first()
+  .waitFor({ timeout: 5000 }).then(() => true, () => false);
+
+test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> language, by touch', async () => {
+  const { context, page, errors } = await open('?idle=600', '', { hasTouch: true });
+  assert.ok(await visible(page, 'Two coins to test the kiosk.'));
+  await page.getByRole('button', { name: /Second room/ }).tap();
+  assert.ok(await visible(page, 'Beta coin'));
+  await page.getByRole('button', { name: /Alpha coin/ }).tap();
+  await idle(page);
+  assert.ok(await visible(page, 'year one'));
+  const spot = page.locator('.relume-overlay button[aria-label="The centre"]');
+  const box = await spot.boundingBox();
+  assert.ok(box.width >= 44 && box.height >= 44, JSON.stringify(box));
+  await spot.tap();
+  assert.ok(await visible(page, 'The middle of the coin.'));
+  assert.equal(await page.locator('.story img[alt="A drawing."]').count(), 1);
+  await page.getByRole('button', { name: 'Show me' }).tap();
+  await page.waitForTimeout(1600);
+  const { light, view } = await page.evaluate(() => ({ light: window.relume.viewer.light, view: window.relume.viewer.view }));
+  const n = Math.hypot(-0.6, 0.3, 0.742);
+  [-0.6 / n, 0.3 / n, 0.742 / n].forEach((v, i) => assert.ok(Math.abs(light[i] - v) < 1e-6, `light ${light}`));
+  assert.ok(Math.abs(view.zoom - 2) < 1e-6 && Math.abs(view.rotation - 30) < 1e-6, JSON.stringify(view));
+  assert.ok(Math.abs(view.center[0] - 64) < 1e-6 && Math.abs(view.center[1] - 64) < 1e-6);
+  await page.getByRole('button', { name: 'Close' }).tap();
+  await page.getByRole('button', { name: /Turn the coin over/ }).tap();
+  await page.waitForFunction(() => window.relume.viewer.face?.base.includes('alpha-reverse'));
+  await idle(page);
+  assert.ok(await visible(page, 'Reverse'));
+  await page.getByRole('button', { name: 'Deutsch' }).tap();
+  assert.ok(await visible(page, 'Alpha-Münze'));
+  assert.ok(await visible(page, 'Jahr eins'));
+  assert.equal(await page.evaluate(() => document.documentElement.lang), 'de');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('after the idle timeout a countdown, then a full reset into the attract loop; a touch ends it', async () => {
+  const { context, page } = await open('?idle=2&countdown=2', '#/coin/alpha/obverse/hotspot/alpha-centre?lang=de', { hasTouch: true });
+  await idle(page);
+  assert.ok(await visible(page, 'Die Mitte der Münze.'));
+  await page.waitForSelector('.idle-warning:not([hidden])', { timeout: 5000 });
+  assert.match(await page.textContent('.idle-warning'), /Sind Sie noch da\?/);
+  await page.waitForSelector('.attract:not([hidden])', { timeout: 5000 });
+  const state = await page.evaluate(() => ({
+    lang: document.documentElement.lang, story: document.querySelector('.story').hidden,
+    view: window.relume.viewer.view, featured: window.relume.viewer.face.base,
+  }));
+  assert.equal(state.lang, 'en');
+  assert.equal(state.story, true);
+  assert.equal(state.view.zoom, 1);
+  assert.ok(state.featured.includes('alpha-obverse'));
+  const before = await page.evaluate(() => window.relume.viewer.light);
+  await page.waitForTimeout(400);
+  const later = await page.evaluate(() => window.relume.viewer.light);
+  assert.notDeepEqual(later, before, 'the attract loop sweeps the light');
+  await page.touchscreen.tap(400, 400);
+  await page.waitForFunction(() => document.querySelector('.attract').hidden);
+  assert.ok(await visible(page, 'Two coins to test the kiosk.'));
+  await context.close();
+});
+
+test('on the website a deep link restores light and view, and back and forward work', async () => {
+  const { context, page, errors } = await open('?website', '#/coin/beta/obverse?light=-0.5,0.5,0.7071&view=2,60,50,15');
+  await idle(page);
+  const state = await page.evaluate(() => ({ light: window.relume.viewer.light, view: window.relume.viewer.view }));
+  assert.ok(Math.abs(state.light[0] + 0.5) < 1e-3 && Math.abs(state.light[1] - 0.5) < 1e-3);
+  assert.deepEqual(state.view, { zoom: 2, center: [60, 50], rotation: 15 });
+  await page.locator('.hotspot-list').getByRole('button', { name: 'A square' }).click();
+  assert.match(await page.evaluate(() => location.hash), /#\/coin\/beta\/obverse\/hotspot\/beta-poly/);
+  await page.getByRole('link', { name: 'the centre of alpha' }).click();
+  await page.waitForFunction(() => window.relume.viewer.face?.base.includes('alpha-obverse'));
+  assert.ok(await visible(page, 'The middle of the coin.'));
+  await page.goBack();
+  assert.ok(await visible(page, 'Back to'));
+  await page.goBack();
+  await page.waitForFunction(() => document.querySelector('.story').hidden);
+  assert.match(await page.evaluate(() => location.hash), /^#\/coin\/beta\/obverse(\?|$)/);
+  await page.goForward();
+  await page.waitForFunction(() => !document.querySelector('.story').hidden);
+  // The keyboard alone reaches the coin's controls.
+  await page.keyboard.press('Tab');
+  assert.notEqual(await page.evaluate(() => document.activeElement.tagName), 'BODY');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('curator text that looks like markup is shown as text and never runs', async () => {
+  const { context, page } = await open('?website', '#/coin/alpha/obverse');
+  await idle(page);
+  const text = await page.textContent('.details .description');
+  assert.match(text, /<script>window.hacked = 1<\/script>/);
+  assert.match(text, /<img src=x onerror="window.hacked = 2">/);
+  assert.equal(await page.evaluate(() => window.hacked), undefined);
+  assert.equal(await page.locator('.details img').count(), 0);
+  await context.close();
+});
+
+test('a pinch that starts on a hotspot moves the coin, and hotspots stay finger-sized when zoomed out', async () => {
+  const { context, page } = await open('?idle=600', '#/coin/alpha/obverse', { hasTouch: true });
+  await idle(page);
+  const spot = page.locator('.relume-overlay button[aria-label="The rim"]');
+  const box = await spot.boundingBox();
+  const cdp = await context.newCDPSession(page);
+  const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+  const a = [box.x + box.width / 2, box.y + box.height / 2];
+  const b = [a[0] + 60, a[1] + 120];
+  await touch('touchStart', [a, b]);
+  for (let k = 1; k <= 8; k++) await touch('touchMove', [[a[0] - 5 * k, a[1] - 10 * k], [b[0] + 5 * k, b[1] + 10 * k]]);
+  await touch('touchEnd', []);
+  const view = await page.evaluate(() => window.relume.viewer.view);
+  assert.ok(view.zoom > 1.5, `zoom ${view.zoom}`);
+  assert.match(await page.evaluate(() => location.hash), /^#\/coin\/alpha\/obverse/);
+  assert.equal(await page.locator('.story').isHidden(), true);
+  await page.evaluate(() => window.relume.viewer.setView({ zoom: 0.5 }));
+  for (const b2 of await page.locator('.relume-overlay button').all()) {
+    const size = await b2.boundingBox();
+    assert.ok(size.width >= 44 && size.height >= 44, JSON.stringify(size));
+  }
+  await context.close();
+});

@@ -1,0 +1,147 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+
+import { DOMImplementation, DOMParser } from '@xmldom/xmldom';
+
+import { pick, readCollection, renderProse } from '../../web/kiosk/content.js';
+import { MIN_TOUCH_PX, placement, regionBox } from '../../web/kiosk/hotspots.js';
+import { IdleWatch } from '../../web/kiosk/idle.js';
+import { formatRoute, parseRoute } from '../../web/kiosk/routes.js';
+import { Camera } from '../../web/viewer/camera.js';
+
+const xml = (path) => new DOMParser().parseFromString(readFileSync(new URL(path, import.meta.url), 'utf8'), 'text/xml');
+const demo = readCollection(xml('../../kiosk-content/demo/collection.xml'));
+const fixture = readCollection(xml('../fixtures/collection/collection.xml'));
+const page = () => new DOMImplementation().createDocument('http://www.w3.org/1999/xhtml', 'html', null);
+
+test('the demo collection reads into coins, faces, hotspots and languages', () => {
+  assert.equal(demo.defaultLanguage, 'en');
+  assert.deepEqual(demo.languages, ['en', 'fr']);
+  assert.equal(demo.demo, true);
+  assert.deepEqual(demo.coins.map((c) => c.id), ['aurelia', 'moneta', 'stater']);
+  const aurelia = demo.coin.get('aurelia');
+  assert.deepEqual(aurelia.categories, ['silver', 'relume-mint']);
+  assert.deepEqual(Object.keys(aurelia.faces), ['obverse', 'reverse']);
+  assert.equal(pick(aurelia.name, 'fr', 'en'), "Denier d'Aurélia");
+  assert.deepEqual(aurelia.weight, { value: 3.4, unit: 'g' });
+  const legend = demo.hotspot.get('aurelia-legend');
+  assert.deepEqual(legend.region, { kind: 'rect', x: 150, y: 24, width: 212, height: 72 });
+  assert.deepEqual(legend.show, { light: [0.1, 0.9, 0.42], zoom: 2.5, center: [256, 70], rotation: undefined });
+  assert.equal(legend.media[0].src, 'media/legend.svg');
+  assert.deepEqual(demo.hotspot.get('aurelia-reverse-field').region.points[2], [330, 330]);
+  assert.deepEqual(demo.idle, { timeout: 90, countdown: 10 });
+});
+
+test('a language without a text falls back to the default one', () => {
+  const names = new Map([['en', 'Coin']]);
+  assert.equal(pick(names, 'fr', 'en'), 'Coin');
+  assert.equal(pick(names, 'en', 'en'), 'Coin');
+});
+
+test('prose keeps its small markup and turns links into elements the app makes', () => {
+  const doc = page();
+  const links = [];
+  const fragment = renderProse(demo.coin.get('aurelia').description.get('en'), doc, (target) => {
+    links.push(target);
+    return doc.createElement('a');
+  });
+  const p = fragment.firstChild;
+  assert.equal(p.tagName, 'p');
+  assert.deepEqual(links, [{ coin: 'moneta', hotspot: undefined }]);
+  assert.equal(p.getElementsByTagName('br').length, 1);
+  assert.match(p.textContent, /Compare it with the bronze as\./);
+});
+
+test('markup outside the allowed set is shown as text, never as elements', () => {
+  const source = new DOMParser().parseFromString(
+    '<story xml:lang="en"><p>Hi <script>window.hacked=1</script><img src="x" onerror="alert(1)"/> <em>ok</em></p><div>loose</div></story>',
+    'text/xml',
+  ).documentElement;
+  const doc = page();
+  const fragment = renderProse(source, doc, () => doc.createElement('a'));
+  const container = doc.createElement('div');
+  container.appendChild(fragment);
+  assert.equal(container.getElementsByTagName('script').length, 0);
+  assert.equal(container.getElementsByTagName('img').length, 0);
+  assert.equal(container.getElementsByTagName('em').length, 1);
+  assert.match(container.textContent, /<script>window.hacked=1<\/script>/);
+  assert.match(container.textContent, /<img src="x" onerror="alert\(1\)"><\/img>/);
+  assert.match(container.textContent, /<div>loose<\/div>/);
+  // Escaped markup in the XML is text from the start.
+  const alpha = renderProse(fixture.coin.get('alpha').description.get('en'), doc, () => doc.createElement('a'));
+  assert.match(alpha.firstChild.textContent, /<script>window.hacked = 1<\/script>/);
+});
+
+test('routes round-trip, with language, light and view', () => {
+  const route = { screen: 'hotspot', coin: 'aurelia', side: 'reverse', hotspot: 'h 1', lang: 'fr',
+    light: [0.1, -0.2, 0.9747], view: { zoom: 2.5, center: [100.5, 20], rotation: 30 } };
+  const hash = formatRoute(route);
+  assert.equal(hash, '#/coin/aurelia/reverse/hotspot/h%201?lang=fr&light=0.1,-0.2,0.9747&view=2.5,100.5,20,30');
+  assert.deepEqual(parseRoute(hash), route);
+  assert.deepEqual(parseRoute(''), { screen: 'home' });
+  assert.deepEqual(parseRoute('#/category/silver'), { screen: 'category', category: 'silver' });
+  assert.deepEqual(parseRoute('#/coin/x?light=1,2'), { screen: 'coin', coin: 'x', side: 'obverse' });
+});
+
+test('hotspot buttons follow the view and are never smaller than a finger', () => {
+  const camera = new Camera({ width: 512, height: 512 });
+  camera.setViewport(512, 512);
+  const circle = { kind: 'circle', x: 256, y: 256, r: 80 };
+  assert.deepEqual(placement(circle, camera), { left: 176, top: 176, width: 160, height: 160, rotation: 0 });
+  camera.set({ zoom: 2, center: [256, 256], rotation: 30 });
+  const p = placement({ kind: 'rect', x: 300, y: 256, width: 10, height: 4 }, camera);
+  assert.equal(p.width, 20 < MIN_TOUCH_PX ? MIN_TOUCH_PX : 20);
+  assert.equal(p.height, MIN_TOUCH_PX);
+  assert.equal(p.rotation, 30);
+  const [cx, cy] = camera.imageToScreen([305, 258]);
+  assert.ok(Math.abs(p.left + p.width / 2 - cx) < 1e-9 && Math.abs(p.top + p.height / 2 - cy) < 1e-9);
+  assert.deepEqual(regionBox({ kind: 'polygon', points: [[0, 0], [10, 0], [10, 30]] }), { center: [5, 15], size: [10, 30] });
+});
+
+/** Timers a test moves by hand. */
+function fakeTimers() {
+  let now = 0;
+  let id = 0;
+  const pending = new Map();
+  const add = (fn, ms, repeat) => { pending.set(++id, { at: now + ms, fn, ms, repeat }); return id; };
+  return {
+    setTimeout: (fn, ms) => add(fn, ms, false), setInterval: (fn, ms) => add(fn, ms, true),
+    clearTimeout: (i) => pending.delete(i), clearInterval: (i) => pending.delete(i),
+    advance(ms) {
+      const end = now + ms;
+      for (;;) {
+        const next = [...pending.entries()].sort((a, b) => a[1].at - b[1].at)[0];
+        if (!next || next[1].at > end) break;
+        const [key, t] = next;
+        now = t.at;
+        if (t.repeat) t.at += t.ms; else pending.delete(key);
+        t.fn();
+      }
+      now = end;
+    },
+  };
+}
+
+test('the idle watch warns, counts down, is cancelled by a touch, and resets at zero', () => {
+  const timers = fakeTimers();
+  const events = [];
+  const watch = new IdleWatch({
+    timeout: 10, countdown: 3, timers,
+    onWarn: (left) => events.push(`warn ${left}`), onTick: (left) => events.push(`tick ${left}`),
+    onCancel: () => events.push('cancel'), onReset: () => events.push('reset'),
+  });
+  watch.restart();
+  timers.advance(9000);
+  watch.activity(); // a touch before the timeout: no warning
+  timers.advance(9000);
+  assert.deepEqual(events, []);
+  timers.advance(2500); // the warning at 19 s, a tick at 20 s
+  assert.deepEqual(events, ['warn 3', 'tick 2']);
+  watch.activity();
+  assert.deepEqual(events, ['warn 3', 'tick 2', 'cancel']);
+  events.length = 0;
+  timers.advance(13000);
+  assert.deepEqual(events, ['warn 3', 'tick 2', 'tick 1', 'tick 0', 'reset']);
+  assert.equal(watch.warning, false);
+});
