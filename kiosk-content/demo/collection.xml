@@ -112,6 +112,14 @@
       </face>
       <face side="reverse">
         <source stack="stacks/moneta-reverse"/>
+        <hotspot id="moneta-sc">
+          <circle x="256" y="256" r="70"/>
+          <title xml:lang="en">By decree of the senate</title>
+          <title xml:lang="fr">Par décret du sénat</title>
+          <story xml:lang="en"><p>On real bronze coins of Rome, the letters <em>S C</em> said that the senate allowed the issue. Here the field is left for the light to play on.</p></story>
+          <story xml:lang="fr"><p>Sur les vrais bronzes de Rome, les lettres <em>S C</em> disaient que le sénat autorisait l'émission. Ici, le champ est laissé au jeu de la lumière.</p></story>
+          <show light="0.6 -0.6 0.53" zoom="1.8" center="256 256"/>
+        </hotspot>
       </face>
     </coin>
     <coin id="stater" categories="relume-mint">
@@ -142,6 +150,14 @@
       </face>
       <face side="reverse">
         <source stack="stacks/stater-reverse"/>
+        <hotspot id="stater-letters">
+          <rect x="60" y="150" width="90" height="200"/>
+          <title xml:lang="en">Letters in shadow</title>
+          <title xml:lang="fr">Des lettres dans l'ombre</title>
+          <story xml:lang="en"><p>With the light from the right, the letters on the left side fall into their own shadows. Compare the <link hotspot="stater-rim">rim of the obverse</link>.</p></story>
+          <story xml:lang="fr"><p>Avec la lumière venant de droite, les lettres du côté gauche tombent dans leur propre ombre. Comparez le <link hotspot="stater-rim">bord de l'avers</link>.</p></story>
+          <show light="0.95 0.1 0.3" zoom="2.2" center="110 250"/>
+        </hotspot>
       </face>
     </coin>
   </coins>

@@ -83,6 +83,15 @@ test('after the idle timeout a countdown, then a full reset into the attract loo
   const { context, page } = await open('?idle=2&countdown=2', '#/coin/alpha/obverse/hotspot/alpha-centre?lang=de', { hasTouch: true });
   await idle(page);
   assert.ok(await visible(page, 'Die Mitte der Münze.'));
+  // Kiosk mode: no selection, no context menu, no page zoom.
+  const kiosk = await page.evaluate(() => ({
+    select: getComputedStyle(document.body).userSelect,
+    menu: !document.body.dispatchEvent(new MouseEvent('contextmenu', { bubbles: true, cancelable: true })),
+    zoom: !document.body.dispatchEvent(new WheelEvent('wheel', { bubbles: true, cancelable: true, ctrlKey: true, deltaY: -100 })),
+    viewport: document.querySelector('meta[name=viewport]').content,
+  }));
+  assert.deepEqual(kiosk, { select: 'none', menu: true, zoom: true,
+    viewport: 'width=device-width, initial-scale=1, maximum-scale=1, user-scalable=no' });
   await page.waitForSelector('.idle-warning:not([hidden])', { timeout: 5000 });
   assert.match(await page.textContent('.idle-warning'), /Sind Sie noch da\?/);
   await page.waitForSelector('.attract:not([hidden])', { timeout: 5000 });
