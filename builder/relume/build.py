@@ -18,6 +18,7 @@ from threadpoolctl import threadpool_limits
 
 from . import __version__
 from .atomic import folder_beside
+from .autobasis import BUILD_MARGIN_DB, choose_basis
 from .bases import THETA_MAX, get_basis
 from .derive import band_surface, colour_albedo
 from .errors import InputError
@@ -42,6 +43,7 @@ class Options:
     tile_size: int = TILE_SIZE
     band_rows: int = None
     encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
+    target_psnr: float = 40.0  # dB at leave-one-out lights, for basis 'auto'
 
 
 def build(stack_path, out, options=Options(), timings=None):
@@ -51,18 +53,20 @@ def build(stack_path, out, options=Options(), timings=None):
     """
     if options.format not in ("auto",) + FORMATS:
         raise InputError(out, f"unknown tile format {options.format!r} (known: auto, {', '.join(FORMATS)})")
-    basis = _basis(stack_path, options.basis)
-    options = replace(options, format=tile_format(basis, options.format))
+    if options.basis != "auto":
+        _basis(stack_path, options.basis)  # an unknown name fails before any reading
     stack = open_stack(stack_path, options.encoding)
     given_mask = _given_mask(options.mask, stack)
     _check_destination(out)
+    basis, choice = _chosen_basis(stack, given_mask, options)
+    options = replace(options, basis=basis.name, format=tile_format(basis, options.format))
     solve = solver(basis.weights(stack.lights), basis.name)
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
     # The build already keeps the cores busy with its own threads (reader,
     # fit, normals, tiles); BLAS threads on top of them halve the speed.
     with folder_beside(out) as tmp, threadpool_limits(limits=1, user_api="blas"):
-        return _build_into(tmp, stack, basis, solve, given_mask, options, _Clock(timings))
+        return _build_into(tmp, stack, basis, solve, given_mask, options, _Clock(timings), choice)
 
 
 def tile_format(basis, requested="auto"):
@@ -79,6 +83,20 @@ def _basis(stack_path, name):
         return get_basis(name)
     except KeyError as e:
         raise InputError(stack_path, e.args[0])
+
+
+def _chosen_basis(stack, given_mask, options):
+    """(Basis, how it was chosen or None): the named basis, or for 'auto' the
+    smallest that meets the target at leave-one-out lights."""
+    if options.basis != "auto":
+        return get_basis(options.basis), None
+    name, scores = choose_basis(stack, options.target_psnr, given_mask)
+    met = scores[name] >= options.target_psnr + BUILD_MARGIN_DB
+    if not met:
+        warn(f"{stack.lp_path}: no basis reaches {options.target_psnr} dB at leave-one-out lights; "
+             f"using {name} ({scores[name]} dB)")
+    return get_basis(name), {"target_psnr": options.target_psnr, "margin_db": BUILD_MARGIN_DB,
+                             "loo_psnr": scores, "met": met}
 
 
 def _given_mask(option, stack):
@@ -108,7 +126,7 @@ class _Clock:
         self.last = now
 
 
-def _build_into(folder, stack, basis, solve, given_mask, options, clock):
+def _build_into(folder, stack, basis, solve, given_mask, options, clock, choice=None):
     work = os.path.join(folder, ".work")
     os.makedirs(work)
     nrelight = 3 * basis.images
@@ -129,7 +147,7 @@ def _build_into(folder, stack, basis, solve, given_mask, options, clock):
     for level in levels:
         level.remove()
     shutil.rmtree(work)
-    info = _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, level_info, options)
+    info = _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, level_info, options, choice)
     for name in (n for layer in layers.values() for n in layer["images"]):
         with open(os.path.join(folder, f"{name}.dzi"), "w") as f:
             f.write(dzi_xml(stack.width, stack.height, options.format, options.tile_size, OVERLAP))
@@ -257,7 +275,7 @@ def _write_row(pool, folder, number, level, row, have, images, scale, bias, opti
         done.result()
 
 
-def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, levels, options):
+def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, levels, options, choice):
     nrelight = 3 * basis.images
     relume_layers = {
         name: {"images": layer["images"], "scale": [float(v) for v in scale[layer["planes"]]],
@@ -280,6 +298,7 @@ def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, l
             "levels": levels, "layers": relume_layers,
             "mask": {"source": "auto" if given_mask is None else str(options.mask),
                      "coverage": round(float(mask.mean()), 4)},
+            "basis_choice": choice or {"requested": basis.name},
             "fit": {"lights": stack.count, "condition": _finite(solve.condition),
                     "regularisation": solve.regularisation, "warnings": solve.warnings},
             "quantisation": {"rms": [float(v) for v in rms],

@@ -79,7 +79,10 @@ def _parser():
     b = sub.add_parser("build", help="fit a stack and write a tiled face")
     b.add_argument("stack", help=".lp light file, or a folder holding exactly one")
     b.add_argument("--out", help="face folder (default: STACK's folder name + '.face')")
-    b.add_argument("--basis", default="hsh3", choices=list(BASES))
+    b.add_argument("--basis", default="hsh3", choices=["auto", *BASES],
+                   help="a basis, or 'auto': the smallest that meets --target-psnr at leave-one-out lights")
+    b.add_argument("--target-psnr", type=float, default=40.0, metavar="DB",
+                   help="for --basis auto (default 40 dB)")
     b.add_argument("--format", default="auto", choices=("auto",) + FORMATS,
                    help="tile image format (auto: jpg, or lossless webp for hsh4)")
     b.add_argument("--mask", default="auto", help="'auto', 'none', or a mask image (non-zero = object)")
@@ -150,7 +153,7 @@ def _build(args):
     if args.tile_size < 16 or args.tile_size & (args.tile_size - 1):
         raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {args.tile_size}")
     info = build(args.stack, out, Options(args.basis, args.format, args.mask, args.tile_size,
-                                          encoding=args.encoding))
+                                          encoding=args.encoding, target_psnr=args.target_psnr))
     print(f"{out}: {_summary_line(info)}")
 
 

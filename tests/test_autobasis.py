@@ -1,0 +1,64 @@
+"""--basis auto: leave-one-out errors without refitting, and the choice they make."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from relume.autobasis import BUILD_MARGIN_DB, CANDIDATES, loo_psnr
+from relume.bases import get_basis
+from relume.fit import solver
+from relume.synth import light_directions
+
+from conftest import relume
+
+
+@pytest.mark.parametrize("name", ["hsh2", "hsh3", "ptm"])
+def test_the_hat_matrix_shortcut_equals_refitting_without_each_light(name):
+    basis = get_basis(name)
+    lights = light_directions(30, "dome")
+    rng = np.random.default_rng(7)
+    samples = rng.uniform(0, 1, (30, 50, 3))
+    errors = []
+    for i in range(len(lights)):
+        rest = np.delete(np.arange(len(lights)), i)
+        matrix = solver(basis.weights(lights[rest])).matrix.astype(np.float64)
+        # float32 matrices: compare at float32 precision
+        coefficients = matrix @ samples[rest].reshape(len(rest), -1)
+        predicted = basis.weights(lights[i : i + 1]) @ coefficients
+        errors.append(samples[i].reshape(1, -1) - predicted)
+    direct = -10 * math.log10(float(np.mean(np.concatenate(errors) ** 2)))
+    assert loo_psnr(samples, basis, lights) == pytest.approx(direct, abs=1e-3)
+
+
+def manifest(face):
+    with open(face / "info.json") as f:
+        return json.load(f)
+
+
+def test_auto_picks_the_first_basis_that_meets_the_target(small_stack, tmp_path):
+    loose = relume("build", small_stack, "--out", tmp_path / "loose.face", "--basis", "auto", "--target-psnr", 20)
+    strict = relume("build", small_stack, "--out", tmp_path / "strict.face", "--basis", "auto", "--target-psnr", 30)
+    assert loose.returncode == 0 and strict.returncode == 0, loose.stderr + strict.stderr
+    for face, target in ((tmp_path / "loose.face", 20), (tmp_path / "strict.face", 30)):
+        r = manifest(face)["relume"]
+        choice = r["basis_choice"]
+        assert choice["target_psnr"] == target and choice["met"]
+        tried = list(choice["loo_psnr"])
+        assert tried == list(CANDIDATES[: len(tried)]) and tried[-1] == r["basis"]
+        assert choice["loo_psnr"][r["basis"]] >= target + BUILD_MARGIN_DB
+        assert all(v < target + BUILD_MARGIN_DB for v in list(choice["loo_psnr"].values())[:-1])
+    order = list(CANDIDATES)
+    assert order.index(manifest(tmp_path / "loose.face")["relume"]["basis"]) <= \
+        order.index(manifest(tmp_path / "strict.face")["relume"]["basis"])
+
+
+def test_an_unreachable_target_warns_once_and_uses_the_best_basis(small_stack, tmp_path):
+    result = relume("build", small_stack, "--out", tmp_path / "f.face", "--basis", "auto", "--target-psnr", 90)
+    assert result.returncode == 0
+    warnings = [l for l in result.stderr.splitlines() if "no basis reaches 90.0 dB" in l]
+    assert len(warnings) == 1
+    choice = manifest(tmp_path / "f.face")["relume"]["basis_choice"]
+    assert not choice["met"] and list(choice["loo_psnr"]) == list(CANDIDATES)
+    assert manifest(tmp_path / "f.face")["relume"]["basis"] == max(choice["loo_psnr"], key=choice["loo_psnr"].get)
