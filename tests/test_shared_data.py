@@ -55,10 +55,11 @@ def test_info_and_render_commands_on_the_openlime_face(tmp_path):
 @pytest.mark.parametrize("basis", ["hsh3", "hsh4", "ptm"])
 def test_synthrti_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, material, basis):
     root = shared("synthrti-single-object1", material)
-    fitted, built, _ = accuracy_row(os.path.join(root, "Dome"), os.path.join(root, "Test"), basis, "auto",
-                                    str(tmp_path))
+    fitted, built, _, similarity = accuracy_row(os.path.join(root, "Dome"), os.path.join(root, "Test"), basis,
+                                                "auto", str(tmp_path))
     assert fitted > 20
     assert fitted - built <= 0.3
+    assert 0.5 < similarity <= 1
 
 
 @pytest.mark.parametrize("bits, basis", [(8, "hsh3"), (16, "hsh3"), (8, "hsh4"), (8, "lptm")])

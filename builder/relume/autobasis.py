@@ -56,8 +56,9 @@ def _sample_mask(samples, mask, stride):
     return auto_mask(mean[..., 0] if mean.shape[-1] == 1 else mean @ LUMA)
 
 
-def loo_psnr(samples, basis, lights):
-    """Leave-one-out PSNR (dB, peak 1) of ``basis`` over (N, P, C) samples."""
+def loo_psnr(samples, basis, lights, held=None):
+    """Leave-one-out PSNR (dB, peak 1) of ``basis`` over (N, P, C) samples,
+    each light left out in turn (or only those indexed by ``held``)."""
     weights = basis.weights(lights)
     matrix = solver(weights, basis.name).matrix.astype(np.float64)
     hat = weights @ matrix
@@ -74,5 +75,5 @@ def loo_psnr(samples, basis, lights):
     else:
         flat = samples.reshape(n, -1)
         error = (flat - hat @ flat) / keep
-    mse = float(np.mean(error**2))
+    mse = float(np.mean(error[held if held is not None else slice(None)] ** 2))
     return float("inf") if mse == 0 else -10 * math.log10(mse)

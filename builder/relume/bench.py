@@ -44,6 +44,20 @@ def psnr(a, b, mask=None):
     return float("inf") if mse == 0 else -10 * math.log10(mse)
 
 
+def ssim(a, b, mask=None):
+    """Mean SSIM (Wang et al. 2004: Gaussian window sigma 1.5, peak 1) of (H, W, C) images over a mask."""
+    import cv2
+
+    c1, c2 = 0.01**2, 0.03**2
+    blur = lambda x: cv2.GaussianBlur(x, (11, 11), 1.5)  # noqa: E731
+    a, b = np.asarray(a, np.float32), np.asarray(b, np.float32)
+    ma, mb = blur(a), blur(b)
+    va, vb, cov = blur(a * a) - ma * ma, blur(b * b) - mb * mb, blur(a * b) - ma * mb
+    index = ((2 * ma * mb + c1) * (2 * cov + c2)) / ((ma * ma + mb * mb + c1) * (va + vb + c2))
+    index = index.reshape(a.shape[0], a.shape[1], -1).mean(axis=2)
+    return float(index[mask].mean() if mask is not None else index.mean())
+
+
 def float_fit(stack, basis):
     """Coefficient planes fitted in float64 from the whole stack: (H, W, P)."""
     solve = solver(basis.weights(stack.lights), basis.name)
@@ -72,13 +86,16 @@ def accuracy_row(stack_dir, test_dir, basis_name, fmt, work):
     build(stack_dir, face_dir, Options(basis=basis_name, format=fmt))
     face = read_face(face_dir)
     mask = truth_mask(stack_dir, face)
-    fitted, built = [], []
+    fitted, built, similar = [], [], []
     for light, image in zip(lights, truth):
         fitted.append(psnr(np.clip(relight(planes, basis, light), 0, 1), image, mask))
-        built.append(psnr(np.clip(render_float(face, light)[0], 0, 1), image, mask))
+        relit = np.clip(render_float(face, light)[0], 0, 1)
+        built.append(psnr(relit, image, mask))
+        similar.append(ssim(relit, image, mask))
     size = sum(os.path.getsize(os.path.join(r, f)) for r, _, fs in os.walk(face_dir) for f in fs)
     shutil.rmtree(face_dir)
-    return statistics.mean(fitted), statistics.mean(built), 8 * size / (face.width * face.height)
+    return (statistics.mean(fitted), statistics.mean(built), 8 * size / (face.width * face.height),
+            statistics.mean(similar))
 
 
 def truth_mask(stack_dir, face):
@@ -111,11 +128,13 @@ def accuracy(data, quick, work):
     for name, stack_dir, test_dir in cases:
         for basis in (("hsh3", "ptm") if quick else BASES):
             for fmt in (("auto",) if quick else ("auto", "jpg", "png")):
-                f, b, bpp = accuracy_row(stack_dir, test_dir, basis, fmt, work)
+                f, b, bpp, similar = accuracy_row(stack_dir, test_dir, basis, fmt, work)
                 label = f"auto: {tile_format(get_basis(basis))}" if fmt == "auto" else fmt
-                rows.append((name, basis, label, f"{f:.2f}", f"{b:.2f}", f"{f - b:+.2f}", f"{bpp:.1f}"))
+                rows.append((name, basis, label, f"{f:.2f}", f"{b:.2f}", f"{f - b:+.2f}", f"{similar:.4f}",
+                             f"{bpp:.1f}"))
                 print(f"  {name} {basis} {fmt}: float {f:.2f} dB, built {b:.2f} dB", file=sys.stderr)
-    return table(("stack", "basis", "tiles", "float64 PSNR", "built PSNR", "loss dB", "bits/px"), rows)
+    return table(("stack", "basis", "tiles", "float64 PSNR", "built PSNR", "loss dB", "built SSIM", "bits/px"),
+                 rows)
 
 
 def normals(data, quick, work):
@@ -186,9 +205,25 @@ def speed(quick, work):
     d8, df, b = (statistics.median(v) for v in (to_bytes, to_float, built))
     rows = [(f"49 x {size}x{size} JPEG", runs, f"{d8:.3f}", f"{df:.3f}", f"{b:.3f}", f"{b / d8:.2f}", f"{b / df:.2f}")]
     split = [(stage, f"{statistics.median(s[stage] for s in stages):.3f}") for stage in stages[0]]
+    split.append(("(relight one 1920x1080 frame in the numpy renderer, hsh3)", f"{frame_time():.3f}"))
     return (table(("stack", "runs", "decode to bytes s", "decode to float s", "build s", "build / bytes",
                    "build / float"), rows)
             + "\n\nMedian seconds per stage of the build:\n\n" + table(("stage", "s"), split))
+
+
+def frame_time(runs=5):
+    """Median seconds of ``render.shade`` on a 1920x1080 frame of hsh3 texels."""
+    from .render import shade
+
+    basis = get_basis("hsh3")
+    texels = np.random.default_rng(0).uniform(0, 1, (1080, 1920, 27)).astype(np.float32)
+    scale, bias = np.full(27, 2.0), np.full(27, -1.0)
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        shade(texels, scale, bias, basis, (0.3, 0.4, 0.866), 1.5)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
 
 
 def memory(quick, work):
@@ -196,15 +231,164 @@ def memory(quick, work):
     count, size = (30, 1024) if quick else (100, 2048)
     folder = os.path.join(work, "memory")
     synth(folder, SynthOptions(size=size, lights=count, format="jpg", shadows=False, test_lights=1, noise=0))
-    code = ("import resource, sys; from relume.build import build; build(sys.argv[1], sys.argv[2]); "
-            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
-    start = time.perf_counter()
-    out = subprocess.run([sys.executable, "-c", code, folder, os.path.join(work, "memory.face")],
-                         check=True, capture_output=True, text=True)
-    seconds = time.perf_counter() - start
-    peak = int(out.stdout.split()[-1]) / 1024
+    seconds, peak = measured_build(folder, os.path.join(work, "memory.face"))
     return table(("stack", "peak RSS MiB", "build s"), [(f"{count} x {size}x{size} JPEG", f"{peak:.0f}",
                                                          f"{seconds:.1f}")])
+
+
+def measured_build(stack_dir, out, basis="hsh3"):
+    """(seconds, peak resident MiB) of one build in a fresh child process."""
+    code = ("import resource, sys, time; from relume.build import Options, build; t = time.perf_counter(); "
+            "build(sys.argv[1], sys.argv[2], Options(basis=sys.argv[3])); "
+            "print(time.perf_counter() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+    out_text = subprocess.run([sys.executable, "-c", code, stack_dir, out, basis], check=True, capture_output=True,
+                              text=True).stdout.split()
+    shutil.rmtree(out, ignore_errors=True)
+    return float(out_text[-2]), int(out_text[-1]) / 1024
+
+
+def sizes(quick, work):
+    """Build against decode time, and peak memory, from small to large stacks."""
+    stacks = ([(512, 49), (1024, 49), (512, 12), (512, 105)] if quick else
+              [(512, 49), (1024, 49), (2048, 49), (4096, 49), (1024, 12), (1024, 260)])
+    rows = []
+    for size, count in stacks:
+        folder = os.path.join(work, f"size-{size}-{count}")
+        synth(folder, SynthOptions(size=size, lights=count, format="jpg", shadows=False, test_lights=1, noise=0))
+        decode = statistics.median(decode_only(folder, oiio.UINT8) for _ in range(3))
+        seconds, peak = measured_build(folder, os.path.join(work, "size.face"))
+        rows.append((f"{count} x {size}x{size}", f"{size * size / 1e6:.2f}", f"{decode:.2f}", f"{seconds:.2f}",
+                     f"{seconds / decode:.1f}", f"{peak:.0f}"))
+        shutil.rmtree(folder)
+        print(f"  {size}px x {count}: decode {decode:.2f} s, build {seconds:.2f} s, {peak:.0f} MiB", file=sys.stderr)
+    return table(("JPEG stack", "MP", "decode s (median of 3)", "build s", "build / decode", "peak RSS MiB"), rows)
+
+
+def rbf_weights(lights, light, sigma=None):
+    """(N,) weights over the captured images that a Gaussian radial-basis
+    interpolation in (lx, ly) gives a new light (the RBF reference)."""
+    xy = lights[:, :2]
+    d2 = ((xy[:, None] - xy[None]) ** 2).sum(-1)
+    if sigma is None:
+        sigma = float(np.sqrt(np.where(d2 > 0, d2, np.inf).min(axis=1)).mean())
+    kernel = np.exp(-d2 / (2 * sigma**2)) + 1e-6 * np.eye(len(xy))
+    k = np.exp(-((xy - np.asarray(light)[:2]) ** 2).sum(-1) / (2 * sigma**2))
+    return np.linalg.solve(kernel.T, k)
+
+
+def stack_images(stack):
+    peak = native_type(stack)[2]
+    return np.concatenate([band / peak for _, _, band in bands(stack)], axis=1).astype(np.float32)
+
+
+def reference(data, quick, work):
+    """Held-out PSNR of every basis (float64 fit) against Gaussian RBF interpolation of the images."""
+    from .autobasis import loo_psnr
+
+    cases = []
+    synthrti = os.path.join(data, "synthrti-single-object1")
+    if os.path.isdir(synthrti):
+        cases += [(f"SynthRTI {m}", os.path.join(synthrti, m, "Dome"), os.path.join(synthrti, m, "Test"))
+                  for m in sorted(os.listdir(synthrti))[: 2 if quick else None]]
+    folder = os.path.join(work, "reference-synth")
+    synth(folder, SynthOptions(size=256 if quick else 512, lights=49, test_lights=12))
+    cases.append(("relume synth 8-bit", folder, os.path.join(folder, "Test")))
+    rows = []
+    for name, stack_dir, test_dir in cases:
+        stack = open_stack(stack_dir)
+        images = stack_images(stack)
+        lights, truth = held_out(test_dir)
+        mask = truth_mask(stack_dir, stack)
+        rbf = statistics.mean(psnr(np.clip(np.tensordot(rbf_weights(stack.lights, l), images, 1), 0, 1), t, mask)
+                              for l, t in zip(lights, truth))
+        fits = []
+        for basis_name in BASES:
+            basis = get_basis(basis_name)
+            planes = float_fit(stack, basis)
+            fits.append(statistics.mean(psnr(np.clip(relight(planes, basis, l), 0, 1), t, mask)
+                                        for l, t in zip(lights, truth)))
+        rows.append((name, "held-out", f"{rbf:.2f}", *(f"{v:.2f}" for v in fits)))
+    icon = os.path.join(data, "neuralrti-icon")
+    if os.path.isdir(icon):
+        stack = open_stack(icon)
+        images = stack_images(stack)
+        picked = range(0, stack.count, 9 if quick else 4)
+        rbf = statistics.mean(psnr(np.clip(np.tensordot(rbf_weights(np.delete(stack.lights, i, 0), stack.lights[i]),
+                                                        np.delete(images, i, 0), 1), 0, 1), images[i])
+                              for i in picked)
+        flat = images.reshape(stack.count, -1, images.shape[-1]).astype(np.float64)
+        fits = [loo_psnr(flat, get_basis(b), stack.lights, list(picked)) for b in BASES]
+        rows.append(("neuralrti icon (real)", f"leave-one-out, {len(picked)} of {stack.count}", f"{rbf:.2f}",
+                     *(f"{v:.2f}" for v in fits)))
+    return table(("stack", "lights held out", "RBF reference", *BASES), rows)
+
+
+def auto(data, quick, work):
+    """Bytes saved by --basis auto at 40 and 35 dB against the default hsh3, and what it costs in dB."""
+    cases = []
+    synthrti = os.path.join(data, "synthrti-single-object1")
+    if os.path.isdir(synthrti):
+        cases += [(f"SynthRTI {m}", os.path.join(synthrti, m, "Dome"), os.path.join(synthrti, m, "Test"))
+                  for m in sorted(os.listdir(synthrti))[: 3 if quick else None]]
+    folder = os.path.join(work, "auto-synth")
+    synth(folder, SynthOptions(size=256 if quick else 512, lights=49, test_lights=12))
+    cases.append(("relume synth 8-bit", folder, os.path.join(folder, "Test")))
+    rows = []
+    for name, stack_dir, test_dir in cases:
+        fixed = {b: built_row(stack_dir, test_dir, Options(basis=b), work) for b in ("hsh3", "hsh4")}
+        row = [name] + [f"{fixed[b][1]:.2f} / {fixed[b][2]:.1f}" for b in fixed]
+        for target in (40, 35):
+            chosen, db, bpp = built_row(stack_dir, test_dir, Options(basis="auto", target_psnr=target), work)
+            row += [chosen, f"{db:.2f} / {bpp:.1f}"] + [_saving(bpp, fixed[b][2]) for b in fixed]
+        rows.append(row)
+    header = ["stack", "hsh3 dB / bits/px", "hsh4 dB / bits/px"]
+    for target in (40, 35):
+        header += [f"auto {target}: basis", "dB / bits/px", "bytes vs hsh3", "bytes vs hsh4"]
+    return table(header, rows)
+
+
+def _saving(bpp, reference):
+    change = round(100 * (bpp / reference - 1))
+    return f"{change:+d} %" if change else "same"
+
+
+def masking(data, quick, work):
+    """Bytes and tiles that the object's mask saves (tiles wholly outside it are not written)."""
+    cases = []
+    for size in ((512,) if quick else (512, 2048)):
+        folder = os.path.join(work, f"mask-synth-{size}")
+        synth(folder, SynthOptions(size=size, lights=25, test_lights=1, format="jpg", shadows=False))
+        cases.append((f"relume synth {size}x{size}", folder))
+    for name, path in (("SynthRTI material1", ("synthrti-single-object1", "material1", "Dome")),
+                       ("neuralrti icon (real)", ("neuralrti-icon",))):
+        if os.path.isdir(os.path.join(data, *path)):
+            cases.append((name, os.path.join(data, *path)))
+    rows = []
+    for name, folder in cases:
+        result = {}
+        for mask in ("none", "auto"):
+            face_dir = os.path.join(work, "mask.face")
+            info = build(folder, face_dir, Options(mask=mask))
+            tiles = sum(row.count("1") for level in info["relume"]["levels"] for row in level["tiles"])
+            size = sum(os.path.getsize(os.path.join(r, f)) for r, _, fs in os.walk(face_dir) for f in fs)
+            result[mask] = (tiles, size, info["relume"]["mask"]["coverage"])
+            shutil.rmtree(face_dir)
+        (t0, b0, _), (t1, b1, coverage) = result["none"], result["auto"]
+        rows.append((name, f"{100 * coverage:.0f} %", f"{t0} -> {t1}", f"{b0:,} -> {b1:,}", f"{100 * (1 - b1 / b0):.0f} %"))
+    return table(("stack", "auto mask covers", "tile positions stored", "bytes", "saved"), rows)
+
+
+def built_row(stack_dir, test_dir, options, work):
+    """(basis, mean held-out PSNR of the built face, bits per pixel) for one build."""
+    face_dir = os.path.join(work, "row.face")
+    build(stack_dir, face_dir, options)
+    face = read_face(face_dir)
+    lights, truth = held_out(test_dir)
+    mask = truth_mask(stack_dir, face)
+    db = statistics.mean(psnr(np.clip(render_float(face, l)[0], 0, 1), t, mask) for l, t in zip(lights, truth))
+    size = sum(os.path.getsize(os.path.join(r, f)) for r, _, fs in os.walk(face_dir) for f in fs)
+    shutil.rmtree(face_dir)
+    return face.basis.name, db, 8 * size / (face.width * face.height)
 
 
 @contextmanager
@@ -220,7 +404,9 @@ def run(quick=False, data=None, only=None):
     """Run the chosen sections and print their tables as Markdown."""
     data = data or default_data()
     sections = {"accuracy": lambda w: accuracy(data, quick, w), "normals": lambda w: normals(data, quick, w),
-                "speed": lambda w: speed(quick, w), "memory": lambda w: memory(quick, w)}
+                "speed": lambda w: speed(quick, w), "memory": lambda w: memory(quick, w),
+                "sizes": lambda w: sizes(quick, w), "reference": lambda w: reference(data, quick, w),
+                "auto": lambda w: auto(data, quick, w), "mask": lambda w: masking(data, quick, w)}
     out = [f"relume bench{' --quick' if quick else ''}, {time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores"]
     for name, section in sections.items():
         if only and name not in only:

@@ -93,8 +93,8 @@ def _chosen_basis(stack, given_mask, options):
     name, scores = choose_basis(stack, options.target_psnr, given_mask)
     met = scores[name] >= options.target_psnr + BUILD_MARGIN_DB
     if not met:
-        warn(f"{stack.lp_path}: no basis reaches {options.target_psnr} dB at leave-one-out lights; "
-             f"using {name} ({scores[name]} dB)")
+        warn(f"{stack.lp_path}: no basis reaches {options.target_psnr} dB (plus {BUILD_MARGIN_DB} dB for building) "
+             f"at leave-one-out lights; using {name} ({scores[name]} dB)")
     return get_basis(name), {"target_psnr": options.target_psnr, "margin_db": BUILD_MARGIN_DB,
                              "loo_psnr": scores, "met": met}
 
