@@ -237,10 +237,15 @@ def memory(quick, work):
 
 
 def measured_build(stack_dir, out, basis="hsh3"):
-    """(seconds, peak resident MiB) of one build in a fresh child process."""
-    code = ("import resource, sys, time; from relume.build import Options, build; t = time.perf_counter(); "
-            "build(sys.argv[1], sys.argv[2], Options(basis=sys.argv[3])); "
-            "print(time.perf_counter() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+    """(seconds, peak resident MiB) of one build in a fresh child process.
+
+    The peak is the child's own VmHWM: getrusage's ru_maxrss survives exec on
+    Linux and would report the benchmark's own size whenever that is larger.
+    """
+    code = ("import re, sys, time; from relume.build import Options, build; t = time.perf_counter(); "
+            "build(sys.argv[1], sys.argv[2], Options(basis=sys.argv[3])); seconds = time.perf_counter() - t; "
+            "status = open('/proc/self/status').read(); "
+            "print(seconds, re.search(r'VmHWM:\\s+(\\d+) kB', status).group(1))")
     out_text = subprocess.run([sys.executable, "-c", code, stack_dir, out, basis], check=True, capture_output=True,
                               text=True).stdout.split()
     shutil.rmtree(out, ignore_errors=True)
