@@ -260,6 +260,9 @@ class App {
       if (flipping) await this.turn(90);
       try {
         await this.viewer.open(`faces/${coin.id}-${side}/info.json`);
+      } catch (e) {
+        this.viewer.showMessage(`${this.text(coin.name)}: ${e.message}`);
+        return;
       } finally {
         if (flipping) await this.turn(0);
       }
