@@ -27,7 +27,7 @@ from .lights import read_lp
 from .manifest import read_face
 from .render import relight, render_float
 from .stack import bands, native_type, open_stack, read_image
-from .synth import SynthOptions, synth
+from .synth import SynthOptions, light_directions, synth
 
 BASES = ("hsh1", "hsh2", "hsh3", "hsh4", "ptm", "lptm")
 
@@ -383,6 +383,45 @@ def masking(data, quick, work):
     return table(("stack", "auto mask covers", "tile positions stored", "bytes", "saved"), rows)
 
 
+def image_contributions(face, lights=None):
+    """(images,) the most each stored relight image can move a relit value, in 8-bit output steps,
+    over a dome of lights down to 5 degrees (an image under half a step carries nothing)."""
+    layer = face.layers["relight"]
+    lights = light_directions(200, "dome", min_elevation=5) if lights is None else lights
+    weights = np.abs(face.basis.weights(lights, face.theta_max)[:, list(face.basis.storage)]).max(axis=0)
+    if face.basis.colorspace == "lrgb":
+        per_plane = np.concatenate([np.ones(3), weights]) * layer.scale * 255
+    else:
+        per_plane = np.repeat(weights, 3) * layer.scale * 255
+    return per_plane.reshape(-1, 3).max(axis=1)
+
+
+def planes(data, quick, work):
+    """Whether any stored image carries nothing (the case for leaving it out)."""
+    cases = []
+    synthrti = os.path.join(data, "synthrti-single-object1")
+    if os.path.isdir(synthrti):
+        cases += [(f"SynthRTI {m}", os.path.join(synthrti, m, "Dome"))
+                  for m in sorted(os.listdir(synthrti))[: 2 if quick else None]]
+    folder = os.path.join(work, "planes-synth")
+    synth(folder, SynthOptions(size=256, lights=49, test_lights=1))
+    cases.append(("relume synth", folder))
+    rows = []
+    for name, stack_dir in cases:
+        for basis in ("hsh3", "hsh4"):
+            face_dir = os.path.join(work, "planes.face")
+            build(stack_dir, face_dir, Options(basis=basis))
+            steps = image_contributions(read_face(face_dir))
+            shutil.rmtree(face_dir)
+            rows.append((name, basis, len(steps), f"{steps.min():.1f}", int((steps < 0.5).sum())))
+    sample = os.path.join(data, "openlime-hsh-sample")
+    if os.path.isdir(sample):
+        steps = image_contributions(read_face(sample))
+        rows.append(("OpenLIME sample (Relight)", "hsh3", len(steps), f"{steps.min():.1f}", int((steps < 0.5).sum())))
+    return table(("face", "basis", "images", "weakest image, most 8-bit steps it moves", "images under 0.5 step"),
+                 rows)
+
+
 def built_row(stack_dir, test_dir, options, work):
     """(basis, mean held-out PSNR of the built face, bits per pixel) for one build."""
     face_dir = os.path.join(work, "row.face")
@@ -411,7 +450,8 @@ def run(quick=False, data=None, only=None):
     sections = {"accuracy": lambda w: accuracy(data, quick, w), "normals": lambda w: normals(data, quick, w),
                 "speed": lambda w: speed(quick, w), "memory": lambda w: memory(quick, w),
                 "sizes": lambda w: sizes(quick, w), "reference": lambda w: reference(data, quick, w),
-                "auto": lambda w: auto(data, quick, w), "mask": lambda w: masking(data, quick, w)}
+                "auto": lambda w: auto(data, quick, w), "mask": lambda w: masking(data, quick, w),
+                "planes": lambda w: planes(data, quick, w)}
     out = [f"relume bench{' --quick' if quick else ''}, {time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores"]
     for name, section in sections.items():
         if only and name not in only:

@@ -141,7 +141,8 @@ def _parser():
     bench = sub.add_parser("bench", help="accuracy, speed and memory of the builder")
     bench.add_argument("--quick", action="store_true", help="a run of a few minutes")
     bench.add_argument("--data", default=None, help="shared data folder (default: ../shared/data)")
-    bench.add_argument("--only", choices=("accuracy", "normals", "speed", "memory", "sizes", "reference", "auto", "mask"),
+    bench.add_argument("--only", choices=("accuracy", "normals", "speed", "memory", "sizes", "reference", "auto", "mask",
+                                                "planes"),
                        action="append")
     bench.set_defaults(run=_bench)
     return p
