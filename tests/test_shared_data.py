@@ -67,7 +67,7 @@ def test_synthetic_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, bits, 
     from relume.synth import SynthOptions, synth
     stack = tmp_path / "s"
     synth(str(stack), SynthOptions(size=192, lights=36, test_lights=8, bits=bits))
-    fitted, built, _ = accuracy_row(str(stack), str(stack / "Test"), basis, "auto", str(tmp_path))
+    fitted, built, _, _ = accuracy_row(str(stack), str(stack / "Test"), basis, "auto", str(tmp_path))
     assert fitted - built <= 0.3
 
 
