@@ -55,11 +55,10 @@ def test_info_and_render_commands_on_the_openlime_face(tmp_path):
 @pytest.mark.parametrize("basis", ["hsh3", "hsh4", "ptm"])
 def test_synthrti_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, material, basis):
     root = shared("synthrti-single-object1", material)
-    fitted, built, _, similarity = accuracy_row(os.path.join(root, "Dome"), os.path.join(root, "Test"), basis,
-                                                "auto", str(tmp_path))
-    assert fitted > 20
-    assert fitted - built <= 0.3
-    assert 0.5 < similarity <= 1
+    row = accuracy_row(os.path.join(root, "Dome"), os.path.join(root, "Test"), basis, "auto", str(tmp_path))
+    assert row.fitted > 20
+    assert row.fitted - row.built <= 0.3
+    assert 0.5 < row.ssim <= 1
 
 
 @pytest.mark.parametrize("bits, basis", [(8, "hsh3"), (16, "hsh3"), (8, "hsh4"), (8, "lptm")])
@@ -67,8 +66,8 @@ def test_synthetic_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, bits, 
     from relume.synth import SynthOptions, synth
     stack = tmp_path / "s"
     synth(str(stack), SynthOptions(size=192, lights=36, test_lights=8, bits=bits))
-    fitted, built, _, _ = accuracy_row(str(stack), str(stack / "Test"), basis, "auto", str(tmp_path))
-    assert fitted - built <= 0.3
+    row = accuracy_row(str(stack), str(stack / "Test"), basis, "auto", str(tmp_path))
+    assert row.fitted - row.built <= 0.3
 
 
 def test_neuralrti_icon_builds_and_leave_one_out_is_close(tmp_path):

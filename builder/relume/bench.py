@@ -1,12 +1,17 @@
 """``relume bench``: what the builder costs and how close it gets.
 
-Prints Markdown tables (and returns them): held-out accuracy of each basis
-fitted in float64 against the built (quantised, tiled) face, normal error
-against synthetic ground truth, build time against decode-only time, and
-peak memory. These are measurements, not tests: nothing here passes or fails.
+Prints Markdown tables (and returns them), one per section: ``accuracy``
+(held-out PSNR and SSIM of each basis fitted in float64 against the built,
+quantised, tiled face), ``normals`` (against synthetic ground truth), ``speed``
+(build against decode-only time, per stage), ``memory`` and ``sizes`` (peak
+memory and build/decode by stack size), ``reference`` (every basis against a
+Gaussian RBF interpolation of the images), ``auto`` (what --basis auto saves),
+``mask`` and ``planes`` (what skipping tiles and empty planes could save).
+These are measurements, not tests: nothing here passes or fails.
 """
 
 from contextlib import contextmanager
+import json
 import math
 import os
 import shutil
@@ -15,6 +20,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from typing import NamedTuple
 
 import numpy as np
 import OpenImageIO as oiio
@@ -76,14 +82,24 @@ def held_out(test_dir):
     return lp.directions, images
 
 
+class AccuracyRow(NamedTuple):
+    fitted: float  # mean held-out PSNR (dB) of the float64 fit
+    built: float  # ... of the built face
+    bpp: float  # bits per pixel on disk
+    ssim: float  # mean SSIM of the built face
+    seconds: float  # build time
+
+
 def accuracy_row(stack_dir, test_dir, basis_name, fmt, work):
-    """Mean held-out PSNR of the float fit and of the built face (dB)."""
+    """How close one built face gets at held-out lights, and what it costs (an AccuracyRow)."""
     basis = get_basis(basis_name)
     stack = open_stack(stack_dir)
     lights, truth = held_out(test_dir)
     planes = float_fit(stack, basis)
     face_dir = os.path.join(work, f"{basis_name}-{fmt}")
+    start = time.perf_counter()
     build(stack_dir, face_dir, Options(basis=basis_name, format=fmt))
+    seconds = time.perf_counter() - start
     face = read_face(face_dir)
     mask = truth_mask(stack_dir, face)
     fitted, built, similar = [], [], []
@@ -94,8 +110,8 @@ def accuracy_row(stack_dir, test_dir, basis_name, fmt, work):
         similar.append(ssim(relit, image, mask))
     size = sum(os.path.getsize(os.path.join(r, f)) for r, _, fs in os.walk(face_dir) for f in fs)
     shutil.rmtree(face_dir)
-    return (statistics.mean(fitted), statistics.mean(built), 8 * size / (face.width * face.height),
-            statistics.mean(similar))
+    return AccuracyRow(statistics.mean(fitted), statistics.mean(built), 8 * size / (face.width * face.height),
+                       statistics.mean(similar), seconds)
 
 
 def truth_mask(stack_dir, face):
@@ -112,8 +128,10 @@ def table(header, rows):
     return "\n".join(lines)
 
 
-def accuracy(data, quick, work):
-    """Held-out PSNR per case and basis: float64 fit against the built face."""
+def accuracy(data, quick, work, points=None):
+    """Held-out PSNR per case and basis: float64 fit against the built face.
+
+    points: a list to receive {stack, basis, format, db, bpp, seconds} per build (for the plots)."""
     cases = []
     synthrti = os.path.join(data, "synthrti-single-object1")
     if os.path.isdir(synthrti):
@@ -128,7 +146,10 @@ def accuracy(data, quick, work):
     for name, stack_dir, test_dir in cases:
         for basis in (("hsh3", "ptm") if quick else BASES):
             for fmt in (("auto",) if quick else ("auto", "jpg", "png")):
-                f, b, bpp, similar = accuracy_row(stack_dir, test_dir, basis, fmt, work)
+                f, b, bpp, similar, seconds = accuracy_row(stack_dir, test_dir, basis, fmt, work)
+                if points is not None:
+                    points.append({"stack": name, "basis": basis, "format": fmt, "db": b, "bpp": bpp,
+                                   "seconds": seconds})
                 label = f"auto: {tile_format(get_basis(basis))}" if fmt == "auto" else fmt
                 rows.append((name, basis, label, f"{f:.2f}", f"{b:.2f}", f"{f - b:+.2f}", f"{similar:.4f}",
                              f"{bpp:.1f}"))
@@ -444,10 +465,51 @@ def workdir():
         shutil.rmtree(folder, ignore_errors=True)
 
 
-def run(quick=False, data=None, only=None):
-    """Run the chosen sections and print their tables as Markdown."""
+def write_plots(points, folder):
+    """Error against build time and against bytes per pixel, one PNG each (matplotlib, optional)."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("relume bench: --plots needs matplotlib (pip install 'relume[plots]')", file=sys.stderr)
+        return []
+    os.makedirs(folder, exist_ok=True)
+    written = []
+    markers = dict(zip(BASES, "o^sDvP"))
+    shown = [p for p in points if p["format"] == "auto"]  # the default tile format of each basis
+    stacks = list(dict.fromkeys(p["stack"] for p in shown))
+    colours = dict(zip(stacks, plt.cm.tab10.colors))
+    for key, label, name in (("seconds", "build time (s)", "error-vs-build-time.png"),
+                             ("bpp", "bits per pixel on disk", "error-vs-bytes.png")):
+        figure, axes = plt.subplots(figsize=(7.5, 4.8), dpi=120)
+        for p in shown:
+            axes.plot(p[key], p["db"], markers[p["basis"]], color=colours[p["stack"]], markersize=6)
+        for stack in stacks:
+            axes.plot([], [], "o", color=colours[stack], label=stack)
+        for basis, marker in markers.items():
+            axes.plot([], [], marker, color="grey", label=basis)
+        axes.set_xlabel(label)
+        axes.set_ylabel("held-out PSNR of the built face (dB)")
+        axes.set_xscale("log")
+        axes.grid(alpha=0.3)
+        axes.legend(fontsize=7, ncol=2, loc="lower right")
+        figure.tight_layout()
+        figure.savefig(os.path.join(folder, name))
+        plt.close(figure)
+        written.append(os.path.join(folder, name))
+    with open(os.path.join(folder, "accuracy-points.json"), "w") as f:
+        json.dump(points, f, indent=1)
+    return written
+
+
+def run(quick=False, data=None, only=None, plots=None):
+    """Run the chosen sections and print their tables as Markdown; with ``plots``
+    (a folder), also draw the accuracy section's points there."""
     data = data or default_data()
-    sections = {"accuracy": lambda w: accuracy(data, quick, w), "normals": lambda w: normals(data, quick, w),
+    points = []
+    sections = {"accuracy": lambda w: accuracy(data, quick, w, points), "normals": lambda w: normals(data, quick, w),
                 "speed": lambda w: speed(quick, w), "memory": lambda w: memory(quick, w),
                 "sizes": lambda w: sizes(quick, w), "reference": lambda w: reference(data, quick, w),
                 "auto": lambda w: auto(data, quick, w), "mask": lambda w: masking(data, quick, w),
@@ -459,4 +521,7 @@ def run(quick=False, data=None, only=None):
         with workdir() as work:
             out.append(f"\n### {name}\n\n{section(work)}")
         print(out[-1], flush=True)
+    if plots and points:
+        for path in write_plots(points, plots):
+            print(f"\nplot: {path}", flush=True)
     return "\n".join(out)

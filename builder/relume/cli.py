@@ -144,6 +144,7 @@ def _parser():
     bench.add_argument("--only", choices=("accuracy", "normals", "speed", "memory", "sizes", "reference", "auto", "mask",
                                                 "planes"),
                        action="append")
+    bench.add_argument("--plots", metavar="DIR", help="also draw error against build time and bytes (needs matplotlib)")
     bench.set_defaults(run=_bench)
     return p
 
@@ -285,7 +286,7 @@ def _serve(args):
 def _bench(args):
     from .bench import run
 
-    run(quick=args.quick, data=args.data, only=args.only)
+    run(quick=args.quick, data=args.data, only=args.only, plots=args.plots)
 
 
 if __name__ == "__main__":
