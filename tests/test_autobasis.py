@@ -49,6 +49,8 @@ def test_auto_picks_the_first_basis_that_meets_the_target(small_stack, tmp_path)
         assert tried == list(CANDIDATES[: len(tried)]) and tried[-1] == r["basis"]
         assert choice["loo_psnr"][r["basis"]] >= target + BUILD_MARGIN_DB
         assert all(v < target + BUILD_MARGIN_DB for v in list(choice["loo_psnr"].values())[:-1])
+    info = relume("info", tmp_path / "strict.face").stdout
+    assert "auto      target 30.0 dB at leave-one-out lights (met)" in info
     order = list(CANDIDATES)
     assert order.index(manifest(tmp_path / "loose.face")["relume"]["basis"]) <= \
         order.index(manifest(tmp_path / "strict.face")["relume"]["basis"])

@@ -208,6 +208,11 @@ def print_info(face):
           f"{face.overlap}, {face.format})")
     print(f"layers    {', '.join(f'{k} ({len(v.images)} images)' for k, v in face.layers.items())}")
     print(f"bytes     {summary['bytes']:,} ({summary['bits_per_pixel']:.2f} bits per full-resolution pixel)")
+    choice = face.info.get("relume", {}).get("basis_choice", {})
+    if "target_psnr" in choice:
+        tried = ", ".join(f"{k} {v} dB" for k, v in choice["loo_psnr"].items())
+        print(f"auto      target {choice['target_psnr']} dB at leave-one-out lights "
+              f"({'met' if choice['met'] else 'not met'}): {tried}")
     q = summary.get("relit_psnr_estimate")
     print(f"error     {'8-bit quantisation ~%.1f dB PSNR at the captured lights' % q if q else 'not recorded'}")
     for w in summary.get("warnings", []):
