@@ -172,3 +172,17 @@ test('a pinch that starts on a hotspot moves the coin, and hotspots stay finger-
   }
   await context.close();
 });
+
+test('a story takes the focus, Escape closes it, and reduced motion skips the animation', async () => {
+  const { context, page } = await open('?website', '#/coin/alpha/obverse', { reducedMotion: 'reduce' });
+  await idle(page);
+  await page.locator('.hotspot-list').getByRole('button', { name: 'The centre' }).press('Enter');
+  await page.waitForFunction(() => document.activeElement?.textContent === 'The centre');
+  await page.getByRole('button', { name: 'Show me' }).click();
+  await page.waitForTimeout(100); // one frame, not the 1.2 s animation
+  const view = await page.evaluate(() => window.relume.viewer.view);
+  assert.ok(Math.abs(view.zoom - 2) < 1e-6, JSON.stringify(view));
+  await page.keyboard.press('Escape');
+  await page.waitForFunction(() => document.querySelector('.story').hidden);
+  await context.close();
+});

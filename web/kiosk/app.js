@@ -12,6 +12,8 @@ import { formatRoute, parseRoute } from './routes.js';
 import { languageName, say } from './strings.js';
 
 const SHOW_ME_MS = 1200;
+// Visitors who ask their system for less motion get the end of each animation at once.
+const reducedMotion = () => matchMedia('(prefers-reduced-motion: reduce)').matches;
 const DEFAULT_LIGHT = [0.4, 0.4, Math.sqrt(1 - 0.32)];
 const ATTRACT_PERIOD_S = 14; // one sweep of the light around the coin
 const ATTRACT_COIN_S = 28; // then the next featured coin
@@ -277,7 +279,7 @@ class App {
     const from = this.el.flipper.style.transform || 'rotateY(0deg)';
     const to = `rotateY(${degrees}deg)`;
     this.el.flipper.style.transform = to;
-    return this.el.flipper.animate([{ transform: from }, { transform: to }], { duration: 220, easing: 'ease-in-out' }).finished;
+    return this.el.flipper.animate([{ transform: from }, { transform: to }], { duration: reducedMotion() ? 0 : 220, easing: 'ease-in-out' }).finished;
   }
 
   flip() {
@@ -326,11 +328,15 @@ class App {
     close.type = 'button';
     close.setAttribute('aria-label', say(this.lang, 'close'));
     close.onclick = () => this.go({ screen: 'coin', coin: spot.coin, side: spot.side, ...this.lightAndView() });
-    s.replaceChildren(close, h('h2', this.text(spot.title)));
+    const title = h('h2', this.text(spot.title));
+    title.tabIndex = -1; // focus lands on the story that opened, for keyboards and screen readers
+    s.replaceChildren(close, title);
     const body = h('div', '', 'story-text');
     body.appendChild(this.prose(spot.story));
     s.appendChild(body);
     for (const media of spot.media) s.appendChild(this.media(media));
+    s.onkeydown = (e) => { if (e.key === 'Escape') close.click(); };
+    requestAnimationFrame(() => title.focus({ preventScroll: true }));
     if (spot.show) {
       const show = h('button', say(this.lang, 'showMe'), 'show-me');
       show.type = 'button';
@@ -425,7 +431,7 @@ class App {
     const turn = ((((to.view.rotation - from.view.rotation) % 360) + 540) % 360) - 180;
     const start = performance.now();
     const step = (now) => {
-      const t = Math.min(1, (now - start) / SHOW_ME_MS);
+      const t = reducedMotion() ? 1 : Math.min(1, (now - start) / SHOW_ME_MS);
       const e = t < 0.5 ? 2 * t * t : 1 - (-2 * t + 2) ** 2 / 2;
       const mix = (a, b) => a + (b - a) * e;
       this.viewer.setView({
