@@ -16,8 +16,8 @@ const STRINGS = {
     obverse: 'Avers', reverse: 'Revers', flip: 'Retourner la monnaie', showMe: 'Montrez-moi',
     hotspots: 'Détails à découvrir', close: 'Fermer', date: 'Date', mint: 'Atelier', material: 'Métal',
     weight: 'Poids', diameter: 'Diamètre', credits: 'Crédits', transcript: 'Transcription',
-    idleTitle: 'Êtes-vous toujours là ?', idleBody: "Touchez l'écran pour continuer. Retour à l'accueil dans",
-    seconds: 's', attract: 'Touchez pour explorer', demo: 'Contenu de démonstration : monnaies inventées, rendues par relume synth',
+    idleTitle: 'Êtes-vous toujours là\u00a0?', idleBody: "Touchez l'écran pour continuer. Retour à l'accueil dans",
+    seconds: 's', attract: 'Touchez pour explorer', demo: 'Contenu de démonstration\u00a0: monnaies inventées, rendues par relume synth',
     hint: 'Glissez pour déplacer la lumière · pincez pour zoomer · deux doigts pour tourner', noWebgl: "Cet écran ne peut pas afficher d'images réilluminables.",
   },
   de: {
