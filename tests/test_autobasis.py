@@ -64,3 +64,32 @@ def test_an_unreachable_target_warns_once_and_uses_the_best_basis(small_stack, t
     choice = manifest(tmp_path / "f.face")["relume"]["basis_choice"]
     assert not choice["met"] and list(choice["loo_psnr"]) == list(CANDIDATES)
     assert manifest(tmp_path / "f.face")["relume"]["basis"] == max(choice["loo_psnr"], key=choice["loo_psnr"].get)
+
+
+def test_auto_lowers_the_jpeg_quality_while_the_target_holds(small_stack, tmp_path):
+    fixed = relume("build", small_stack, "--out", tmp_path / "fixed.face", "--basis", "hsh2")
+    auto = relume("build", small_stack, "--out", tmp_path / "auto.face", "--basis", "auto", "--target-psnr", 20)
+    assert fixed.returncode == 0 and auto.returncode == 0, fixed.stderr + auto.stderr
+    r = manifest(tmp_path / "auto.face")["relume"]
+    choice = r["basis_choice"]
+    assert r["tile_quality"] == choice["jpeg_quality"] < 98
+    assert choice["predicted_psnr"] >= 20 + BUILD_MARGIN_DB
+    assert manifest(tmp_path / "fixed.face")["relume"]["tile_quality"] == 98
+
+    def size(face):
+        return sum(f.stat().st_size for f in face.rglob("*.jpg"))
+
+    if r["basis"] == "hsh2":
+        assert size(tmp_path / "auto.face") < size(tmp_path / "fixed.face")
+
+
+def test_coarser_jpeg_costs_more_plane_error(tmp_path):
+    from relume.build import jpeg_plane_rms
+
+    rng = np.random.default_rng(2)
+    yy, xx = np.mgrid[0:64, 0:64] / 64
+    tile = np.stack([np.sin(6 * xx + k) * np.cos(5 * yy) for k in range(6)], -1) + rng.normal(0, 0.05, (64, 64, 6))
+    scale, bias = np.full(6, 2.4), np.full(6, -1.2)
+    errors = [jpeg_plane_rms([tile.astype(np.float32)], scale, bias, q, str(tmp_path)).mean() for q in (98, 90, 75)]
+    assert errors[0] < errors[1] < errors[2]
+    assert errors[0] >= 2.4 / 255 / np.sqrt(12) * 0.9  # never below the 8-bit step itself

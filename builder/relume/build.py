@@ -30,9 +30,11 @@ from .pyramid import Planes, build_levels, mask_levels
 from .scratch import Scratch
 from .quantise import choose_ranges, dequantise, quantise
 from .stack import band_rows, bands, native_type, open_stack
-from .tiles import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, tile_box, tile_path, write_tile
+from .tiles import (FORMATS, JPEG_QUALITY, OVERLAP, TILE_SIZE, dzi_xml, grid, present, read_tile, tile_box,
+                    tile_path, write_tile)
 
 SAMPLES = 2**14  # pixels sampled to choose the quantisation ranges
+AUTO_QUALITIES = (95, 90, 85, 80, 75)  # JPEG qualities 'auto' tries below the default, finest first
 
 
 @dataclass(frozen=True)
@@ -44,6 +46,7 @@ class Options:
     band_rows: int = None
     encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
     target_psnr: float = 40.0  # dB at leave-one-out lights, for basis 'auto'
+    jpeg_quality: int = JPEG_QUALITY  # 'auto' bases lower it while the target holds
 
 
 def build(stack_path, out, options=Options(), timings=None):
@@ -141,6 +144,9 @@ def _build_into(folder, stack, basis, solve, given_mask, options, clock, choice=
     levels = build_levels(planes, work)
     masks = mask_levels(mask)
     layers = _layers(basis)
+    if choice and options.format == "jpg":
+        options = replace(options, jpeg_quality=_auto_quality(levels[-1], masks[-1], scale, bias, basis, stack,
+                                                              choice, options, work))
     clock.lap("pyramid")
     level_info = _write_levels(folder, levels, masks, layers, scale, bias, options)
     clock.lap("quantise, tiles")
@@ -269,10 +275,56 @@ def _write_row(pool, folder, number, level, row, have, images, scale, bias, opti
         tile = quantise(rows[:, x0:x1], scale, bias)
         for name, first in images:
             write_tile(tile_path(folder, name, number, col, row, options.format), tile[..., first : first + 3],
-                       options.format)
+                       options.format, options.jpeg_quality)
 
     for done in [pool.submit(write, col) for col in np.flatnonzero(have)]:
         done.result()
+
+
+def _auto_quality(level, mask, scale, bias, basis, stack, choice, options, work):
+    """The coarsest JPEG quality at which the relit error (the fit's, at
+    leave-one-out lights, plus the tiles') still meets the target; noted in ``choice``."""
+    nrelight = 3 * basis.images
+    tiles = _sample_tiles(level, mask, options.tile_size)
+    fit_mse = 10 ** (-choice["loo_psnr"][basis.name] / 10)
+    chosen, predicted = None, None
+    for quality in (JPEG_QUALITY, *AUTO_QUALITIES):
+        rms = jpeg_plane_rms(tiles, scale[:nrelight], bias[:nrelight], quality, work)
+        tiles_db = _relit_psnr(basis, stack.lights, rms)
+        total = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
+        if chosen is not None and total < options.target_psnr + BUILD_MARGIN_DB:
+            break
+        chosen, predicted = quality, total
+    choice["jpeg_quality"], choice["predicted_psnr"] = chosen, round(predicted, 2)
+    return chosen
+
+
+def _sample_tiles(level, mask, size, count=4):
+    """Up to ``count`` full-resolution tiles (h, w, planes) float32, those most covered by the object."""
+    have = present(mask, size, 0)
+    cover = [(mask[r * size:(r + 1) * size, c * size:(c + 1) * size].mean(), r, c) for r, c in zip(*np.nonzero(have))]
+    out = []
+    for _, r, c in sorted(cover, reverse=True)[:count]:
+        rows = level.read(r * size, min(level.height, (r + 1) * size))
+        out.append(np.array(rows[:, c * size:(c + 1) * size]))
+    return out
+
+
+def jpeg_plane_rms(tiles, scale, bias, quality, work):
+    """(planes,) RMS error of each plane after 8-bit quantisation and JPEG at ``quality``."""
+    squared, count = np.zeros(len(scale)), 0
+    path = os.path.join(work, "quality.jpg")
+    for tile in tiles:
+        values = tile[..., : len(scale)]
+        data = quantise(values, scale, bias)
+        back = np.empty_like(data)
+        for first in range(0, len(scale), 3):
+            write_tile(path, data[..., first : first + 3], "jpg", quality)
+            back[..., first : first + 3] = read_tile(path)
+        error = dequantise(back, scale, bias) - values
+        squared += (error.astype(np.float64) ** 2).sum(axis=(0, 1))
+        count += values.shape[0] * values.shape[1]
+    return np.sqrt(squared / max(count, 1))
 
 
 def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, levels, options, choice):
@@ -295,6 +347,7 @@ def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, l
             "basis": basis.name, "terms": basis.terms, "storage": list(basis.storage),
             "theta_max": THETA_MAX, "dequantise": DEQUANTISE,
             "tile_size": options.tile_size, "overlap": OVERLAP, "layout": "deepzoom, level 0 is 1x1 px",
+            "tile_quality": options.jpeg_quality if options.format == "jpg" else "lossless",
             "levels": levels, "layers": relume_layers,
             "mask": {"source": "auto" if given_mask is None else str(options.mask),
                      "coverage": round(float(mask.mean()), 4)},

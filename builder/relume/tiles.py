@@ -49,11 +49,11 @@ def tile_path(face, image, level, col, row, fmt):
     return os.path.join(face, f"{image}_files", str(level), f"{col}_{row}.{fmt}")
 
 
-def write_tile(path, pixels, fmt):
-    """Write (h, w, 3) uint8 pixels as one tile."""
+def write_tile(path, pixels, fmt, quality=JPEG_QUALITY):
+    """Write (h, w, 3) uint8 pixels as one tile (``quality``: JPEG's, 1-100)."""
     spec = oiio.ImageSpec(pixels.shape[1], pixels.shape[0], pixels.shape[2], oiio.UINT8)
     if fmt == "jpg":
-        spec.attribute("Compression", f"jpeg:{JPEG_QUALITY}")
+        spec.attribute("Compression", f"jpeg:{quality}")
         spec.attribute("jpeg:subsampling", "4:4:4")  # chroma holds coefficients, not colour
     elif fmt == "webp":
         spec.attribute("Compression", "webp:100")
