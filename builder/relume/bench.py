@@ -90,28 +90,65 @@ class AccuracyRow(NamedTuple):
     seconds: float  # build time
 
 
+class BuiltRow(NamedTuple):
+    basis: str  # the basis built (what 'auto' chose)
+    db: float  # mean held-out PSNR of the built face
+    ssim: float
+    bpp: float  # bits per pixel on disk
+    seconds: float  # build time
+
+
 def accuracy_row(stack_dir, test_dir, basis_name, fmt, work):
     """How close one built face gets at held-out lights, and what it costs (an AccuracyRow)."""
     basis = get_basis(basis_name)
     stack = open_stack(stack_dir)
     lights, truth = held_out(test_dir)
     planes = float_fit(stack, basis)
-    face_dir = os.path.join(work, f"{basis_name}-{fmt}")
+    fitted = held_out_psnr(lambda l: relight(planes, basis, l), lights, truth, truth_mask(stack_dir, stack))
+    row = built_row(stack_dir, test_dir, Options(basis=basis_name, format=fmt), work)
+    return AccuracyRow(fitted, row.db, row.bpp, row.ssim, row.seconds)
+
+
+def built_row(stack_dir, test_dir, options, work):
+    """Build one face and measure it at held-out lights (a BuiltRow)."""
+    face_dir = os.path.join(work, "row.face")
     start = time.perf_counter()
-    build(stack_dir, face_dir, Options(basis=basis_name, format=fmt))
+    build(stack_dir, face_dir, options)
     seconds = time.perf_counter() - start
     face = read_face(face_dir)
+    lights, truth = held_out(test_dir)
     mask = truth_mask(stack_dir, face)
-    fitted, built, similar = [], [], []
-    for light, image in zip(lights, truth):
-        fitted.append(psnr(np.clip(relight(planes, basis, light), 0, 1), image, mask))
-        relit = np.clip(render_float(face, light)[0], 0, 1)
-        built.append(psnr(relit, image, mask))
-        similar.append(ssim(relit, image, mask))
-    size = sum(os.path.getsize(os.path.join(r, f)) for r, _, fs in os.walk(face_dir) for f in fs)
+    relit = [np.clip(render_float(face, light)[0], 0, 1) for light in lights]
+    db = statistics.mean(psnr(r, t, mask) for r, t in zip(relit, truth))
+    similar = statistics.mean(ssim(r, t, mask) for r, t in zip(relit, truth))
+    bpp = 8 * folder_bytes(face_dir) / (face.width * face.height)
     shutil.rmtree(face_dir)
-    return AccuracyRow(statistics.mean(fitted), statistics.mean(built), 8 * size / (face.width * face.height),
-                       statistics.mean(similar), seconds)
+    return BuiltRow(face.basis.name, db, similar, bpp, seconds)
+
+
+def held_out_psnr(relit, lights, truth, mask):
+    """Mean PSNR over held-out lights of ``relit(light)`` (clipped to 0-1) against the true images."""
+    return statistics.mean(psnr(np.clip(relit(l), 0, 1), t, mask) for l, t in zip(lights, truth))
+
+
+def folder_bytes(folder):
+    return sum(os.path.getsize(os.path.join(r, f)) for r, _, fs in os.walk(folder) for f in fs)
+
+
+def synthrti_cases(data, count=None):
+    """[(name, Dome folder, Test folder)] of the first ``count`` SynthRTI materials (all by default)."""
+    root = os.path.join(data, "synthrti-single-object1")
+    if not os.path.isdir(root):
+        return []
+    return [(f"SynthRTI {m}", os.path.join(root, m, "Dome"), os.path.join(root, m, "Test"))
+            for m in sorted(os.listdir(root))[:count]]
+
+
+def synth_case(work, name, **options):
+    """[(name, stack folder, Test folder)] of one ``relume synth`` stack made in ``work``."""
+    folder = os.path.join(work, name.replace(" ", "-"))
+    synth(folder, SynthOptions(**options))
+    return [(name, folder, os.path.join(folder, "Test"))]
 
 
 def truth_mask(stack_dir, face):
@@ -132,16 +169,10 @@ def accuracy(data, quick, work, points=None):
     """Held-out PSNR per case and basis: float64 fit against the built face.
 
     points: a list to receive {stack, basis, format, db, bpp, seconds} per build (for the plots)."""
-    cases = []
-    synthrti = os.path.join(data, "synthrti-single-object1")
-    if os.path.isdir(synthrti):
-        materials = sorted(os.listdir(synthrti))[: 2 if quick else None]
-        cases += [(f"SynthRTI {m}", os.path.join(synthrti, m, "Dome"), os.path.join(synthrti, m, "Test"))
-                  for m in materials]
+    cases = synthrti_cases(data, 2 if quick else None)
     for bits in (8, 16):
-        folder = os.path.join(work, f"synth{bits}")
-        synth(folder, SynthOptions(size=256 if quick else 512, lights=49, bits=bits, test_lights=12))
-        cases.append((f"relume synth {bits}-bit", folder, os.path.join(folder, "Test")))
+        cases += synth_case(work, f"relume synth {bits}-bit", size=256 if quick else 512, lights=49, bits=bits,
+                            test_lights=12)
     rows = []
     for name, stack_dir, test_dir in cases:
         for basis in (("hsh3", "ptm") if quick else BASES):
@@ -168,12 +199,10 @@ def normals(data, quick, work):
         truth = read_image(os.path.join(folder, "truth", "normals.exr"))
         mask = read_image(os.path.join(folder, "truth", "mask.png"))[..., 0] > 0.5
         cases.append((f"relume synth, {light_set}", folder, truth, mask))
-    synthrti = os.path.join(data, "synthrti-single-object1")
-    if os.path.isdir(synthrti):
-        for m in sorted(os.listdir(synthrti))[: 2 if quick else None]:
-            truth = read_image(os.path.join(synthrti, m, "Test", "normals.png"))[..., :3] * 2 - 1
-            truth /= np.linalg.norm(truth, axis=2, keepdims=True)
-            cases.append((f"SynthRTI {m}", os.path.join(synthrti, m, "Dome"), truth, None))
+    for name, dome, test in synthrti_cases(data, 2 if quick else None):
+        truth = read_image(os.path.join(test, "normals.png"))[..., :3] * 2 - 1
+        truth /= np.linalg.norm(truth, axis=2, keepdims=True)
+        cases.append((name, dome, truth, None))
     rows = []
     for name, folder, truth, mask in cases:
         stack = open_stack(folder)
@@ -311,28 +340,19 @@ def reference(data, quick, work):
     """Held-out PSNR of every basis (float64 fit) against Gaussian RBF interpolation of the images."""
     from .autobasis import loo_psnr
 
-    cases = []
-    synthrti = os.path.join(data, "synthrti-single-object1")
-    if os.path.isdir(synthrti):
-        cases += [(f"SynthRTI {m}", os.path.join(synthrti, m, "Dome"), os.path.join(synthrti, m, "Test"))
-                  for m in sorted(os.listdir(synthrti))[: 2 if quick else None]]
-    folder = os.path.join(work, "reference-synth")
-    synth(folder, SynthOptions(size=256 if quick else 512, lights=49, test_lights=12))
-    cases.append(("relume synth 8-bit", folder, os.path.join(folder, "Test")))
+    cases = synthrti_cases(data, 2 if quick else None)
+    cases += synth_case(work, "relume synth 8-bit", size=256 if quick else 512, lights=49, test_lights=12)
     rows = []
     for name, stack_dir, test_dir in cases:
         stack = open_stack(stack_dir)
         images = stack_images(stack)
         lights, truth = held_out(test_dir)
         mask = truth_mask(stack_dir, stack)
-        rbf = statistics.mean(psnr(np.clip(np.tensordot(rbf_weights(stack.lights, l), images, 1), 0, 1), t, mask)
-                              for l, t in zip(lights, truth))
+        rbf = held_out_psnr(lambda l: np.tensordot(rbf_weights(stack.lights, l), images, 1), lights, truth, mask)
         fits = []
-        for basis_name in BASES:
-            basis = get_basis(basis_name)
+        for basis in map(get_basis, BASES):
             planes = float_fit(stack, basis)
-            fits.append(statistics.mean(psnr(np.clip(relight(planes, basis, l), 0, 1), t, mask)
-                                        for l, t in zip(lights, truth)))
+            fits.append(held_out_psnr(lambda l: relight(planes, basis, l), lights, truth, mask))
         rows.append((name, "held-out", f"{rbf:.2f}", *(f"{v:.2f}" for v in fits)))
     icon = os.path.join(data, "neuralrti-icon")
     if os.path.isdir(icon):
@@ -351,21 +371,15 @@ def reference(data, quick, work):
 
 def auto(data, quick, work):
     """Bytes saved by --basis auto at 40 and 35 dB against the default hsh3, and what it costs in dB."""
-    cases = []
-    synthrti = os.path.join(data, "synthrti-single-object1")
-    if os.path.isdir(synthrti):
-        cases += [(f"SynthRTI {m}", os.path.join(synthrti, m, "Dome"), os.path.join(synthrti, m, "Test"))
-                  for m in sorted(os.listdir(synthrti))[: 3 if quick else None]]
-    folder = os.path.join(work, "auto-synth")
-    synth(folder, SynthOptions(size=256 if quick else 512, lights=49, test_lights=12))
-    cases.append(("relume synth 8-bit", folder, os.path.join(folder, "Test")))
+    cases = synthrti_cases(data, 3 if quick else None)
+    cases += synth_case(work, "relume synth 8-bit", size=256 if quick else 512, lights=49, test_lights=12)
     rows = []
     for name, stack_dir, test_dir in cases:
         fixed = {b: built_row(stack_dir, test_dir, Options(basis=b), work) for b in ("hsh3", "hsh4")}
-        row = [name] + [f"{fixed[b][1]:.2f} / {fixed[b][2]:.1f}" for b in fixed]
+        row = [name] + [f"{r.db:.2f} / {r.bpp:.1f}" for r in fixed.values()]
         for target in (40, 35):
-            chosen, db, bpp = built_row(stack_dir, test_dir, Options(basis="auto", target_psnr=target), work)
-            row += [chosen, f"{db:.2f} / {bpp:.1f}"] + [_saving(bpp, fixed[b][2]) for b in fixed]
+            r = built_row(stack_dir, test_dir, Options(basis="auto", target_psnr=target), work)
+            row += [r.basis, f"{r.db:.2f} / {r.bpp:.1f}"] + [_saving(r.bpp, f.bpp) for f in fixed.values()]
         rows.append(row)
     header = ["stack", "hsh3 dB / bits/px", "hsh4 dB / bits/px"]
     for target in (40, 35):
@@ -385,10 +399,10 @@ def masking(data, quick, work):
         folder = os.path.join(work, f"mask-synth-{size}")
         synth(folder, SynthOptions(size=size, lights=25, test_lights=1, format="jpg", shadows=False))
         cases.append((f"relume synth {size}x{size}", folder))
-    for name, path in (("SynthRTI material1", ("synthrti-single-object1", "material1", "Dome")),
-                       ("neuralrti icon (real)", ("neuralrti-icon",))):
-        if os.path.isdir(os.path.join(data, *path)):
-            cases.append((name, os.path.join(data, *path)))
+    cases += [(name, dome) for name, dome, _ in synthrti_cases(data, 1)]
+    icon = os.path.join(data, "neuralrti-icon")
+    if os.path.isdir(icon):
+        cases.append(("neuralrti icon (real)", icon))
     rows = []
     for name, folder in cases:
         result = {}
@@ -396,8 +410,7 @@ def masking(data, quick, work):
             face_dir = os.path.join(work, "mask.face")
             info = build(folder, face_dir, Options(mask=mask))
             tiles = sum(row.count("1") for level in info["relume"]["levels"] for row in level["tiles"])
-            size = sum(os.path.getsize(os.path.join(r, f)) for r, _, fs in os.walk(face_dir) for f in fs)
-            result[mask] = (tiles, size, info["relume"]["mask"]["coverage"])
+            result[mask] = (tiles, folder_bytes(face_dir), info["relume"]["mask"]["coverage"])
             shutil.rmtree(face_dir)
         (t0, b0, _), (t1, b1, coverage) = result["none"], result["auto"]
         rows.append((name, f"{100 * coverage:.0f} %", f"{t0} -> {t1}", f"{b0:,} -> {b1:,}", f"{100 * (1 - b1 / b0):.0f} %"))
@@ -419,16 +432,10 @@ def image_contributions(face, lights=None):
 
 def planes(data, quick, work):
     """Whether any stored image carries nothing (the case for leaving it out)."""
-    cases = []
-    synthrti = os.path.join(data, "synthrti-single-object1")
-    if os.path.isdir(synthrti):
-        cases += [(f"SynthRTI {m}", os.path.join(synthrti, m, "Dome"))
-                  for m in sorted(os.listdir(synthrti))[: 2 if quick else None]]
-    folder = os.path.join(work, "planes-synth")
-    synth(folder, SynthOptions(size=256, lights=49, test_lights=1))
-    cases.append(("relume synth", folder))
+    cases = synthrti_cases(data, 2 if quick else None)
+    cases += synth_case(work, "relume synth", size=256, lights=49, test_lights=1)
     rows = []
-    for name, stack_dir in cases:
+    for name, stack_dir, _ in cases:
         for basis in ("hsh3", "hsh4"):
             face_dir = os.path.join(work, "planes.face")
             build(stack_dir, face_dir, Options(basis=basis))
@@ -441,19 +448,6 @@ def planes(data, quick, work):
         rows.append(("OpenLIME sample (Relight)", "hsh3", len(steps), f"{steps.min():.1f}", int((steps < 0.5).sum())))
     return table(("face", "basis", "images", "weakest image, most 8-bit steps it moves", "images under 0.5 step"),
                  rows)
-
-
-def built_row(stack_dir, test_dir, options, work):
-    """(basis, mean held-out PSNR of the built face, bits per pixel) for one build."""
-    face_dir = os.path.join(work, "row.face")
-    build(stack_dir, face_dir, options)
-    face = read_face(face_dir)
-    lights, truth = held_out(test_dir)
-    mask = truth_mask(stack_dir, face)
-    db = statistics.mean(psnr(np.clip(render_float(face, l)[0], 0, 1), t, mask) for l, t in zip(lights, truth))
-    size = sum(os.path.getsize(os.path.join(r, f)) for r, _, fs in os.walk(face_dir) for f in fs)
-    shutil.rmtree(face_dir)
-    return face.basis.name, db, 8 * size / (face.width * face.height)
 
 
 @contextmanager
