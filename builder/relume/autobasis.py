@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .bases import get_basis
-from .fit import LUMA, solver
+from .fit import LUMA, colour_ratio, solver
 from .mask import auto_mask
 from .stack import bands, native_type
 
@@ -68,8 +68,7 @@ def loo_psnr(samples, basis, lights, held=None):
     if basis.colorspace == "lrgb":
         y = samples @ LUMA.astype(np.float64) if c == 3 else samples[..., 0]
         residual = (y - hat @ y) / keep
-        mean = samples.mean(axis=0)
-        colour = mean / np.maximum(mean @ LUMA.astype(np.float64) if c == 3 else mean[..., 0], 1e-6)[..., None]
+        colour = colour_ratio(samples.mean(axis=0), fallback=1.0) if c == 3 else 1.0
         predicted = (y - residual)[..., None] * colour[None]
         error = samples - predicted
     else:

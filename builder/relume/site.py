@@ -22,7 +22,7 @@ from .manifest import read_face
 from .progress import bar
 from .render import render
 from .serve import WEB
-from .stack import open_stack
+from .stack import stack_files
 from .synth import write_rgba
 
 STAMP = "source.json"  # in each built face: what it was built from
@@ -64,8 +64,8 @@ def fingerprint(source):
     if source.face:
         files = [os.path.join(source.face, "info.json")]
     else:
-        stack = open_stack(source.stack)
-        files = [stack.lp_path, *stack.paths]
+        lp, paths = stack_files(source.stack)  # names only: read_collection has checked the images
+        files = [lp.path, *paths]
     stat = [(os.path.abspath(f), os.stat(f).st_size, os.stat(f).st_mtime_ns) for f in files]
     return {"builder": __version__, "basis": source.basis, "stack": source.stack, "face": source.face,
             "files": [list(s) for s in stat]}

@@ -63,15 +63,20 @@ def find_lp(stack):
     return stack
 
 
+def stack_files(stack):
+    """(parsed .lp, image paths in its order) of a stack, without opening an image."""
+    lp = read_lp(find_lp(stack))
+    folder = os.path.dirname(os.path.abspath(lp.path))
+    listing = _listing(folder)
+    return lp, [_resolve(lp, folder, listing, name, line) for name, line in zip(lp.names, lp.lines)]
+
+
 def open_stack(stack, encoding="auto"):
     """Find, parse and check a stack without decoding its pixels.
 
     encoding: 'auto' (from the first image's metadata), 'srgb' or 'linear'.
     """
-    lp = read_lp(find_lp(stack))
-    folder = os.path.dirname(os.path.abspath(lp.path))
-    listing = _listing(folder)
-    paths = [_resolve(lp, folder, listing, name, line) for name, line in zip(lp.names, lp.lines)]
+    lp, paths = stack_files(stack)
     specs = [_spec(p) for p in paths]
     first = specs[0]
     for path, spec in zip(paths[1:], specs[1:]):
@@ -84,7 +89,6 @@ def open_stack(stack, encoding="auto"):
         encoding = detect(first.getattribute("oiio:ColorSpace"), str(first.format) not in INTEGER_PEAKS)
     return Stack(lp.path, tuple(paths), lp.directions, first.width, first.height, channels, str(first.format),
                  encoding)
-
 
 
 def _listing(folder):

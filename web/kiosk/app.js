@@ -70,13 +70,7 @@ class App {
 
   shell() {
     this.root.replaceChildren();
-    const el = (tag, className, parent = this.root, attrs = {}) => {
-      const e = document.createElement(tag);
-      if (className) e.className = className;
-      Object.assign(e, attrs);
-      parent.appendChild(e);
-      return e;
-    };
+    const el = (tag, className, parent = this.root, attrs = {}) => parent.appendChild(Object.assign(h(tag, '', className), attrs));
     const header = el('header', 'bar');
     this.el = { header };
     this.el.home = el('button', 'nav home', header, { type: 'button', onclick: () => this.go({ screen: 'home' }) });

@@ -82,6 +82,7 @@ export class Viewer {
       this.renderer.release(tex.texture);
       this.loader.forget(key);
     });
+    this.wakeOnIdle = null; // any wake-up pending belongs to the previous face's loader
     this.loader = new TileLoader({
       fetchJob: fetchImages, maxInFlight: this.options.maxInFlight ?? 4, retries: this.options.retries ?? 3,
       onLoad: (key, bitmaps) => this.loaded(key, bitmaps), onError: (key, error) => this.failed(key, error),
@@ -296,7 +297,13 @@ export class Viewer {
 
   settle() {
     if (!this.isIdle()) {
-      this.loader.whenIdle().then(() => this.redraw());
+      // One wake-up per busy spell, not one per frame drawn while tiles arrive.
+      if (!this.wakeOnIdle) {
+        this.wakeOnIdle = this.loader.whenIdle().then(() => {
+          this.wakeOnIdle = null;
+          this.redraw();
+        });
+      }
       return;
     }
     this.message.textContent = '';
