@@ -44,7 +44,7 @@ def test_the_test_collection_is_valid(collection):
 def test_the_demo_collection_is_valid_against_the_schema():
     from relume.content import _schema, parse
 
-    tree, problems = parse(os.path.join(ROOT, "kiosk-content", "demo", "collection.xml"))
+    tree, problems, _ = parse(os.path.join(ROOT, "kiosk-content", "demo", "collection.xml"))
     assert problems == [] and _schema().validate(tree), _schema().error_log
 
 

@@ -63,29 +63,24 @@ class ContentErrors(Exception):
         super().__init__("\n".join(f"{path}:{p.line}:{p.column}: {p.message}" for p in problems))
 
 
-def read_collection(path, check_faces=True):
-    """The validated collection at ``path``; ContentErrors lists every problem.
-
-    check_faces: also open each face's stack or manifest (to check hotspots
-    against its size); ``relume site`` needs that, an editor's quick check may not.
-    """
-    tree, problems = parse(path)
+def read_collection(path):
+    """The validated collection at ``path``; ContentErrors lists every problem."""
+    tree, problems, lines = parse(path)
     if tree is None:
         raise ContentErrors(path, problems)
     schema = _schema()
-    lines = _source_lines(path)
     if not schema.validate(tree):
         problems += [Problem(e.line, _schema_column(e, lines), _schema_message(e.message)) for e in schema.error_log]
         raise ContentErrors(path, problems)
     collection = Collection(os.path.abspath(path))
-    problems += _cross_check(tree.getroot(), collection, lines, check_faces)
+    problems += _cross_check(tree.getroot(), collection, lines)
     if problems:
         raise ContentErrors(path, sorted(problems, key=lambda p: (p.line, p.column)))
     return collection
 
 
 def parse(path):
-    """(tree or None, problems): well-formedness, with entities and DTDs refused."""
+    """(tree or None, problems, source lines): well-formedness, with entities and DTDs refused."""
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
                              huge_tree=False)
     try:
@@ -93,16 +88,16 @@ def parse(path):
             data = f.read()
     except OSError as e:
         raise InputError(path, f"cannot read ({e.strerror})")
+    lines = data.decode("utf-8", errors="replace").split("\n")
     try:
         tree = etree.fromstring(data, parser).getroottree()
     except etree.XMLSyntaxError as e:
-        entries = list(e.error_log) or []
-        problems = [Problem(x.line, x.column or 1, x.message) for x in entries] or \
+        problems = [Problem(x.line, x.column or 1, x.message) for x in e.error_log] or \
             [Problem(e.position[0], e.position[1] or 1, e.msg)]
-        return None, problems
+        return None, problems, lines
     if tree.docinfo.doctype:
-        return None, [Problem(1, 1, "a DOCTYPE is not allowed (collections use no DTD or entities)")]
-    return tree, []
+        return None, [Problem(1, 1, "a DOCTYPE is not allowed (collections use no DTD or entities)")], lines
+    return tree, [], lines
 
 
 _SCHEMA = None
@@ -124,21 +119,20 @@ def _schema_message(message):
 def _schema_column(error, lines):
     """libxml2 gives schema errors a line only: point at the element it names."""
     found = re.match(r"Element '(?:\{[^}]*\})?([\w:-]+)'", error.message)
-    text = lines[error.line - 1] if 0 < error.line <= len(lines) else ""
-    return (text.find(f"<{found.group(1)}") + 1 or 1) if found else (error.column or 1)
+    return _tag_column(lines, error.line, found.group(1)) if found else (error.column or 1)
 
 
-def _source_lines(path):
-    with open(path, encoding="utf-8", errors="replace") as f:
-        return f.read().split("\n")
+def _tag_column(lines, line, tag):
+    """1-based column of ``<tag`` on a source line (1 where it is not found)."""
+    text = lines[line - 1] if 0 < line <= len(lines) else ""
+    return text.find(f"<{tag}") + 1 or 1
 
 
 def _at(element, lines, attribute=None):
     """(line, column) of an element's start tag, or of one of its attributes."""
     line = element.sourceline or 1
-    text = lines[line - 1] if line - 1 < len(lines) else ""
-    tag = etree.QName(element).localname
-    column = text.find(f"<{tag}") + 1 or 1
+    text = lines[line - 1] if 0 < line <= len(lines) else ""
+    column = _tag_column(lines, line, etree.QName(element).localname)
     if attribute:
         found = re.search(rf"\b{re.escape(attribute)}\s*=", text[column - 1:])
         if found:
@@ -146,7 +140,7 @@ def _at(element, lines, attribute=None):
     return line, column
 
 
-def _cross_check(root, collection, lines, check_faces):
+def _cross_check(root, collection, lines):
     problems = []
 
     def problem(element, message, attribute=None):
@@ -191,7 +185,7 @@ def _cross_check(root, collection, lines, check_faces):
             source = _face_source(coin, face, folder, problem)
             if source:
                 collection.faces.append(source)
-                size = _face_size(source, face, problem) if check_faces else None
+                size = _face_size(source, face, problem)
                 for hotspot in face.findall("hotspot"):
                     _check_hotspot(hotspot, size, problem)
     return problems
