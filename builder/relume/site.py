@@ -36,17 +36,22 @@ def build_site(content_path, out):
     out = os.path.abspath(out)
     built = reused = 0
     with folder_beside(out) as tmp:
-        shutil.copytree(WEB, tmp, dirs_exist_ok=True, ignore=shutil.ignore_patterns("*.test.*"))
+        shutil.copytree(WEB, tmp, dirs_exist_ok=True)
         _copy_content(collection, os.path.join(tmp, "content"))
         os.makedirs(os.path.join(tmp, "thumbs"))
         for source in bar(collection.faces, desc="faces"):
             target = os.path.join(tmp, "faces", source.name)
-            if _reuse(source, os.path.join(out, "faces", source.name), target):
+            thumb = os.path.join("thumbs", f"{source.name}.png")
+            stamp = fingerprint(source)
+            if _reuse(stamp, os.path.join(out, "faces", source.name), target):
                 reused += 1
+                if os.path.isfile(os.path.join(out, thumb)):
+                    _link_or_copy(os.path.join(out, thumb), os.path.join(tmp, thumb))
+                    continue
             else:
-                _make_face(source, target)
+                _make_face(source, stamp, target)
                 built += 1
-            _thumbnail(target, os.path.join(tmp, "thumbs", f"{source.name}.png"))
+            _thumbnail(target, os.path.join(tmp, thumb))
     return f"{len(collection.faces)} faces ({built} built, {reused} reused), {len(collection.media)} media files"
 
 
@@ -66,31 +71,31 @@ def fingerprint(source):
     else:
         lp, paths = stack_files(source.stack)  # names only: read_collection has checked the images
         files = [lp.path, *paths]
-    stat = [(os.path.abspath(f), os.stat(f).st_size, os.stat(f).st_mtime_ns) for f in files]
+    stats = [(os.path.abspath(f), os.stat(f)) for f in files]
     return {"builder": __version__, "basis": source.basis, "stack": source.stack, "face": source.face,
-            "files": [list(s) for s in stat]}
+            "files": [[path, st.st_size, st.st_mtime_ns] for path, st in stats]}
 
 
-def _reuse(source, old, target):
-    """Link the old site's face into the new one if it was built from the same inputs."""
+def _reuse(stamp, old, target):
+    """Link the old site's face into the new one if it was built from the inputs ``stamp`` names."""
     try:
         with open(os.path.join(old, STAMP), encoding="utf-8") as f:
-            stamp = json.load(f)
+            old_stamp = json.load(f)
     except (OSError, ValueError):
         return False
-    if stamp != fingerprint(source):
+    if old_stamp != stamp:
         return False
     shutil.copytree(old, target, copy_function=_link_or_copy)
     return True
 
 
-def _make_face(source, target):
+def _make_face(source, stamp, target):
     if source.face:
         shutil.copytree(source.face, target, copy_function=_link_or_copy)
     else:
         build(source.stack, target, Options(basis=source.basis))
     with open(os.path.join(target, STAMP), "w", encoding="utf-8") as f:
-        json.dump(fingerprint(source), f, indent=1)
+        json.dump(stamp, f, indent=1)
 
 
 def _link_or_copy(src, dst):
