@@ -22,6 +22,17 @@ def relume(*args, cwd=None):
                           cwd=cwd, timeout=600)
 
 
+def assert_refused(result, *words, tmp_path=None, before=None):
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert "Traceback" not in result.stderr
+    for w in words:
+        assert w in lines[0], lines[0]
+    if tmp_path is not None:
+        assert sorted(os.listdir(tmp_path)) == before
+
+
 @pytest.fixture(scope="session")
 def small_stack(tmp_path_factory):
     """A 96x96 synthetic coin, 25 dome lights, PNG, with ground truth."""

@@ -5,7 +5,7 @@ import shutil
 
 import pytest
 
-from conftest import relume
+from conftest import assert_refused, relume
 from relume.synth import SynthOptions, synth
 
 
@@ -15,17 +15,6 @@ def stack(tmp_path, small_stack):
     folder = tmp_path / "stack"
     shutil.copytree(small_stack, folder)
     return folder
-
-
-def assert_refused(result, *words, tmp_path=None, before=None):
-    assert result.returncode == 2, result.stderr
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1, result.stderr
-    assert "Traceback" not in result.stderr
-    for w in words:
-        assert w in lines[0], lines[0]
-    if tmp_path is not None:
-        assert sorted(os.listdir(tmp_path)) == before
 
 
 def lp_lines(stack):

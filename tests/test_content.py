@@ -1,6 +1,7 @@
 """The collection XML: schema, `relume validate` (every kind of error, with
 its line), and `relume site` (what it writes, and reuse of unchanged faces)."""
 
+import json
 import os
 import re
 
@@ -69,6 +70,8 @@ def test_malformed_xml_names_the_line_and_column(collection):
     ('<circle x="64" y="64" r="20"/>', '<circle x="120" y="64" r="20"/>', 'x="120"', "reaches outside its face (128x128 px)"),
     ('light="-0.6 0.3 0.742"', 'light="-0.6 0.3 -0.742"', "-0.742", "light must point toward the viewer"),
     ('stack="stacks/beta-obverse"', 'stack="stacks/gamma"', "stacks/gamma", "no such file or folder"),
+    ('stack="stacks/beta-obverse"', 'fitted="stacks/beta-obverse"', 'fitted="stacks', "not a .rti or .ptm file"),
+    ('stack="stacks/beta-obverse"', 'fitted="media/legend.svg" basis="ptm"', 'fitted="media', "basis= is for stacks"),
     ('<languages>en de</languages>', '<languages>de</languages>', "<languages>", "default language 'en' is not among"),
 ])
 def test_each_kind_of_error_names_its_line(collection, old, new, needle, message):
@@ -138,6 +141,20 @@ def test_site_reuses_unchanged_faces_and_rebuilds_changed_ones(collection, tmp_p
     edit(collection, '<source stack="stacks/beta-obverse"/>', '<source stack="stacks/beta-obverse" basis="ptm"/>')
     third = relume("site", collection, "--out", out)
     assert "3 faces (2 built, 1 reused)" in third.stdout, third.stdout
+
+
+def test_a_face_fitted_by_another_tool_is_tiled_into_the_site(collection, tmp_path):
+    """An RTIBuilder-style .rti named with fitted= keeps its basis; its size checks the hotspots."""
+    stack = tmp_path / "content" / "stacks" / "beta-obverse"
+    rti = tmp_path / "content" / "beta.rti"
+    assert relume("build", stack, "--basis", "hsh2", "--out", tmp_path / "beta.face").returncode == 0
+    assert relume("export", tmp_path / "beta.face", "-o", rti).returncode == 0
+    edit(collection, '<source stack="stacks/beta-obverse"/>', '<source fitted="beta.rti"/>')
+    result = relume("site", collection, "--out", tmp_path / "site")
+    assert result.returncode == 0, result.stderr
+    info = json.loads((tmp_path / "site" / "faces" / "beta-obverse" / "info.json").read_text())
+    assert info["relume"]["basis"] == "hsh2" and info["relume"]["stack"]["format"].startswith(".rti")
+    assert (tmp_path / "site" / "thumbs" / "beta-obverse.png").is_file()
 
 
 def test_an_invalid_collection_writes_no_site(collection, tmp_path):

@@ -1,7 +1,8 @@
-"""``relume build``: a stack in, a tiled relightable face out.
+"""``relume build``: a stack (or fitted input) in, a tiled relightable face out.
 
 stack -> fit (+ normals, albedo) -> mask -> pyramid -> quantise -> tiles ->
-manifest, streamed in bands of rows. Everything is written into a hidden
+manifest, streamed in bands of rows; fitted input (``.rti``, ``.ptm``, a
+face folder) enters at the same place as the fit's output (``sources``). Everything is written into a hidden
 temporary folder beside the destination and renamed into place at the end,
 so a failed or interrupted build leaves the old face (or nothing) behind.
 """
@@ -19,27 +20,28 @@ from threadpoolctl import threadpool_limits
 from . import __version__
 from .atomic import folder_beside
 from .autobasis import BUILD_MARGIN_DB, choose_basis
-from .bases import THETA_MAX, get_basis
-from .derive import band_surface, colour_albedo
+from .bases import get_basis
+from .coefficients import is_fitted, open_coefficients
 from .errors import InputError
-from .fit import LUMA, fit_band, solver
+from .fit import LUMA, solver
 from .manifest import DEQUANTISE, MANIFEST, encode_tiles, openlime_material, write_manifest
 from .mask import auto_mask, file_mask
 from .progress import bar, warn
 from .pyramid import Planes, build_levels, mask_levels
-from .scratch import Scratch
 from .quantise import choose_ranges, dequantise, quantise
-from .stack import band_rows, bands, native_type, open_stack
+from .sources import FittedSource, StackSource
+from .stack import open_stack
 from .tiles import (FORMATS, JPEG_QUALITY, OVERLAP, TILE_SIZE, dzi_xml, grid, present, read_tile, tile_box,
                     tile_path, write_tile)
 
+DEFAULT_BASIS = "hsh3"
 SAMPLES = 2**14  # pixels sampled to choose the quantisation ranges
 AUTO_QUALITIES = (95, 90, 85, 80, 75)  # JPEG qualities 'auto' tries below the default, finest first
 
 
 @dataclass(frozen=True)
 class Options:
-    basis: str = "hsh3"
+    basis: str = None  # None: hsh3 for a stack, the input's own for fitted input
     format: str = "auto"  # 'auto' (see tile_format), 'jpg', 'png' or 'webp'
     mask: str = None  # a mask image, 'auto', or 'none'
     tile_size: int = TILE_SIZE
@@ -49,16 +51,21 @@ class Options:
     jpeg_quality: int = JPEG_QUALITY  # 'auto' bases lower it while the target holds
 
 
-def build(stack_path, out, options=Options(), timings=None):
-    """Build the face of ``stack_path`` into folder ``out``; returns its manifest.
+def build(source, out, options=Options(), timings=None):
+    """Build the face of ``source`` into folder ``out``; returns its manifest.
 
+    source: a stack (a ``.lp`` file or a folder holding one), or fitted
+    input (a ``.rti`` or ``.ptm`` file, or a face folder), whose coefficients
+    are tiled as they are.
     timings: a dict to receive the seconds spent in each stage (for ``bench``).
     """
     if options.format not in ("auto",) + FORMATS:
         raise InputError(out, f"unknown tile format {options.format!r} (known: auto, {', '.join(FORMATS)})")
-    if options.basis != "auto":
-        _basis(stack_path, options.basis)  # an unknown name fails before any reading
-    stack = open_stack(stack_path, options.encoding)
+    if is_fitted(source):
+        return _build_fitted(source, out, options, timings)
+    if options.basis not in ("auto", None):
+        _basis(source, options.basis)  # an unknown name fails before any reading
+    stack = open_stack(source, options.encoding)
     given_mask = _given_mask(options.mask, stack)
     _check_destination(out)
     basis, choice = _chosen_basis(stack, given_mask, options)
@@ -66,10 +73,27 @@ def build(stack_path, out, options=Options(), timings=None):
     solve = solver(basis.weights(stack.lights), basis.name)
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
+    return _build_with(StackSource(stack, basis, solve, options.band_rows), out, given_mask, options, timings,
+                       choice, stack=stack)
+
+
+def _build_fitted(path, out, options, timings):
+    coefficients = open_coefficients(path)
+    basis = coefficients.basis
+    if options.basis not in (None, basis.name):
+        raise InputError(path, f"holds {basis.name} coefficients, which a build keeps as they are; "
+                               f"drop --basis (or pass --basis {basis.name})")
+    given_mask = _given_mask(options.mask, coefficients)
+    _check_destination(out)
+    options = replace(options, basis=basis.name, format=tile_format(basis, options.format))
+    return _build_with(FittedSource(coefficients), out, given_mask, options, timings)
+
+
+def _build_with(source, out, given_mask, options, timings, choice=None, stack=None):
     # The build already keeps the cores busy with its own threads (reader,
     # fit, normals, tiles); BLAS threads on top of them halve the speed.
     with folder_beside(out) as tmp, threadpool_limits(limits=1, user_api="blas"):
-        return _build_into(tmp, stack, basis, solve, given_mask, options, _Clock(timings), choice)
+        return _build_into(tmp, source, given_mask, options, _Clock(timings), choice, stack)
 
 
 def tile_format(basis, requested="auto"):
@@ -89,10 +113,10 @@ def _basis(stack_path, name):
 
 
 def _chosen_basis(stack, given_mask, options):
-    """(Basis, how it was chosen or None): the named basis, or for 'auto' the
-    smallest that meets the target at leave-one-out lights."""
+    """(Basis, how it was chosen or None): the named basis (hsh3 when none
+    is), or for 'auto' the smallest that meets the target at leave-one-out lights."""
     if options.basis != "auto":
-        return get_basis(options.basis), None
+        return get_basis(options.basis or DEFAULT_BASIS), None
     name, scores = choose_basis(stack, options.target_psnr, given_mask)
     met = scores[name] >= options.target_psnr + BUILD_MARGIN_DB
     if not met:
@@ -129,12 +153,13 @@ class _Clock:
         self.last = now
 
 
-def _build_into(folder, stack, basis, solve, given_mask, options, clock, choice=None):
+def _build_into(folder, source, given_mask, options, clock, choice=None, stack=None):
     work = os.path.join(folder, ".work")
     os.makedirs(work)
+    basis = source.basis
     nrelight = 3 * basis.images
-    planes = Planes(os.path.join(work, "level.f32"), stack.height, stack.width, nrelight + 6)
-    mean, sampled, stride = _fit_pass(stack, basis, solve, planes, options)
+    planes = Planes(os.path.join(work, "level.f32"), source.height, source.width, nrelight + 6)
+    mean, sampled, stride = _fit_pass(source, planes)
     clock.lap("decode, fit, normals")
     mask = given_mask if given_mask is not None else auto_mask(mean)
     del mean
@@ -153,66 +178,31 @@ def _build_into(folder, stack, basis, solve, given_mask, options, clock, choice=
     for level in levels:
         level.remove()
     shutil.rmtree(work)
-    info = _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, level_info, options, choice)
+    info = _manifest(source, mask, given_mask, layers, scale, bias, rms, level_info, options, choice)
     for name in (n for layer in layers.values() for n in layer["images"]):
         with open(os.path.join(folder, f"{name}.dzi"), "w") as f:
-            f.write(dzi_xml(stack.width, stack.height, options.format, options.tile_size, OVERLAP))
+            f.write(dzi_xml(source.width, source.height, options.format, options.tile_size, OVERLAP))
     write_manifest(folder, info)
     clock.lap("manifest")
     return info
 
 
-def _fit_pass(stack, basis, solve, planes, options):
-    """Fit the stack band by band into ``planes``.
+def _fit_pass(source, planes):
+    """Every band of ``source`` into ``planes``.
 
     Returns the mean luminance (H, W), for the mask, and a grid sample of
     the planes (every ``stride``-th pixel, with its row numbers), for the
     quantisation ranges.
     """
-    mean = np.empty((stack.height, stack.width), np.float32)
-    stride = max(1, math.ceil(math.sqrt(stack.width * stack.height / SAMPLES)))
+    mean = np.empty((source.height, source.width), np.float32)
+    stride = max(1, math.ceil(math.sqrt(source.width * source.height / SAMPLES)))
     sampled = []
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        fitter = _BandFitter(stack, basis, solve, pool)
-        for y0, y1, band in bar(bands(stack, options.band_rows), total=_band_total(stack, options), desc="fit"):
-            rows, colour = fitter.fit(band)
-            planes.append(rows)
-            mean[y0:y1] = colour @ LUMA
-            first = (-y0) % stride
-            sampled.append((np.arange(y0 + first, y1, stride), rows[first::stride, ::stride].copy()))
+    for y0, y1, rows, colour in bar(source.bands(), total=source.band_count, desc="fit"):
+        planes.append(rows)
+        mean[y0:y1] = colour @ LUMA
+        first = (-y0) % stride
+        sampled.append((np.arange(y0 + first, y1, stride), rows[first::stride, ::stride].copy()))
     return mean, sampled, stride
-
-
-class _BandFitter:
-    """Fits bands into planes in two stages that run on both cores: a worker
-    thread converts the samples to float and fits them (BLAS), while the
-    calling thread ranks the bytes for the normals."""
-
-    def __init__(self, stack, basis, solve, pool):
-        self.stack, self.basis, self.solve, self.pool = stack, basis, solve, pool
-        self.peak = native_type(stack)[2]
-        self.scratch = Scratch()  # the calling thread's
-
-    def fit(self, band):
-        """(rows (h, W, planes) float32, mean colour (h, W, 3)) of one band.
-
-        The rows are a buffer reused by the next call: copy what you keep.
-        """
-        n, h, w, _ = band.shape
-        rows = self.scratch.get("planes", (h, w, 3 * self.basis.images + 6), np.float32)
-        fitted = self.pool.submit(self._coefficients, band, rows)
-        normal, albedo_y = band_surface(band, self.peak, self.stack.encoding, self.stack.lights, self.scratch)
-        rows[..., -6:-3] = normal
-        colour = fitted.result()
-        rows[..., -3:] = colour_albedo(albedo_y, colour, self.stack.encoding)
-        return rows, colour
-
-    def _coefficients(self, band, rows):
-        return fit_band(band, self.peak, self.basis, self.solve, out=rows)[1]
-
-
-def _band_total(stack, options):
-    return math.ceil(stack.height / (options.band_rows or band_rows(stack)))
 
 
 def _ranges(samples, mask, stride, nrelight):
@@ -327,7 +317,8 @@ def jpeg_plane_rms(tiles, scale, bias, quality, work):
     return np.sqrt(squared / max(count, 1))
 
 
-def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, levels, options, choice):
+def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, options, choice):
+    basis = source.basis
     nrelight = 3 * basis.images
     relume_layers = {
         name: {"images": layer["images"], "scale": [float(v) for v in scale[layer["planes"]]],
@@ -335,35 +326,30 @@ def _manifest(stack, basis, solve, mask, given_mask, layers, scale, bias, rms, l
         for name, layer in layers.items()
     }
     relume_layers["normals"]["encoding"] = "unit normal xyz (x right, y up, z toward the camera)"
-    relume_layers["albedo"]["encoding"] = f"rgb reflectance, {stack.encoding} like the stack"
+    relume_layers["albedo"]["encoding"] = f"rgb reflectance, {source.encoding} like the stack"
     relume_layers["relight"]["rule"] = basis.name
+    fit, stack = source.records()
     return {
-        "width": stack.width, "height": stack.height, "format": options.format,
+        "width": source.width, "height": source.height, "format": options.format,
         "type": basis.family, "colorspace": basis.colorspace, "nplanes": nrelight,
-        "lights": [round(float(v), 6) for v in stack.lights.ravel()],
+        "lights": [round(float(v), 6) for v in source.lights.ravel()],
         "materials": [openlime_material(scale[:nrelight], bias[:nrelight])],
         "relume": {
             "version": 1, "builder": f"relume {__version__}",
             "basis": basis.name, "terms": basis.terms, "storage": list(basis.storage),
-            "theta_max": THETA_MAX, "dequantise": DEQUANTISE,
+            "theta_max": source.theta_max, "dequantise": DEQUANTISE,
             "tile_size": options.tile_size, "overlap": OVERLAP, "layout": "deepzoom, level 0 is 1x1 px",
             "tile_quality": options.jpeg_quality if options.format == "jpg" else "lossless",
             "levels": levels, "layers": relume_layers,
             "mask": {"source": "auto" if given_mask is None else str(options.mask),
                      "coverage": round(float(mask.mean()), 4)},
             "basis_choice": choice or {"requested": basis.name},
-            "fit": {"lights": stack.count, "condition": _finite(solve.condition),
-                    "regularisation": solve.regularisation, "warnings": solve.warnings},
+            "fit": fit,
             "quantisation": {"rms": [float(v) for v in rms],
-                             "relit_psnr_estimate": _relit_psnr(basis, stack.lights, rms[:nrelight])},
-            "stack": {"images": stack.count, "pixel_format": stack.bits, "channels": stack.channels,
-                      "encoding": stack.encoding},
+                             "relit_psnr_estimate": _relit_psnr(basis, source.lights, rms[:nrelight])},
+            "stack": stack,
         },
     }
-
-
-def _finite(value):
-    return float(value) if math.isfinite(value) else None
 
 
 def _relit_psnr(basis, lights, rms):

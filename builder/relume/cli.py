@@ -77,10 +77,12 @@ def _parser():
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     b = sub.add_parser("build", help="fit a stack and write a tiled face")
-    b.add_argument("stack", help=".lp light file, or a folder holding exactly one")
+    b.add_argument("stack", help=".lp light file or a folder holding exactly one; or fitted input: "
+                                 "a .rti or .ptm file, or a face folder (Relume's, Relight's)")
     b.add_argument("--out", help="face folder (default: STACK's folder name + '.face')")
-    b.add_argument("--basis", default="hsh3", choices=["auto", *BASES],
-                   help="a basis, or 'auto': the smallest that meets --target-psnr at leave-one-out lights")
+    b.add_argument("--basis", choices=["auto", *BASES],
+                   help="a basis (default hsh3; fitted input keeps its own), or 'auto': the smallest that "
+                        "meets --target-psnr at leave-one-out lights")
     b.add_argument("--target-psnr", type=float, default=40.0, metavar="DB",
                    help="for --basis auto (default 40 dB)")
     b.add_argument("--format", default="auto", choices=("auto",) + FORMATS,
@@ -91,8 +93,8 @@ def _parser():
                    help="how the images encode light (auto: from their metadata; for the normals)")
     b.set_defaults(run=_build)
 
-    r = sub.add_parser("render", help="relight a face from its tiles")
-    r.add_argument("face")
+    r = sub.add_parser("render", help="relight a face from its tiles (or a .rti or .ptm file)")
+    r.add_argument("face", help="a face folder, or a .rti or .ptm file")
     r.add_argument("--light", nargs=3, type=float, metavar=("LX", "LY", "LZ"), default=(0.0, 0.0, 1.0))
     r.add_argument("-o", "--output", required=True, help="PNG to write")
     r.add_argument("--level", type=int, help="Deep Zoom level (default: full resolution)")
@@ -101,7 +103,14 @@ def _parser():
                    help="the specular mode's diffuse and specular weights and exponent")
     r.set_defaults(run=_render)
 
-    i = sub.add_parser("info", help="what a face holds")
+    e = sub.add_parser("export", help="write a face (or a fitted file) as .rti or .ptm, for RTIViewer")
+    e.add_argument("face", help="a face folder, or a .rti or .ptm file")
+    e.add_argument("-o", "--output", required=True, help="FILE.rti (HSH faces) or FILE.ptm (ptm, lptm faces)")
+    e.add_argument("--jpeg", action="store_true", help="JPEG-compressed .ptm planes (PTM_FORMAT_JPEG_RGB/LRGB)")
+    e.add_argument("--quality", type=int, default=90, help="JPEG quality with --jpeg (default 90)")
+    e.set_defaults(run=_export)
+
+    i = sub.add_parser("info", help="what a face (or a .rti or .ptm file) holds")
     i.add_argument("face")
     i.add_argument("--json", action="store_true", help="print the summary as JSON")
     i.set_defaults(run=_info)
@@ -161,7 +170,12 @@ def _build(args):
 
 
 def default_face(stack):
-    """Where a face goes without --out: beside the stack's folder, as NAME.face."""
+    """Where a face goes without --out: beside the stack's folder (or the
+    fitted file), as NAME.face."""
+    from .coefficients import FILE_SUFFIXES
+
+    if stack.lower().endswith(FILE_SUFFIXES):
+        return os.path.splitext(os.path.abspath(stack))[0] + ".face"
     folder = stack if os.path.isdir(stack) else os.path.dirname(os.path.abspath(stack))
     return os.path.abspath(folder).rstrip(os.sep) + ".face"
 
@@ -173,27 +187,68 @@ def _summary_line(info):
 
 
 def _render(args):
-    from .manifest import read_face
-    from .render import render
+    from .coefficients import FILE_SUFFIXES
     from .synth import write_rgba
 
     light = np.array(args.light, np.float64)
     if not np.all(np.isfinite(light)) or np.linalg.norm(light) < 1e-9:
         raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
-    face = read_face(args.face)
-    rgba = render(face, light / np.linalg.norm(light), args.level, args.mode, args.specular)
+    light = light / np.linalg.norm(light)
+    if args.face.lower().endswith(FILE_SUFFIXES):
+        rgba = _render_file(args, light)
+    else:
+        from .manifest import read_face
+        from .render import render
+
+        rgba = render(read_face(args.face), light, args.level, args.mode, args.specular)
     write_rgba(args.output, rgba)
     print(f"{args.output}: {rgba.shape[1]}x{rgba.shape[0]}")
 
 
+def _render_file(args, light):
+    from .coefficients import open_coefficients
+    from .render import render_coefficients
+
+    if args.level is not None:
+        raise InputError(args.face, "a .rti or .ptm file holds one level; build it into a face for --level")
+    if args.mode != "relight":
+        raise InputError(args.face, f"--mode {args.mode} needs the derived layers of a face: relume build "
+                                    f"{args.face} --out FACE, then render FACE")
+    return render_coefficients(open_coefficients(args.face), light)
+
+
+def _export(args):
+    from .export import export
+
+    print(f"{args.output}: {export(args.face, args.output, args.jpeg, args.quality)}")
+
+
 def _info(args):
+    from .coefficients import FILE_SUFFIXES
     from .manifest import read_face
 
+    if args.face.lower().endswith(FILE_SUFFIXES):
+        return _file_info(args)
     face = read_face(args.face)
     if args.json:
         print(json.dumps(face_summary(face), indent=1))
     else:
         print_info(face)
+
+
+def _file_info(args):
+    from .coefficients import open_coefficients
+
+    c = open_coefficients(args.face)
+    summary = {"path": c.path, "format": c.kind, "width": c.width, "height": c.height, "basis": c.basis.name,
+               "bytes": os.path.getsize(c.path)}
+    if args.json:
+        print(json.dumps(summary, indent=1))
+        return
+    print(f"file      {c.path} ({c.kind})")
+    print(f"size      {c.width} x {c.height} px")
+    print(f"basis     {c.basis.name} ({c.basis.family}, {c.basis.colorspace}, {c.basis.terms} terms)")
+    print(f"bytes     {summary['bytes']:,} ({8 * summary['bytes'] / (c.width * c.height):.2f} bits per pixel)")
 
 
 def print_info(face):

@@ -14,6 +14,7 @@ import re
 from lxml import etree
 
 from .bases import BASES
+from .coefficients import is_fitted
 from .errors import InputError
 
 SCHEMA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "kiosk-content", "collection.xsd")
@@ -35,13 +36,15 @@ class Problem:
 
 @dataclass
 class FaceSource:
-    """One coin face to put in the site: built from a stack, or a built face."""
+    """One coin face to put in the site: built from a stack or from a file
+    fitted elsewhere, or a built face."""
 
     coin: str
     side: str
     stack: str = None  # absolute path of a .lp file or a folder with one
+    fitted: str = None  # absolute path of a .rti or .ptm file, or a Relight folder
     face: str = None  # absolute path of a built face
-    basis: str = "hsh3"
+    basis: str = None  # None: the default (hsh3) for a stack
 
     @property
     def name(self):
@@ -221,20 +224,29 @@ def _relative_file(element, attribute, folder, problem):
     return os.path.relpath(full, os.path.realpath(folder))
 
 
+SOURCES = ("stack", "fitted", "face")
+
+
 def _face_source(coin, face, folder, problem):
     source = face.find("source")
-    given = [k for k in ("stack", "face") if source.get(k)]
+    given = [k for k in SOURCES if source.get(k)]
     if len(given) != 1:
-        problem(source, "a source names exactly one of stack= or face=")
+        problem(source, "a source names exactly one of stack=, fitted= or face=")
         return None
     kind = given[0]
     path = os.path.normpath(os.path.join(folder, source.get(kind)))
-    basis = source.get("basis", "hsh3")
-    if basis not in BASES:
+    basis = source.get("basis")
+    if basis is not None and kind != "stack":
+        problem(source, f"basis= is for stacks: a {kind} source keeps the basis it was fitted with", "basis")
+        return None
+    if basis is not None and basis not in BASES:
         problem(source, f"unknown basis {basis!r} (known: {', '.join(BASES)})", "basis")
         return None
-    if kind == "stack" and not (os.path.isfile(path) or os.path.isdir(path)):
-        problem(source, f"stack={source.get(kind)!r}: no such file or folder", kind)
+    if kind != "face" and not (os.path.isfile(path) or os.path.isdir(path)):
+        problem(source, f"{kind}={source.get(kind)!r}: no such file or folder", kind)
+        return None
+    if kind == "fitted" and not is_fitted(path):
+        problem(source, f"fitted={source.get(kind)!r}: not a .rti or .ptm file or a Relight folder", kind)
         return None
     if kind == "face" and not os.path.isfile(os.path.join(path, "info.json")):
         problem(source, f"face={source.get(kind)!r}: not a built face (no info.json)", kind)
@@ -244,6 +256,7 @@ def _face_source(coin, face, folder, problem):
 
 def _face_size(source, face, problem):
     """(width, height) of a face's images, or None (with a problem) if unreadable."""
+    from .coefficients import open_coefficients
     from .stack import open_stack
 
     element = face.find("source")
@@ -252,8 +265,8 @@ def _face_size(source, face, problem):
             with open(os.path.join(source.face, "info.json"), encoding="utf-8") as f:
                 info = json.load(f)
             return int(info["width"]), int(info["height"])
-        stack = open_stack(source.stack)
-        return stack.width, stack.height
+        found = open_coefficients(source.fitted) if source.fitted else open_stack(source.stack)
+        return found.width, found.height
     except InputError as e:
         problem(element, f"{e}")
     except (OSError, ValueError, KeyError) as e:

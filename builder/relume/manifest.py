@@ -8,6 +8,7 @@ under ``relume``, where a value is ``byte / 255 * scale + bias``. ``read_face``
 turns either kind of face into one ``Face`` in Relume's convention.
 """
 
+from contextlib import contextmanager
 from dataclasses import dataclass
 import json
 import math
@@ -99,19 +100,31 @@ def write_manifest(folder, info):
 
 def read_face(path):
     """Open a face folder (or its info.json): Relume's or Relight/OpenLIME's."""
+    folder, manifest, info = read_manifest(path)
+    with manifest_fields(manifest):
+        return _relume_face(folder, info) if "relume" in info else _openlime_face(folder, info)
+
+
+def read_manifest(path):
+    """(folder, manifest path, parsed info.json) of a face folder or its info.json."""
     folder = os.path.dirname(path) if os.path.basename(path) == MANIFEST else path
     manifest = os.path.join(folder, MANIFEST)
     if not os.path.isfile(manifest):
         raise InputError(path, "not a face: no info.json")
     try:
         with open(manifest, encoding="utf-8") as f:
-            info = json.load(f)
+            return folder, manifest, json.load(f)
     except (OSError, UnicodeDecodeError) as e:
         raise InputError(manifest, f"cannot read manifest ({e})")
     except json.JSONDecodeError as e:
         raise InputError(manifest, f"malformed JSON: {e.msg}", e.lineno)
+
+
+@contextmanager
+def manifest_fields(manifest):
+    """Turn a missing or mistyped field of ``manifest`` into one InputError."""
     try:
-        return _relume_face(folder, info) if "relume" in info else _openlime_face(folder, info)
+        yield
     except (KeyError, TypeError, ValueError) as e:
         raise InputError(manifest, f"manifest is missing or has a wrong field ({e})")
 
@@ -128,18 +141,27 @@ def _relume_face(folder, info):
 
 
 def _openlime_face(folder, info):
+    basis, layer = openlime_layer(info)
+    dzi = _read_dzi(os.path.join(folder, layer.images[0] + ".dzi"))
+    fmt = info.get("format", dzi["format"])
+    levels = _levels_on_disk(folder, layer.images[0], info["width"], info["height"], dzi["size"], fmt)
+    return Face(folder, info["width"], info["height"], basis, OPENLIME_THETA_MAX, dzi["size"], dzi["overlap"],
+                fmt, levels, {"relight": layer}, info)
+
+
+def openlime_layer(info):
+    """(Basis, relight Layer in Relume's dequantisation) of a Relight/OpenLIME manifest."""
     basis = _openlime_basis(info)
     nplanes = int(info["nplanes"])
+    if nplanes != 3 * basis.images:
+        raise ValueError(f"nplanes {nplanes} does not fit {basis.name} ({3 * basis.images} planes)")
     material = info["materials"][0]
     s = np.array(material["scale"], np.float64)[:nplanes]
     b = np.array(material["bias"], np.float64)[:nplanes]
+    if len(s) != nplanes or len(b) != nplanes:
+        raise ValueError(f"materials hold {len(s)} scales and {len(b)} biases for {nplanes} planes")
     images = [f"plane_{j}" for j in range(math.ceil(nplanes / 3))]
-    dzi = _read_dzi(os.path.join(folder, images[0] + ".dzi"))
-    fmt = info.get("format", dzi["format"])
-    levels = _levels_on_disk(folder, images[0], info["width"], info["height"], dzi["size"], fmt)
-    layer = Layer("relight", images, s, -b * s)
-    return Face(folder, info["width"], info["height"], basis, OPENLIME_THETA_MAX, dzi["size"], dzi["overlap"],
-                fmt, levels, {"relight": layer}, info)
+    return basis, Layer("relight", images, s, -b * s)
 
 
 def _openlime_basis(info):

@@ -109,6 +109,17 @@ def render(face, light, number=None, mode="relight", specular=SPECULAR):
     return rgba
 
 
+def render_coefficients(coefficients, light):
+    """(H, W, 4) uint8 RGBA of fitted input (``Coefficients``) relit at its
+    one, full resolution: ``relight`` on its dequantised planes, band by band."""
+    out = np.zeros((coefficients.height, coefficients.width, 4), np.uint8)
+    for y0, y1, planes in coefficients.bands():
+        rgb = relight(planes, coefficients.basis, light, coefficients.theta_max)
+        out[y0:y1, :, :3] = np.rint(np.clip(rgb, 0, 1) * 255)
+    out[..., 3] = 255 if coefficients.covered is None else coefficients.covered * 255
+    return out
+
+
 def dequantised(texels, layer):
     """(H, W, 3) values of a one-image layer from its texels in [0, 1]."""
     return texels * layer.scale.astype(np.float32) + layer.bias.astype(np.float32)

@@ -68,12 +68,22 @@ def fingerprint(source):
     """What a face is built from: the builder, the basis, and every input file's size and time."""
     if source.face:
         files = [os.path.join(source.face, "info.json")]
+    elif source.fitted:
+        files = _fitted_files(source.fitted)
     else:
         lp, paths = stack_files(source.stack)  # names only: read_collection has checked the images
         files = [lp.path, *paths]
     stats = [(os.path.abspath(f), os.stat(f)) for f in files]
-    return {"builder": __version__, "basis": source.basis, "stack": source.stack, "face": source.face,
+    return {"builder": __version__, "basis": source.basis, "stack": source.stack, "fitted": source.fitted,
+            "face": source.face,
             "files": [[path, st.st_size, st.st_mtime_ns] for path, st in stats]}
+
+
+def _fitted_files(path):
+    """The file, or every file of a fitted folder (its manifest and planes)."""
+    if os.path.isfile(path):
+        return [path]
+    return [os.path.join(root, f) for root, _, names in sorted(os.walk(path)) for f in sorted(names)]
 
 
 def _reuse(stamp, old, target):
@@ -93,7 +103,7 @@ def _make_face(source, stamp, target):
     if source.face:
         shutil.copytree(source.face, target, copy_function=_link_or_copy)
     else:
-        build(source.stack, target, Options(basis=source.basis))
+        build(source.stack or source.fitted, target, Options(basis=source.basis))
     with open(os.path.join(target, STAMP), "w", encoding="utf-8") as f:
         json.dump(stamp, f, indent=1)
 
