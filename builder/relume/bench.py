@@ -6,7 +6,9 @@ quantised, tiled face), ``normals`` (against synthetic ground truth), ``speed``
 (build against decode-only time, per stage), ``memory`` and ``sizes`` (peak
 memory and build/decode by stack size), ``reference`` (every basis against a
 Gaussian RBF interpolation of the images), ``auto`` (what --basis auto saves),
-``mask`` and ``planes`` (what skipping tiles and empty planes could save).
+``mask`` and ``planes`` (what skipping tiles and empty planes could save),
+``prepare`` (lights and alignment from mirror spheres against synthetic truth)
+and ``files`` (.rti and .ptm written and read back).
 These are measurements, not tests: nothing here passes or fails.
 """
 
@@ -450,6 +452,64 @@ def planes(data, quick, work):
                  rows)
 
 
+def preparing(quick, work):
+    """Lights and alignment of ``relume prepare`` against the truth of ``relume synth --spheres``, and its time."""
+    from .prepare import PrepareOptions, prepare
+    from .synthcapture import CaptureOptions, capture_errors, synth_capture
+
+    size, lights = (256, 24) if quick else (512, 49)
+    rows = []
+    for light_set in ("dome", "free"):
+        for shake in (0.0, 1.5):
+            for spheres in (1, 2):
+                folder = os.path.join(work, f"capture-{light_set}-{shake}-{spheres}")
+                synth_capture(folder, CaptureOptions(size=size, lights=lights, light_set=light_set, spheres=spheres,
+                                                     shake=shake))
+                started = time.perf_counter()
+                records, _ = prepare(folder, folder + ".stack", PrepareOptions())
+                seconds = time.perf_counter() - started
+                angles, moved = capture_errors(folder, [r.light for r in records], [r.warp for r in records])
+                rows.append((light_set, f"{shake:g}", spheres, f"{angles.mean():.2f} / {angles.max():.2f}",
+                             f"{moved.mean():.2f} / {moved.max():.2f}", f"{1000 * seconds / len(records):.0f}"))
+    w = int(round(size * 1.45))
+    return (f"{lights} photographs of {w}x{size} px (sphere radius {0.12 * size:.0f} px), JPEG; shake: standard "
+            f"deviation of the shift in px (the turn: 0.1 deg per px)\n\n"
+            + table(("lights", "shake px", "spheres", "light error deg (mean / worst)",
+                     "alignment error px (mean / worst)", "ms per photograph"), rows))
+
+
+def field_files(quick, work):
+    """Faces written as .rti and .ptm and read back: round-trip PSNR and bytes."""
+    from .coefficients import open_coefficients
+    from .export import export
+    from .render import render, render_coefficients
+
+    size = 256 if quick else 1024
+    folder = synth_case(work, "files", size=size, lights=36, test_lights=1, format="jpg")[0][1]
+    rows = []
+    lights = [np.array(l) / np.linalg.norm(l) for l in ((0, 0, 1), (0.5, -0.3, 0.6), (-0.7, 0.2, 0.3))]
+    for basis, name, jpeg in (("hsh3", "face.rti", False), ("ptm", "face.ptm", False), ("lptm", "face.ptm", False),
+                              ("ptm", "face.ptm", True), ("lptm", "face.ptm", True)):
+        face_dir = os.path.join(work, f"files-{basis}.face")
+        if not os.path.isdir(face_dir):
+            build(folder, face_dir, Options(basis=basis))
+        path = os.path.join(work, name)
+        started = time.perf_counter()
+        export(face_dir, path, jpeg)
+        seconds = time.perf_counter() - started
+        face, back = read_face(face_dir), open_coefficients(path)
+        scores = []
+        for light in lights:
+            a, b = render(face, light), render_coefficients(back, light)
+            covered = a[..., 3] > 0
+            scores.append(psnr(a[covered][:, :3] / 255, b[covered][:, :3] / 255))
+        rows.append((basis, back.kind, f"{min(scores):.1f}", f"{os.path.getsize(path):,}", f"{folder_bytes(face_dir):,}",
+                     f"{seconds:.2f}"))
+    return (f"relume synth {size}x{size}, 36 lights; PSNR of the file relit against the face relit (relume render), "
+            "worst of three lights\n\n"
+            + table(("basis", "file", "round-trip PSNR dB", "file bytes", "face bytes", "export s"), rows))
+
+
 @contextmanager
 def workdir():
     folder = tempfile.mkdtemp(prefix="relume-bench-")
@@ -507,7 +567,8 @@ def run(quick=False, data=None, only=None, plots=None):
                 "speed": lambda w: speed(quick, w), "memory": lambda w: memory(quick, w),
                 "sizes": lambda w: sizes(quick, w), "reference": lambda w: reference(data, quick, w),
                 "auto": lambda w: auto(data, quick, w), "mask": lambda w: masking(data, quick, w),
-                "planes": lambda w: planes(data, quick, w)}
+                "planes": lambda w: planes(data, quick, w), "prepare": lambda w: preparing(quick, w),
+                "files": lambda w: field_files(quick, w)}
     out = [f"relume bench{' --quick' if quick else ''}, {time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores"]
     for name, section in sections.items():
         if only and name not in only:

@@ -125,7 +125,31 @@ def _parser():
     s.add_argument("--format", default="png", choices=("png", "jpg", "tif", "exr"))
     s.add_argument("--no-shadows", action="store_true")
     s.add_argument("--seed", type=int, default=1)
+    s.add_argument("--spheres", type=int, default=0, choices=(0, 1, 2),
+                   help="photographs of a capture session instead: the coin beside 1 or 2 mirror spheres "
+                        "and a white target, no light file (input for relume prepare)")
+    s.add_argument("--shake", type=float, default=0.0, metavar="PX", help="with --spheres: camera shake (px)")
+    s.add_argument("--intensity-jitter", type=float, default=0.0, metavar="F",
+                   help="with --spheres: each lamp's relative brightness varies by F")
     s.set_defaults(run=_synth)
+
+    pr = sub.add_parser("prepare", help="photographs with a mirror sphere -> an aligned 16-bit stack and its .lp")
+    pr.add_argument("photos", help="a folder of photographs (JPEG, PNG, TIFF, EXR, camera RAW)")
+    pr.add_argument("--out", required=True, help="the stack folder to write")
+    pr.add_argument("--sphere", nargs=3, type=float, action="append", metavar=("X", "Y", "R"),
+                    help="a mirror sphere's circle in px (repeat for several; default: found)")
+    pr.add_argument("--grey", nargs=4, type=int, metavar=("X", "Y", "W", "H"), help="a neutral patch: white balance")
+    pr.add_argument("--white", nargs=4, type=int, metavar=("X", "Y", "W", "H"),
+                    help="a matte white target: per-image light intensity")
+    pr.add_argument("--normalise", default="auto", choices=("auto", "white", "sphere", "none"),
+                    help="intensity normalisation (auto: white when --white is given)")
+    pr.add_argument("--crop", nargs=4, type=int, metavar=("X", "Y", "W", "H"), help="the part to keep")
+    pr.add_argument("--align", default="spheres", choices=("spheres", "ecc", "none"),
+                    help="how to register the photographs: on the spheres' outlines (default), ECC on the "
+                         "whole frame's gradients, or not at all (the camera did not move)")
+    pr.add_argument("--focal-px", type=float,
+                    help="focal length in px (0: orthographic view; default: from the metadata when it says)")
+    pr.set_defaults(run=_prepare)
 
     d = sub.add_parser("demo", help="make the demo collection (synthetic coins), build its site and serve the kiosk")
     d.add_argument("--out", default="relume-demo", help="working folder (default: ./relume-demo)")
@@ -151,7 +175,7 @@ def _parser():
     bench.add_argument("--quick", action="store_true", help="a run of a few minutes")
     bench.add_argument("--data", default=None, help="shared data folder (default: ../shared/data)")
     bench.add_argument("--only", choices=("accuracy", "normals", "speed", "memory", "sizes", "reference", "auto", "mask",
-                                                "planes"),
+                                                "planes", "prepare", "files"),
                        action="append")
     bench.add_argument("--plots", metavar="DIR", help="also draw error against build time and bytes (needs matplotlib)")
     bench.set_defaults(run=_bench)
@@ -297,6 +321,8 @@ def _synth(args):
     from .progress import bar
     from .synth import SynthOptions, synth
 
+    if args.spheres:
+        return _synth_capture(args)
     if args.format == "jpg" and args.bits != 8:
         raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
     if args.size < 16 or args.lights < 1:
@@ -307,6 +333,34 @@ def _synth(args):
     synth(args.out, options, progress=lambda items, total: bar(items, total, "render"))
     print(f"{args.out}: {args.lights} images of {args.size}x{args.size} ({args.light_set}), "
           f"{args.test_lights} held-out in Test/, ground truth in truth/")
+
+
+def _synth_capture(args):
+    from .progress import bar
+    from .synthcapture import CaptureOptions, synth_capture
+
+    if args.format == "jpg" and args.bits != 8:
+        raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
+    if args.size < 64 or args.lights < 1:
+        raise InputError(args.out, "--size must be at least 64 and --lights at least 1 with --spheres")
+    options = CaptureOptions(size=args.size, lights=args.lights, light_set=args.light_set, spheres=args.spheres,
+                             shake=args.shake, intensity_jitter=args.intensity_jitter, bits=args.bits,
+                             format=args.format, seed=args.seed)
+    synth_capture(args.out, options, progress=lambda items, total: bar(items, total, "render"))
+    print(f"{args.out}: {args.lights} photographs with {args.spheres} mirror sphere(s) and a white target; "
+          "true lights, shakes and intensities in truth/")
+
+
+def _prepare(args):
+    from .prepare import PrepareOptions, prepare, table
+
+    options = PrepareOptions(spheres=tuple(tuple(s) for s in args.sphere or ()), grey=args.grey, white=args.white,
+                             normalise=args.normalise, crop=args.crop, align=args.align,
+                             focal_px=args.focal_px)
+    records, summary = prepare(args.photos, args.out, options)
+    for line in table(records):
+        print(line)
+    print(f"{args.out}: {summary}")
 
 
 def _demo(args):

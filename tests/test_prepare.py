@@ -1,0 +1,189 @@
+"""``relume prepare`` against the ground truth of ``relume synth --spheres``:
+lights from mirror spheres, alignment, intensity, and every refusal."""
+
+import json
+import math
+import os
+import shutil
+
+import cv2
+import numpy as np
+import pytest
+
+from conftest import assert_refused, relume
+from relume.lights import read_lp
+from relume.prepare import PrepareOptions, light_from_highlight, prepare
+from relume.synthcapture import CaptureOptions, capture_errors, layout, synth_capture
+
+SIZE = 192
+
+
+@pytest.fixture(scope="module")
+def captures(tmp_path_factory):
+    """Capture sessions by (light set, shake px, spheres)."""
+    root = tmp_path_factory.mktemp("captures")
+    made = {}
+
+    def get(light_set="dome", shake=0.0, spheres=1, jitter=0.0):
+        key = (light_set, shake, spheres, jitter)
+        if key not in made:
+            folder = root / "-".join(map(str, key))
+            synth_capture(str(folder), CaptureOptions(size=SIZE, lights=20, light_set=light_set, spheres=spheres,
+                                                      shake=shake, intensity_jitter=jitter, seed=7))
+            made[key] = folder
+        return made[key]
+
+    return get
+
+
+def prepared(capture, tmp_path, **options):
+    out = tmp_path / "stack"
+    records, _ = prepare(str(capture), str(out), PrepareOptions(**options))
+    truth = json.loads((capture / "truth" / "capture.json").read_text())
+    return out, records, truth
+
+
+def light_errors(records, capture):
+    return capture_errors(str(capture), [r.light for r in records], [r.warp for r in records])[0]
+
+
+def alignment_errors(records, capture):
+    return capture_errors(str(capture), [r.light for r in records], [r.warp for r in records])[1]
+
+
+@pytest.mark.parametrize("light_set", ["dome", "free"])
+def test_lights_from_a_steady_sphere(captures, tmp_path, light_set):
+    capture = captures(light_set)
+    out, records, _ = prepared(capture, tmp_path)
+    errors = light_errors(records, capture)
+    assert errors.mean() < 1.0 and errors.max() < 2.0, errors
+    stack = read_lp(str(out / "stack.lp"))
+    assert list(stack.names) == [r.name.replace(".jpg", ".png") for r in records]
+    np.testing.assert_allclose(stack.directions, [r.light for r in records], atol=1e-5)
+
+
+def test_two_spheres_align_a_shaken_camera_and_agree(captures, tmp_path):
+    capture = captures("free", 1.5, 2)
+    _, records, _ = prepared(capture, tmp_path)
+    assert alignment_errors(records, capture).max() < 0.5
+    assert light_errors(records, capture).mean() < 1.2
+    assert max(r.disagreement for r in records) < 1.5
+
+
+def test_one_sphere_recovers_the_shift(captures, tmp_path):
+    """One sphere sees the shift but not the turn (0.15 deg here)."""
+    _, records, truth = prepared(captures("dome", 1.5, 1), tmp_path)
+    shifts = np.array(truth["shake"]["dx dy degrees"])[:, :2]
+    estimated = np.array([r.warp[:, 2] for r in records])
+    moved = np.hypot(*shifts.T).mean()
+    assert np.hypot(*(estimated - shifts).T).mean() < 0.35 * moved
+
+
+def test_ecc_alignment_also_registers(captures, tmp_path):
+    capture = captures("dome", 1.5, 1)
+    _, records, _ = prepared(capture, tmp_path, align="ecc")
+    steady = capture_errors(str(capture), [r.light for r in records], [np.eye(2, 3)] * len(records))[1]
+    assert alignment_errors(records, capture).mean() < steady.mean()
+
+
+def test_white_target_evens_out_the_lamps(captures, tmp_path):
+    capture = captures("dome", 0.0, 1, 0.1)
+    (x, y, w, h) = layout(SIZE, 1)[2]
+    _, records, truth = prepared(capture, tmp_path, white=(x + 4, y + 4, w - 8, h - 8))
+    seen = np.array(truth["intensity"]) * [r.gain for r in records]
+    assert np.std(seen) / np.mean(seen) < 0.35 * np.std(truth["intensity"])
+
+
+def test_perspective_reflects_the_ray_toward_the_camera():
+    """A highlight at the centre of a sphere: the light is the view ray
+    mirrored about the axis, straight up when orthographic; seen from a
+    camera down-left of the sphere (x right, y up), it comes from up-right."""
+    circle = (300.0, 100.0, 40.0)
+    np.testing.assert_allclose(light_from_highlight((300, 100), circle), [0, 0, 1], atol=1e-12)
+    light = light_from_highlight((300, 100), circle, focal=1000.0, centre=(200.0, 150.0))
+    np.testing.assert_allclose(light, np.array([100, 50, 1000]) / np.linalg.norm([100, 50, 1000]), atol=1e-12)
+    edge = light_from_highlight((300 + 40 * math.sin(math.radians(30)), 100), circle)  # normal 30 deg off axis
+    assert math.degrees(math.acos(edge[2])) == pytest.approx(60, abs=1e-9)
+
+
+def test_prepare_as_a_user_then_build(captures, tmp_path):
+    capture = captures()
+    result = relume("prepare", capture, "--out", tmp_path / "stack", "--crop", 0, 0, SIZE, SIZE)
+    assert result.returncode == 0, result.stderr
+    assert "20 of 20 photographs" in result.stdout and "photo001.jpg" in result.stdout
+    assert relume("build", tmp_path / "stack", "--out", tmp_path / "face").returncode == 0
+    report = json.loads((tmp_path / "stack" / "prepare.json").read_text())
+    assert report["crop"] == [0, 0, SIZE, SIZE] and report["spheres"]
+
+
+def test_a_sphere_in_shadow_is_left_out_by_name(captures, tmp_path):
+    capture = tmp_path / "photos"
+    shutil.copytree(captures(), capture, ignore=shutil.ignore_patterns("truth"))
+    cx, cy, r = layout(SIZE, 1)[1][0]
+    image = cv2.imread(str(capture / "photo005.jpg"))
+    cv2.circle(image, (int(cx), int(cy)), int(r + 2), (30, 30, 30), -1)
+    cv2.imwrite(str(capture / "photo005.jpg"), image)
+    result = relume("prepare", capture, "--out", tmp_path / "stack", "--sphere", cx, cy, r)
+    assert result.returncode == 0, result.stderr
+    assert "19 of 20" in result.stdout
+    assert any("photo005.jpg" in line and "no highlight" in line for line in result.stdout.splitlines())
+    assert "photo005.png" not in (tmp_path / "stack" / "stack.lp").read_text()
+
+
+def damage(capture, kind):
+    if kind == "corrupt photo":
+        (capture / "photo003.jpg").write_bytes(b"\xff\xd8\xff\xe0" + b"\0" * 50)
+        return ["photo003.jpg", "cannot decode"]
+    if kind == "sizes differ":
+        cv2.imwrite(str(capture / "photo004.jpg"), np.zeros((50, 60, 3), np.uint8))
+        return ["photo004.jpg", "60x50"]
+    if kind == "raw without a reader":
+        (capture / "photo021.cr2").write_bytes(b"II*\0" + b"\0" * 64)
+        return ["photo021.cr2", "RAW"]
+    if kind == "no photographs":
+        for name in os.listdir(capture):
+            os.remove(capture / name)
+        return ["holds no photographs"]
+    if kind == "too few highlights":
+        for name in sorted(os.listdir(capture))[2:]:
+            os.remove(capture / name)
+        return ["only 2 of 2", "nothing written"]
+    raise AssertionError(kind)
+
+
+@pytest.mark.parametrize("kind", ["corrupt photo", "sizes differ", "raw without a reader", "no photographs",
+                                  "too few highlights"])
+def test_bad_photographs_are_refused_in_one_line(captures, tmp_path, kind):
+    capture = tmp_path / "photos"
+    shutil.copytree(captures(), capture, ignore=shutil.ignore_patterns("truth"))
+    words = damage(capture, kind)
+    before = sorted(os.listdir(tmp_path))
+    assert_refused(relume("prepare", capture, "--out", tmp_path / "stack"), *words, tmp_path=tmp_path, before=before)
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--sphere", "5", "5", "40"], ["sphere 5,5 radius 40", "does not lie inside"]),
+    (["--white", "250", "0", "100", "10"], ["--white 250 0 100 10", "does not lie inside"]),
+    (["--normalise", "white"], ["needs the white target"]),
+])
+def test_bad_options_are_refused_in_one_line(captures, tmp_path, args, words):
+    before = sorted(os.listdir(tmp_path))
+    assert_refused(relume("prepare", captures(), "--out", tmp_path / "stack", *args), *words, tmp_path=tmp_path,
+                   before=before)
+
+
+def test_prepare_refuses_to_replace_a_folder_that_is_not_a_stack(captures, tmp_path):
+    (tmp_path / "stack").mkdir()
+    (tmp_path / "stack" / "notes.txt").write_text("mine")
+    assert_refused(relume("prepare", captures(), "--out", tmp_path / "stack"), "not a prepared stack")
+    assert (tmp_path / "stack" / "notes.txt").read_text() == "mine"
+
+
+def test_synth_writes_a_capture_session_with_its_truth(tmp_path):
+    result = relume("synth", tmp_path / "photos", "--spheres", "2", "--size", "96", "--lights", "4", "--shake", "1")
+    assert result.returncode == 0, result.stderr
+    names = sorted(os.listdir(tmp_path / "photos"))
+    assert names == ["photo001.png", "photo002.png", "photo003.png", "photo004.png", "truth"]
+    truth = json.loads((tmp_path / "photos" / "truth" / "capture.json").read_text())
+    assert len(truth["spheres"]) == 2 and truth["shake"]["dx dy degrees"][0] == [0.0, 0.0, 0.0]
+    assert any(any(s) for s in truth["shake"]["dx dy degrees"][1:])
