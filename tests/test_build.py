@@ -9,7 +9,7 @@ from relume.bases import get_basis
 from relume.build import Options, build
 from relume.manifest import read_face
 from relume.render import relight, render, render_float
-from relume.stack import open_stack
+from relume.stack import open_stack, read_image
 from relume.synth import SynthOptions, synth
 
 
@@ -173,3 +173,30 @@ def test_default_output_sits_beside_the_stack(tmp_path, small_stack):
     from relume.cli import default_face
     assert default_face(str(small_stack)) == str(small_stack) + ".face"
     assert default_face(str(small_stack / "stack.lp")) == str(small_stack) + ".face"
+
+
+def test_images_that_carry_nothing_are_left_out(tmp_path):
+    """A stack that does not change with the light: only the constant term
+    varies over the coin, so plane_1..8 are constants, stored as such, and
+    the face still relights to the image."""
+    import shutil
+
+    stack = tmp_path / "still"
+    synth(str(stack), SynthOptions(size=64, lights=16, test_lights=1, shadows=False))
+    for image in sorted(stack.glob("image*.png"))[1:]:
+        shutil.copy(stack / "image001.png", image)
+    info = build(str(stack), str(tmp_path / "face"), Options(basis="hsh3", tile_size=32, format="png"))
+    constant = [f"plane_{j}" for j in range(1, 9)]
+    assert info["relume"]["layers"]["relight"]["constant"] == constant
+    for name in constant:
+        assert not (tmp_path / "face" / f"{name}_files").exists() and not (tmp_path / "face" / f"{name}.dzi").exists()
+    face = read_face(str(tmp_path / "face"))
+    image = read_image(str(stack / "image001.png"))[..., :3]
+    for light in ((0, 0, 1), (0.6, -0.3, 0.74)):
+        relit = render(face, np.array(light) / np.linalg.norm(light))[..., :3] / 255
+        assert np.abs(relit - image).max() <= 2 / 255
+
+
+def test_a_coin_keeps_every_image(small_face):
+    info = read_face(str(small_face)).info
+    assert "constant" not in info["relume"]["layers"]["relight"]

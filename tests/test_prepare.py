@@ -187,3 +187,66 @@ def test_synth_writes_a_capture_session_with_its_truth(tmp_path):
     truth = json.loads((tmp_path / "photos" / "truth" / "capture.json").read_text())
     assert len(truth["spheres"]) == 2 and truth["shake"]["dx dy degrees"][0] == [0.0, 0.0, 0.0]
     assert any(any(s) for s in truth["shake"]["dx dy degrees"][1:])
+
+
+def test_the_sphere_diffuse_shading_evens_out_the_lamps(captures, tmp_path):
+    capture = captures("dome", 0.0, 1, 0.1)
+    _, records, truth = prepared(capture, tmp_path, normalise="sphere")
+    seen = np.array(truth["intensity"]) * [r.gain for r in records]
+    assert np.std(seen) / np.mean(seen) < 0.2 * np.std(truth["intensity"])
+
+
+def copy_photos(captures, tmp_path):
+    folder = tmp_path / "photos"
+    shutil.copytree(captures(), folder, ignore=shutil.ignore_patterns("truth"))
+    return folder
+
+
+def test_a_grey_patch_white_balances_a_colour_cast(captures, tmp_path):
+    from relume.encoding import from_linear, to_linear
+    from relume.stack import read_image
+
+    folder = copy_photos(captures, tmp_path)
+    for path in folder.iterdir():  # a warm cast, as under tungsten light
+        linear = to_linear(read_image(str(path)), "srgb") * np.float32([1.2, 1.0, 0.7])
+        cv2.imwrite(str(path), np.rint(np.clip(from_linear(linear, "srgb"), 0, 1) * 255).astype(np.uint8)[..., ::-1])
+    x, y, w, h = layout(SIZE, 1)[2]
+    patch = (x + 4, y + 4, w - 8, h - 8)
+    for grey, out in ((None, "cast"), (patch, "balanced")):
+        records, _ = prepare(str(folder), str(tmp_path / out), PrepareOptions(grey=grey))
+    colour = {}
+    for out in ("cast", "balanced"):
+        image = to_linear(read_image(str(tmp_path / out / "photo001.png")), "srgb")
+        colour[out] = image[patch[1] : patch[1] + patch[3], patch[0] : patch[0] + patch[2]].reshape(-1, 3).mean(axis=0)
+    assert colour["cast"][0] / colour["cast"][2] > 1.5
+    np.testing.assert_allclose(colour["balanced"] / colour["balanced"].mean(), 1, atol=0.02)
+
+
+def test_the_focal_length_in_the_metadata_makes_the_view_perspective(captures, tmp_path):
+    import OpenImageIO as oiio
+
+    folder = copy_photos(captures, tmp_path)
+    first = oiio.ImageBuf(str(folder / "photo001.jpg"))
+    first.specmod().attribute("Exif:FocalLengthIn35mmFilm", 50)
+    first.write(str(folder / "photo001.jpg"))
+    prepare(str(folder), str(tmp_path / "stack"))
+    report = json.loads((tmp_path / "stack" / "prepare.json").read_text())
+    width = layout(SIZE, 1)[0][0]
+    assert report["view"] == "perspective" and report["focal_px"] == pytest.approx(50 / 36 * width)
+    prepare(str(folder), str(tmp_path / "ortho"), PrepareOptions(focal_px=0))
+    assert json.loads((tmp_path / "ortho" / "prepare.json").read_text())["view"] == "orthographic"
+
+
+def test_a_mask_is_cropped_with_the_stack(captures, tmp_path):
+    (width, height), _, _ = layout(SIZE, 1)
+    mask = np.zeros((height, width), np.uint8)
+    cv2.circle(mask, (SIZE // 2, SIZE // 2), SIZE // 3, 255, -1)
+    cv2.imwrite(str(tmp_path / "mask.png"), mask)
+    result = relume("prepare", captures(), "--out", tmp_path / "stack", "--crop", 10, 0, SIZE - 10, SIZE,
+                    "--mask", tmp_path / "mask.png")
+    assert result.returncode == 0, result.stderr
+    written = cv2.imread(str(tmp_path / "stack" / "mask.png"), cv2.IMREAD_GRAYSCALE)
+    assert written.shape == (SIZE, SIZE - 10)
+    np.testing.assert_array_equal(written > 0, mask[:, 10:SIZE] > 0)
+    assert relume("build", tmp_path / "stack", "--mask", tmp_path / "stack" / "mask.png",
+                  "--out", tmp_path / "face").returncode == 0

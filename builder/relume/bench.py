@@ -35,6 +35,7 @@ from .lights import read_lp
 from .manifest import read_face
 from .render import relight, render_float
 from .stack import bands, native_type, open_stack, read_image
+from .quantise import image_steps
 from .synth import SynthOptions, light_directions, synth
 
 BASES = ("hsh1", "hsh2", "hsh3", "hsh4", "ptm", "lptm")
@@ -90,6 +91,7 @@ class AccuracyRow(NamedTuple):
     bpp: float  # bits per pixel on disk
     ssim: float  # mean SSIM of the built face
     seconds: float  # build time
+    fit_seconds: float  # the build's fit alone (float32, decoded bands in memory)
 
 
 class BuiltRow(NamedTuple):
@@ -108,7 +110,18 @@ def accuracy_row(stack_dir, test_dir, basis_name, fmt, work):
     planes = float_fit(stack, basis)
     fitted = held_out_psnr(lambda l: relight(planes, basis, l), lights, truth, truth_mask(stack_dir, stack))
     row = built_row(stack_dir, test_dir, Options(basis=basis_name, format=fmt), work)
-    return AccuracyRow(fitted, row.db, row.bpp, row.ssim, row.seconds)
+    return AccuracyRow(fitted, row.db, row.bpp, row.ssim, row.seconds, fit_seconds(stack, basis))
+
+
+def fit_seconds(stack, basis):
+    """Seconds of the build's fit (solve and ``fit_band``) over bands already decoded."""
+    decoded = [band for _, _, band in bands(stack)]
+    peak = native_type(stack)[2]
+    start = time.perf_counter()
+    solve = solver(basis.weights(stack.lights), basis.name)
+    for band in decoded:
+        fit_band(band, peak, basis, solve)
+    return time.perf_counter() - start
 
 
 def built_row(stack_dir, test_dir, options, work):
@@ -177,18 +190,19 @@ def accuracy(data, quick, work, points=None):
                             test_lights=12)
     rows = []
     for name, stack_dir, test_dir in cases:
+        decode = decode_only(stack_dir, oiio.UINT8)
         for basis in (("hsh3", "ptm") if quick else BASES):
             for fmt in (("auto",) if quick else ("auto", "jpg", "png")):
-                f, b, bpp, similar, seconds = accuracy_row(stack_dir, test_dir, basis, fmt, work)
+                f, b, bpp, similar, seconds, fit = accuracy_row(stack_dir, test_dir, basis, fmt, work)
                 if points is not None:
                     points.append({"stack": name, "basis": basis, "format": fmt, "db": b, "bpp": bpp,
                                    "seconds": seconds})
                 label = f"auto: {tile_format(get_basis(basis))}" if fmt == "auto" else fmt
                 rows.append((name, basis, label, f"{f:.2f}", f"{b:.2f}", f"{f - b:+.2f}", f"{similar:.4f}",
-                             f"{bpp:.1f}"))
+                             f"{bpp:.1f}", f"{seconds:.2f}", f"{fit:.3f}", f"{decode:.2f}"))
                 print(f"  {name} {basis} {fmt}: float {f:.2f} dB, built {b:.2f} dB", file=sys.stderr)
-    return table(("stack", "basis", "tiles", "float64 PSNR", "built PSNR", "loss dB", "built SSIM", "bits/px"),
-                 rows)
+    return table(("stack", "basis", "tiles", "float64 PSNR", "built PSNR", "loss dB", "built SSIM", "bits/px",
+                  "build s", "fit s", "decode s"), rows)
 
 
 def normals(data, quick, work):
@@ -420,36 +434,38 @@ def masking(data, quick, work):
 
 
 def image_contributions(face, lights=None):
-    """(images,) the most each stored relight image can move a relit value, in 8-bit output steps,
+    """(images,) the most each relight image can move a relit value, in 8-bit output steps,
     over a dome of lights down to 5 degrees (an image under half a step carries nothing)."""
-    layer = face.layers["relight"]
     lights = light_directions(200, "dome", min_elevation=5) if lights is None else lights
-    weights = np.abs(face.basis.weights(lights, face.theta_max)[:, list(face.basis.storage)]).max(axis=0)
-    if face.basis.colorspace == "lrgb":
-        per_plane = np.concatenate([np.ones(3), weights]) * layer.scale * 255
-    else:
-        per_plane = np.repeat(weights, 3) * layer.scale * 255
-    return per_plane.reshape(-1, 3).max(axis=1)
+    return image_steps(face.basis, face.layers["relight"].scale, face.theta_max, lights)
 
 
 def planes(data, quick, work):
-    """Whether any stored image carries nothing (the case for leaving it out)."""
+    """Which stored images carry nothing, and so are left out (constants in the manifest)."""
     cases = synthrti_cases(data, 2 if quick else None)
     cases += synth_case(work, "relume synth", size=256, lights=49, test_lights=1)
+    still = synth_case(work, "relume synth, light-independent", size=256, lights=49, test_lights=1)
+    for name in sorted(f for f in os.listdir(still[0][1]) if f.endswith(".png"))[1:]:
+        shutil.copy(os.path.join(still[0][1], "image001.png"), os.path.join(still[0][1], name))
     rows = []
-    for name, stack_dir, _ in cases:
+    for name, stack_dir, _ in cases + still:
         for basis in ("hsh3", "hsh4"):
             face_dir = os.path.join(work, "planes.face")
             build(stack_dir, face_dir, Options(basis=basis))
-            steps = image_contributions(read_face(face_dir))
+            face = read_face(face_dir)
+            kept = [j for j, image in enumerate(face.layers["relight"].images) if image not in face.layers["relight"].constant]
+            steps = image_contributions(face)[kept]
             shutil.rmtree(face_dir)
-            rows.append((name, basis, len(steps), f"{steps.min():.1f}", int((steps < 0.5).sum())))
+            left = len(face.layers["relight"].constant)
+            rows.append((name, basis, len(kept) + left, f"{steps.min():.1f}", left,
+                         f"{100 * left / (len(kept) + left):.0f} %"))
     sample = os.path.join(data, "openlime-hsh-sample")
     if os.path.isdir(sample):
         steps = image_contributions(read_face(sample))
-        rows.append(("OpenLIME sample (Relight)", "hsh3", len(steps), f"{steps.min():.1f}", int((steps < 0.5).sum())))
-    return table(("face", "basis", "images", "weakest image, most 8-bit steps it moves", "images under 0.5 step"),
-                 rows)
+        rows.append(("OpenLIME sample (Relight)", "hsh3", len(steps), f"{steps.min():.1f}", int((steps < 0.5).sum()),
+                     "(not ours)"))
+    return table(("face", "basis", "images", "weakest stored image, most 8-bit steps it moves", "images left out",
+                  "tile requests saved"), rows)
 
 
 def preparing(quick, work):

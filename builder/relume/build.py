@@ -28,9 +28,10 @@ from .manifest import DEQUANTISE, MANIFEST, encode_tiles, openlime_material, wri
 from .mask import auto_mask, file_mask
 from .progress import bar, warn
 from .pyramid import Planes, build_levels, mask_levels
-from .quantise import choose_ranges, dequantise, quantise
+from .quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
 from .sources import FittedSource, StackSource
 from .stack import open_stack
+from .synth import light_directions
 from .tiles import (FORMATS, JPEG_QUALITY, OVERLAP, TILE_SIZE, dzi_xml, grid, present, read_tile, tile_box,
                     tile_path, write_tile)
 
@@ -165,10 +166,10 @@ def _build_into(folder, source, given_mask, options, clock, choice=None, stack=N
     del mean
     scale, bias, rms = _ranges(sampled, mask, stride, nrelight)
     del sampled
+    layers = _layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms))
     clock.lap("mask, quantisation ranges")
     levels = build_levels(planes, work)
     masks = mask_levels(mask)
-    layers = _layers(basis)
     if choice and options.format == "jpg":
         options = replace(options, jpeg_quality=_auto_quality(levels[-1], masks[-1], scale, bias, basis, stack,
                                                               choice, options, work))
@@ -179,7 +180,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None, stack=N
         level.remove()
     shutil.rmtree(work)
     info = _manifest(source, mask, given_mask, layers, scale, bias, rms, level_info, options, choice)
-    for name in (n for layer in layers.values() for n in layer["images"]):
+    for name in (n for layer in layers.values() for n in layer["images"] if n not in layer.get("constant", ())):
         with open(os.path.join(folder, f"{name}.dzi"), "w") as f:
             f.write(dzi_xml(source.width, source.height, options.format, options.tile_size, OVERLAP))
     write_manifest(folder, info)
@@ -222,11 +223,26 @@ def _ranges(samples, mask, stride, nrelight):
     return scale, bias, rms
 
 
-def _layers(basis):
-    """Which pyramid images hold which planes, by layer name."""
+def _constant_images(basis, theta_max, scale, bias, rms):
+    """Names of the relight images that carry nothing (``IDLE_STEPS``, over
+    a dome down to 5 degrees); their planes become constants, in place:
+    scale 0 and bias mid-range, so any byte dequantises to the constant."""
+    steps = image_steps(basis, scale[: 3 * basis.images], theta_max, light_directions(200, "dome", min_elevation=5))
+    idle = [j for j, s in enumerate(steps) if s < IDLE_STEPS and j != int(np.argmax(steps))]  # one is kept
+    for j in idle:
+        planes = slice(3 * j, 3 * j + 3)
+        bias[planes] += scale[planes] / 2
+        rms[planes] = scale[planes] / math.sqrt(12)
+        scale[planes] = 0
+    return [f"plane_{j}" for j in idle]
+
+
+def _layers(basis, constant=()):
+    """Which pyramid images hold which planes, by layer name; ``constant``:
+    relight images left out (their planes are constants)."""
     relight = [f"plane_{j}" for j in range(basis.images)]
     return {
-        "relight": {"images": relight, "planes": slice(0, 3 * len(relight))},
+        "relight": {"images": relight, "planes": slice(0, 3 * len(relight)), "constant": list(constant)},
         "normals": {"images": ["normals"], "planes": slice(3 * len(relight), 3 * len(relight) + 3)},
         "albedo": {"images": ["albedo"], "planes": slice(3 * len(relight) + 3, 3 * len(relight) + 6)},
     }
@@ -235,7 +251,8 @@ def _layers(basis):
 def _write_levels(folder, levels, masks, layers, scale, bias, options):
     """Quantise every level and write its present tiles; returns level records."""
     images = [(name, 3 * j + layer["planes"].start)
-              for layer in layers.values() for j, name in enumerate(layer["images"])]
+              for layer in layers.values() for j, name in enumerate(layer["images"])
+              if name not in layer.get("constant", ())]
     for name, _ in images:
         for number in range(len(levels)):
             os.makedirs(os.path.join(folder, f"{name}_files", str(number)))
@@ -328,6 +345,8 @@ def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, option
     relume_layers["normals"]["encoding"] = "unit normal xyz (x right, y up, z toward the camera)"
     relume_layers["albedo"]["encoding"] = f"rgb reflectance, {source.encoding} like the stack"
     relume_layers["relight"]["rule"] = basis.name
+    if layers["relight"]["constant"]:
+        relume_layers["relight"]["constant"] = layers["relight"]["constant"]
     fit, stack = source.records()
     return {
         "width": source.width, "height": source.height, "format": options.format,

@@ -144,6 +144,8 @@ def _parser():
     pr.add_argument("--normalise", default="auto", choices=("auto", "white", "sphere", "none"),
                     help="intensity normalisation (auto: white when --white is given)")
     pr.add_argument("--crop", nargs=4, type=int, metavar=("X", "Y", "W", "H"), help="the part to keep")
+    pr.add_argument("--mask", help="an image the photographs' size, non-zero on the object: written cropped as "
+                                   "STACK/mask.png, for relume build --mask")
     pr.add_argument("--align", default="spheres", choices=("spheres", "ecc", "none"),
                     help="how to register the photographs: on the spheres' outlines (default), ECC on the "
                          "whole frame's gradients, or not at all (the camera did not move)")
@@ -355,12 +357,14 @@ def _prepare(args):
     from .prepare import PrepareOptions, prepare, table
 
     options = PrepareOptions(spheres=tuple(tuple(s) for s in args.sphere or ()), grey=args.grey, white=args.white,
-                             normalise=args.normalise, crop=args.crop, align=args.align,
+                             normalise=args.normalise, crop=args.crop, mask=args.mask, align=args.align,
                              focal_px=args.focal_px)
     records, summary = prepare(args.photos, args.out, options)
     for line in table(records):
         print(line)
     print(f"{args.out}: {summary}")
+    if args.mask:
+        print(f"build it with: relume build {args.out} --mask {os.path.join(args.out, 'mask.png')}")
 
 
 def _demo(args):

@@ -9,7 +9,7 @@ turns either kind of face into one ``Face`` in Relume's convention.
 """
 
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import json
 import math
 import os
@@ -34,12 +34,14 @@ class Layer:
 
     images: pyramid names (``plane_0`` ...), three planes each.
     scale, bias: (3 * len(images),) float64, value = byte / 255 * scale + bias.
+    constant: images not stored: their planes are constants (scale 0).
     """
 
     name: str
     images: list
     scale: np.ndarray
     bias: np.ndarray
+    constant: list = field(default_factory=list)
 
 
 @dataclass
@@ -132,7 +134,8 @@ def manifest_fields(manifest):
 def _relume_face(folder, info):
     r = info["relume"]
     layers = {
-        name: Layer(name, list(spec["images"]), np.array(spec["scale"], np.float64), np.array(spec["bias"], np.float64))
+        name: Layer(name, list(spec["images"]), np.array(spec["scale"], np.float64), np.array(spec["bias"], np.float64),
+                    list(spec.get("constant", [])))
         for name, spec in r["layers"].items()
     }
     levels = [Level(l["level"], l["width"], l["height"], decode_tiles(l["tiles"])) for l in r["levels"]]

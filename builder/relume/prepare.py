@@ -29,6 +29,7 @@ PHOTO_SUFFIXES = (".jpg", ".jpeg", ".png", ".tif", ".tiff", ".exr")
 RAW_SUFFIXES = (".cr2", ".cr3", ".nef", ".arw", ".dng", ".orf", ".rw2", ".raf", ".pef", ".srw")
 WORK_PX = 1024  # alignment and sphere finding run on images at most this large
 REPORT = "prepare.json"
+MASK = "mask.png"  # for relume build --mask
 MIN_IMAGES = 3
 MAX_BLOB = 0.02  # a highlight larger than this share of its sphere's disc is not a point lamp
 RAW_MISSING = ("this OpenImageIO has no camera RAW reader (it was built without LibRaw): use one built with it "
@@ -42,6 +43,7 @@ class PrepareOptions:
     white: tuple = None  # (x, y, w, h): a matte white target for intensity normalisation
     normalise: str = "auto"  # 'white', 'sphere', 'none'; auto: 'white' when a white target is given
     crop: tuple = None  # (x, y, w, h) of the output, within the area common to all photographs
+    mask: str = None  # an image the photographs' size, non-zero on the object: cropped into STACK/mask.png
     align: str = "spheres"  # 'spheres' (their centres), 'ecc' (gradients of the whole frame), 'none'
     focal_px: float = None  # focal length in px; None: from the metadata, 0: orthographic
 
@@ -77,6 +79,7 @@ def prepare(photos, out, options=PrepareOptions()):
     width, height = first["width"], first["height"]
     for region, what in ((options.grey, "--grey"), (options.white, "--white"), (options.crop, "--crop")):
         _check_region(photos, region, what, width, height)
+    mask = _mask(options.mask, width, height)
     if options.normalise == "white" and options.white is None:
         raise InputError(photos, "--normalise white needs the white target's region (--white X Y W H)")
     scale = min(1.0, WORK_PX / max(width, height))
@@ -93,6 +96,9 @@ def prepare(photos, out, options=PrepareOptions()):
     mode = options.normalise if options.normalise != "auto" else ("white" if options.white else "none")
     with folder_beside(out) as tmp:
         _write_stack(tmp, paths, records, circles, focal, box, mode, options, (width, height))
+        if mask is not None:
+            x0, y0, x1, y1 = box
+            _write_mask(os.path.join(tmp, MASK), mask[y0:y1, x0:x1])
         kept = [r for r in records if r.kept]
         if len(kept) < MIN_IMAGES:
             raise InputError(photos, f"only {len(kept)} of {len(records)} photographs have a usable highlight; "
@@ -126,6 +132,27 @@ def _check_region(photos, region, what, width, height):
     x, y, w, h = region
     if w <= 0 or h <= 0 or x < 0 or y < 0 or x + w > width or y + h > height:
         raise InputError(photos, f"{what} {x} {y} {w} {h} does not lie inside the {width}x{height} photographs")
+
+
+def _mask(path, width, height):
+    """(H, W) bool of a mask image, or None."""
+    if path is None:
+        return None
+    from .stack import read_image
+
+    pixels = read_image(path)
+    if pixels.shape[:2] != (height, width):
+        raise InputError(path, f"mask is {pixels.shape[1]}x{pixels.shape[0]}, the photographs {width}x{height}")
+    return pixels.max(axis=2) > 0
+
+
+def _write_mask(path, mask):
+    spec = oiio.ImageSpec(mask.shape[1], mask.shape[0], 1, oiio.UINT8)
+    out = oiio.ImageOutput.create(path)
+    if out is None or not out.open(path, spec):
+        raise OSError(f"{path}: cannot write ({oiio.geterror().strip()})")
+    out.write_image(np.ascontiguousarray(mask[..., None], np.uint8) * np.uint8(255))
+    out.close()
 
 
 def _open(path):

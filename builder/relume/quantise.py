@@ -49,3 +49,20 @@ def dequantise(data, scale, bias):
     """Values (float32) for bytes: byte / 255 * scale + bias."""
     return (np.asarray(data, np.float32) / np.float32(255) * np.asarray(scale, np.float32)
             + np.asarray(bias, np.float32))
+
+
+# An image that moves no relit value by half an 8-bit step carries nothing:
+# it is left out of the face and its planes become constants.
+IDLE_STEPS = 0.5
+
+
+def image_steps(basis, scale, theta_max, lights):
+    """(images,) the most each stored relight image can move a relit value,
+    in 8-bit output steps, over ``lights`` (N, 3): its planes' ranges times
+    the largest weight the basis gives them."""
+    weights = np.abs(basis.weights(lights, theta_max)[:, list(basis.storage)]).max(axis=0)
+    if basis.colorspace == "lrgb":
+        per_plane = np.concatenate([np.ones(3), weights]) * np.asarray(scale) * 255
+    else:
+        per_plane = np.repeat(weights, 3) * np.asarray(scale) * 255
+    return per_plane.reshape(-1, 3).max(axis=1)

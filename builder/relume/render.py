@@ -65,6 +65,8 @@ def read_level(face, layer_name, number=None):
         cx0, cy0 = col * size, row * size
         cx1, cy1 = min(level.width, cx0 + size), min(level.height, cy0 + size)
         for j, image in enumerate(layer.images):
+            if image in layer.constant:
+                continue  # scale 0: any byte is the constant
             tile = read_tile(tile_path(face.path, image, level.number, col, row, face.format))
             if tile.shape[:2] != (y1 - y0, x1 - x0):
                 raise InputError(tile_path(face.path, image, level.number, col, row, face.format),

@@ -3,7 +3,7 @@
 
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, readFileSync, rmSync, unlinkSync, writeFileSync } from 'node:fs';
+import { copyFileSync, existsSync, readFileSync, readdirSync, rmSync, unlinkSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
 import { ROOT, canvasPixels, launch, openFacePage, relume, serve, tempDir } from './harness.mjs';
@@ -32,9 +32,9 @@ after(async () => {
 });
 
 /** PSNR (dB) over the pixels both images cover, and how many those are. */
-async function psnrAgainstRender(page, light, mode = 'relight') {
-  const reference = join(face, `reference-${Date.now()}.png`);
-  relume('render', face, '--light', ...light, '--mode', mode, '-o', reference);
+async function psnrAgainstRender(page, light, mode = 'relight', target = { face, server }) {
+  const reference = join(target.face, `reference-${Date.now()}.png`);
+  relume('render', target.face, '--light', ...light, '--mode', mode, '-o', reference);
   const ours = await canvasPixels(page);
   const theirs = await page.evaluate(async (url) => {
     const bitmap = await createImageBitmap(await (await fetch(url)).blob(),
@@ -43,7 +43,7 @@ async function psnrAgainstRender(page, light, mode = 'relight') {
     const context = canvas.getContext('2d');
     context.drawImage(bitmap, 0, 0);
     return Array.from(context.getImageData(0, 0, bitmap.width, bitmap.height).data);
-  }, `${server.url}face/${reference.split('/').pop()}`);
+  }, `${target.server.url}face/${reference.split('/').pop()}`);
   unlinkSync(reference);
   let sum = 0;
   let count = 0;
@@ -70,6 +70,34 @@ test('a light set through the API draws what relume render draws', async (t) => 
   assert.ok((await psnrAgainstRender(page, [0, 0, 1], 'normals')).psnr >= 45);
   assert.deepEqual(errors, []);
   await context.close();
+});
+
+test('images that carry nothing are neither stored nor fetched, and the face draws the same', async () => {
+  const stack = join(work, 'still');
+  relume('synth', stack, '--size', 64, '--lights', 16, '--test-lights', 1);
+  // Every photograph the same: nothing changes with the light, so only plane_0 carries anything.
+  for (const name of readdirSync(stack).filter((n) => /^image\d+\.png$/.test(n))) {
+    copyFileSync(join(stack, 'image001.png'), join(stack, name));
+  }
+  const still = join(work, 'still.face');
+  relume('build', stack, '--out', still, '--tile-size', TILE);
+  const info = JSON.parse(readFileSync(join(still, 'info.json')));
+  assert.deepEqual(info.relume.layers.relight.constant, Array.from({ length: 8 }, (_, j) => `plane_${j + 1}`));
+  const stillServer = await serve(still);
+  try {
+    const { context, page, requests, errors } = await openFacePage(browser, stillServer.url, { width: 64, height: 64 });
+    assert.ok(requests.some((u) => u.includes('/plane_0_files/')));
+    assert.ok(!requests.some((u) => /plane_[1-8](_files\/|\.dzi)/.test(u)), 'a constant image was requested');
+    for (const light of [[0.5, 0.3, 0.81], [0, 0, 1]]) {
+      await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
+      const { psnr } = await psnrAgainstRender(page, light, 'relight', { face: still, server: stillServer });
+      assert.ok(psnr >= 45, `PSNR ${psnr.toFixed(1)} dB for light ${light}`);
+    }
+    assert.deepEqual(errors, []);
+    await context.close();
+  } finally {
+    stillServer.stop();
+  }
 });
 
 test('dragging with the mouse moves the light to the point under it', async () => {

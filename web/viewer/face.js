@@ -2,8 +2,10 @@
 // into one model in Relume's conventions, as builder/relume/manifest.py does.
 //
 // Model: {base, width, height, basis, storage, colorspace, thetaMax, tileSize,
-// overlap, format, levels (coarse first), layers: {name: {images, scale, bias}}}
-// where a plane's value is byte / 255 * scale + bias.
+// overlap, format, levels (coarse first), layers: {name: {images, scale, bias,
+// stored}}} where a plane's value is byte / 255 * scale + bias; `stored` lists
+// the indices of the images that have tiles (the others carry nothing and are
+// constants: scale 0).
 
 // OpenLIME's viewer clamps the HSH zenith at pi/2 - 0.15: its faces are shown so.
 export const OPENLIME_THETA_MAX = Math.PI / 2 - 0.15;
@@ -26,7 +28,9 @@ export function relumeFace(base, info) {
   const r = info.relume;
   const layers = {};
   for (const [name, spec] of Object.entries(r.layers)) {
-    layers[name] = { images: spec.images, scale: spec.scale, bias: spec.bias };
+    const constant = new Set(spec.constant ?? []);
+    const stored = spec.images.flatMap((image, j) => (constant.has(image) ? [] : [j]));
+    layers[name] = { images: spec.images, scale: spec.scale, bias: spec.bias, stored };
   }
   const levels = r.levels.map((l) => level(l.level, l.width, l.height, r.tile_size, l.tiles));
   return {
@@ -54,7 +58,8 @@ export function openlimeFace(base, info, dzi) {
     base, width: info.width, height: info.height, format: info.format ?? dzi.format,
     basis, storage: basis.startsWith('hsh') ? range(nplanes / 3) : PTM_STORAGE,
     colorspace: info.colorspace ?? 'rgb', thetaMax: OPENLIME_THETA_MAX,
-    tileSize: dzi.tileSize, overlap: dzi.overlap, levels, layers: { relight: { images, scale, bias } },
+    tileSize: dzi.tileSize, overlap: dzi.overlap, levels,
+    layers: { relight: { images, scale, bias, stored: range(images.length) } },
   };
 }
 

@@ -232,7 +232,8 @@ export class Viewer {
         const key = `${layer}:${tileKey(tile)}`;
         if (this.cache.has(key)) continue;
         const number = this.face.levels[tile.index].number;
-        const urls = this.face.layers[layer].images.map((image) => tileUrl(this.face, image, number, tile.col, tile.row));
+        const { images, stored } = this.face.layers[layer];
+        const urls = stored.map((j) => tileUrl(this.face, images[j], number, tile.col, tile.row));
         jobs.push({ key, urls });
       }
     }
@@ -241,7 +242,8 @@ export class Viewer {
   }
 
   loaded(key, bitmaps) {
-    const texture = this.renderer.upload(bitmaps);
+    const { images, stored } = this.face.layers[key.slice(0, key.indexOf(':'))];
+    const texture = this.renderer.upload(bitmaps, stored, images.length);
     for (const b of bitmaps) b.close();
     this.cache.put(key, texture, texture.bytes, this.keep);
     this.redraw();

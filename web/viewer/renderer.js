@@ -19,24 +19,28 @@ export class Renderer {
     this.quad = unitQuad(gl, gl.getAttribLocation(this.program, 'a_corner'));
   }
 
-  /** An array texture holding one tile's images (ImageBitmaps of one size); {texture, bytes}. */
-  upload(bitmaps) {
+  /**
+   * An array texture of `count` layers holding one tile's images (ImageBitmaps
+   * of one size) at layers `slots`; the others stay zero (their planes are
+   * constants). Returns {texture, bytes}.
+   */
+  upload(bitmaps, slots = bitmaps.map((_, i) => i), count = bitmaps.length) {
     const gl = this.gl;
     const { width, height } = bitmaps[0];
     const texture = gl.createTexture();
     gl.bindTexture(gl.TEXTURE_2D_ARRAY, texture);
-    gl.texStorage3D(gl.TEXTURE_2D_ARRAY, 1, gl.RGBA8, width, height, bitmaps.length);
+    gl.texStorage3D(gl.TEXTURE_2D_ARRAY, 1, gl.RGBA8, width, height, count);
     gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
     gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
     gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
-    bitmaps.forEach((bitmap, layer) => {
-      gl.texSubImage3D(gl.TEXTURE_2D_ARRAY, 0, 0, 0, layer, width, height, 1, gl.RGBA, gl.UNSIGNED_BYTE, bitmap);
+    bitmaps.forEach((bitmap, k) => {
+      gl.texSubImage3D(gl.TEXTURE_2D_ARRAY, 0, 0, 0, slots[k], width, height, 1, gl.RGBA, gl.UNSIGNED_BYTE, bitmap);
     });
     for (const [key, value] of [[gl.TEXTURE_MIN_FILTER, gl.LINEAR], [gl.TEXTURE_MAG_FILTER, gl.LINEAR],
       [gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE], [gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE]]) {
       gl.texParameteri(gl.TEXTURE_2D_ARRAY, key, value);
     }
-    return { texture, bytes: width * height * 4 * bitmaps.length };
+    return { texture, bytes: width * height * 4 * count };
   }
 
   release(texture) {
