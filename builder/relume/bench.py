@@ -7,7 +7,8 @@ quantised, tiled face), ``normals`` (against synthetic ground truth), ``speed``
 memory and build/decode by stack size), ``reference`` (every basis against a
 Gaussian RBF interpolation of the images), ``auto`` (what --basis auto saves),
 ``mask`` and ``planes`` (what skipping tiles and empty planes could save),
-``prepare`` (lights and alignment from mirror spheres against synthetic truth)
+``tiles`` (whether a basis per tile would pay), ``prepare`` (lights and
+alignment from mirror spheres against synthetic truth)
 and ``files`` (.rti and .ptm written and read back).
 These are measurements, not tests: nothing here passes or fails.
 """
@@ -403,6 +404,48 @@ def auto(data, quick, work):
     return table(header, rows)
 
 
+def tile_auto(data, quick, work):
+    """Whether choosing the basis per tile would pay: the images a per-tile
+    choice needs (each tile the first candidate that meets the target at
+    leave-one-out lights on its own pixels) against the per-face choice."""
+    from .autobasis import BUILD_MARGIN_DB, CANDIDATES, _sample_mask, loo_psnr, sample_stack
+
+    cases = synthrti_cases(data, 3 if quick else None)
+    cases += synth_case(work, "relume synth 8-bit", size=512, lights=49, test_lights=1)
+    icon = os.path.join(data, "neuralrti-icon")
+    if os.path.isdir(icon):
+        cases.append(("neuralrti icon (real)", icon, None))
+    tile = 128
+    rows = []
+    for name, stack_dir, _ in cases:
+        stack = open_stack(stack_dir)
+        samples, stride = sample_stack(stack)
+        inside = _sample_mask(samples, None, stride)
+        step = max(1, tile // stride)
+        for target in (40, 35):
+            def first(part):
+                for basis in CANDIDATES:
+                    if loo_psnr(part, get_basis(basis), stack.lights) >= target + BUILD_MARGIN_DB:
+                        return basis
+                return CANDIDATES[-1]
+
+            whole = first(samples[:, inside])
+            chosen = []
+            for y in range(0, samples.shape[1], step):
+                for x in range(0, samples.shape[2], step):
+                    part = samples[:, y : y + step, x : x + step][:, inside[y : y + step, x : x + step]]
+                    if part.shape[1] >= 16:
+                        chosen.append(first(part))
+            images = {b: get_basis(b).images for b in CANDIDATES}
+            mean = statistics.mean(images[b] for b in chosen)
+            mix = ", ".join(f"{b} {chosen.count(b)}" for b in CANDIDATES if chosen.count(b))
+            rows.append((name, target, f"{whole} ({images[whole]})", mix, f"{mean:.1f}",
+                         f"{100 * (1 - mean / images[whole]):.0f} %"))
+    return (f"tiles of {tile} px on the object; images per tile: hsh1 1, lptm 3, hsh2 4, ptm 6, hsh3 9, hsh4 16\n\n"
+            + table(("stack", "target dB", "per face (images)", "per tile: tiles per basis", "images per tile",
+                     "fewer images per tile"), rows))
+
+
 def _saving(bpp, reference):
     change = round(100 * (bpp / reference - 1))
     return f"{change:+d} %" if change else "same"
@@ -584,6 +627,7 @@ def run(quick=False, data=None, only=None, plots=None):
                 "sizes": lambda w: sizes(quick, w), "reference": lambda w: reference(data, quick, w),
                 "auto": lambda w: auto(data, quick, w), "mask": lambda w: masking(data, quick, w),
                 "planes": lambda w: planes(data, quick, w), "prepare": lambda w: preparing(quick, w),
+                "tiles": lambda w: tile_auto(data, quick, w),
                 "files": lambda w: field_files(quick, w)}
     out = [f"relume bench{' --quick' if quick else ''}, {time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores"]
     for name, section in sections.items():
