@@ -12,7 +12,8 @@ import pytest
 
 from conftest import assert_refused, relume
 from relume.lights import read_lp
-from relume.prepare import PrepareOptions, light_from_highlight, prepare
+from relume.prepare import PrepareOptions, prepare
+from relume.spheres import light_from_highlight
 from relume.synthcapture import CaptureOptions, capture_errors, layout, synth_capture
 
 SIZE = 192

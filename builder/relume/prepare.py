@@ -1,11 +1,11 @@
 """``relume prepare``: a folder of photographs in, a clean stack out.
 
-photographs -> linear RGB -> alignment to the first (ECC on gradients,
-translation and rotation) -> mirror spheres (given, or found) -> the
-highlight in each image -> light direction (the view ray reflected about the
-sphere's normal) -> white balance, intensity normalisation, crop to the area
-common to all -> 16-bit images and ``stack.lp`` (and ``prepare.json``, what
-was measured) written atomically. Photographs are read twice (measure, then
+photographs -> linear RGB -> mirror spheres (given, or found; ``spheres``)
+-> alignment to the first (on the spheres' outlines, or ECC; ``align``) ->
+the highlight in each image -> light direction (the view ray reflected about
+the sphere's normal) -> white balance, intensity normalisation, crop to the
+area common to all -> 16-bit images and ``stack.lp`` (and ``prepare.json``,
+what was measured) written atomically. Photographs are read twice (measure, then
 write), never held all at once.
 """
 
@@ -18,12 +18,14 @@ import cv2
 import numpy as np
 import OpenImageIO as oiio
 
+from .align import ALIGNERS, common_box, warped
 from .atomic import folder_beside
 from .encoding import detect, from_linear, to_linear
 from .errors import InputError
 from .fit import LUMA
 from .lights import write_lp
 from .progress import bar
+from .spheres import diffuse_slope, find_spheres, highlight, light_from_highlight, sphere_in
 
 PHOTO_SUFFIXES = (".jpg", ".jpeg", ".png", ".tif", ".tiff", ".exr")
 RAW_SUFFIXES = (".cr2", ".cr3", ".nef", ".arw", ".dng", ".orf", ".rw2", ".raf", ".pef", ".srw")
@@ -31,7 +33,6 @@ WORK_PX = 1024  # alignment and sphere finding run on images at most this large
 REPORT = "prepare.json"
 MASK = "mask.png"  # for relume build --mask
 MIN_IMAGES = 3
-MAX_BLOB = 0.02  # a highlight larger than this share of its sphere's disc is not a point lamp
 RAW_MISSING = ("this OpenImageIO has no camera RAW reader (it was built without LibRaw): use one built with it "
                "(Debian's python3-openimageio is), or convert the RAW files to 16-bit linear TIFF first")
 
@@ -92,7 +93,7 @@ def prepare(photos, out, options=PrepareOptions()):
                                      f"{width}x{height} photographs")
     ALIGNERS[options.align](work, records, scale, circles)
     focal = _focal(options.focal_px, first["spec"], width)
-    box = _output_box(records, width, height, options.crop)
+    box = common_box(records, width, height, options.crop)
     mode = options.normalise if options.normalise != "auto" else ("white" if options.white else "none")
     with folder_beside(out) as tmp:
         _write_stack(tmp, paths, records, circles, focal, box, mode, options, (width, height))
@@ -198,189 +199,6 @@ def _work_image(linear, scale):
     return y.astype(np.float32)
 
 
-def _gradient(image):
-    blurred = cv2.GaussianBlur(image, (0, 0), 1.5)
-    return cv2.magnitude(cv2.Sobel(blurred, cv2.CV_32F, 1, 0), cv2.Sobel(blurred, cv2.CV_32F, 0, 1))
-
-
-def _align_spheres(work, records, scale, circles):
-    """Each photograph's warp from the first, from where it shows the spheres:
-    their outlines do not move with the light, so neither does the estimate.
-    One sphere gives the shift, two or more the shift and the turn."""
-    reference = None
-    for image, record in zip(work, records):
-        centres = np.array([sphere_in(image, _scaled(c, scale))[:2] for c in circles])
-        reference = centres if reference is None else reference
-        warp = _rigid(reference, centres)
-        moved = reference @ warp[:, :2].T + warp[:, 2]
-        record.residual = float(np.hypot(*(moved - centres).T).max() / scale)
-        record.warp = _full_scale(warp, scale)
-
-
-def _scaled(circle, scale):
-    cx, cy, r = circle
-    return (cx + 0.5) * scale - 0.5, (cy + 0.5) * scale - 0.5, r * scale
-
-
-def _rigid(a, b):
-    """(2, 3) rotation and shift taking points a (K, 2) to b (K, 2) in least squares."""
-    ca, cb = a.mean(axis=0), b.mean(axis=0)
-    angle = 0.0
-    if len(a) > 1:
-        da, db = a - ca, b - cb
-        angle = math.atan2((da[:, 0] * db[:, 1] - da[:, 1] * db[:, 0]).sum(), (da * db).sum())
-    rotation = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
-    return np.hstack([rotation, (cb - rotation @ ca)[:, None]])
-
-
-def _align_ecc(work, records, scale, circles):
-    """Each photograph's warp from the first: ECC (Euclidean) on gradient
-    magnitudes over the whole frame; phase correlation gives the starting
-    shift. The moving light biases it (about a pixel on the synthetic coin):
-    for frames without spheres that move with the camera."""
-    reference = _gradient(work[0])
-    criteria = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 200, 1e-7)
-    for image, record in zip(work, records):
-        warp = np.eye(2, 3, dtype=np.float32)
-        if record is not records[0]:
-            moving = _gradient(image)
-            (dx, dy), _ = cv2.phaseCorrelate(reference, moving)
-            warp[:, 2] = (dx, dy)
-            try:
-                _, warp = cv2.findTransformECC(reference, moving, warp, cv2.MOTION_EUCLIDEAN, criteria, None, 5)
-            except cv2.error:
-                record.note = "cannot be aligned (ECC did not converge)"
-                continue
-            aligned = _gradient(_warped(image, warp, image.shape))
-            (dx, dy), _ = cv2.phaseCorrelate(reference, aligned)  # what is left
-            record.residual = math.hypot(dx, dy) / scale
-        record.warp = _full_scale(warp.astype(np.float64), scale)
-
-
-def _align_none(work, records, scale, circles):
-    for record in records:
-        record.warp = np.eye(2, 3)
-
-
-ALIGNERS = {"spheres": _align_spheres, "ecc": _align_ecc, "none": _align_none}
-
-
-def _full_scale(warp, scale):
-    """A warp between working-scale images as one between full-size images
-    (pixel centres: x_work = (x_full + 0.5) * scale - 0.5)."""
-    a, t = warp[:, :2], warp[:, 2]
-    offset = 0.5 / scale - 0.5
-    full = np.empty((2, 3))
-    full[:, :2] = a
-    full[:, 2] = (t + 0.5) / scale - 0.5 - a @ np.full(2, offset) + offset
-    return full
-
-
-def find_spheres(photos, work, scale):
-    """Mirror spheres as (cx, cy, r) px: circles of the median photograph
-    (Hough) inside which nearly every photograph shows one small bright
-    highlight, refined to the disc's area and centroid."""
-    median = np.median(np.stack(work), axis=0)
-    h, w = median.shape
-    edges = np.clip(cv2.GaussianBlur(median, (0, 0), 1.0) * 255, 0, 255).astype(np.uint8)
-    low = max(4, min(h, w) // 50)
-    found = cv2.HoughCircles(edges, cv2.HOUGH_GRADIENT, dp=1, minDist=2 * low, param1=60, param2=20,
-                             minRadius=low, maxRadius=min(h, w) // 4)
-    spheres = []
-    for cx, cy, r in ([] if found is None else found[0]):
-        if any(math.hypot(cx - sx, cy - sy) < r + sr for sx, sy, sr in spheres):
-            continue
-        if _highlight_share(work, cx, cy, r) >= 0.6:
-            spheres.append(_refined(median, cx, cy, r, 1.0))
-    if not spheres:
-        raise InputError(photos, "found no mirror sphere; give its circle with --sphere X Y R (px)")
-    return [((cx + 0.5) / scale - 0.5, (cy + 0.5) / scale - 0.5, r / scale) for cx, cy, r in spheres]
-
-
-def _work_warp(warp, scale):
-    """Inverse of ``_full_scale``."""
-    a, t = warp[:, :2], warp[:, 2]
-    offset = 0.5 / scale - 0.5
-    out = np.empty((2, 3))
-    out[:, :2] = a
-    out[:, 2] = (t - offset + a @ np.full(2, offset) + 0.5) * scale - 0.5
-    return out
-
-
-def _warped(image, warp, shape):
-    """``image`` resampled onto the reference's pixels (``warp``: reference -> image)."""
-    return cv2.warpAffine(image, warp, (shape[1], shape[0]), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
-                          borderMode=cv2.BORDER_REPLICATE)
-
-
-def _highlight_share(images, cx, cy, r):
-    """Share of the images whose disc (cx, cy, r) holds a highlight much brighter than the disc."""
-    hits = 0
-    for image in images:
-        disc = _disc(image, cx, cy, 0.9 * r)
-        if disc.size and disc.max() > 1.6 * np.median(disc) + 0.05:
-            hits += 1
-    return hits / len(images)
-
-
-def _disc(image, cx, cy, r):
-    yy, xx = np.ogrid[: image.shape[0], : image.shape[1]]
-    return image[(xx - cx) ** 2 + (yy - cy) ** 2 < r * r]
-
-
-def _refined(image, cx, cy, r, scale):
-    """The disc's circle fitted to its outline, divided by ``scale``: along
-    rays from the centre, where the level crosses midway between inside and
-    outside (interpolated, so sub-pixel); rays that a highlight or a
-    neighbour disturbs are dropped as outliers of a first fit."""
-    angles = np.linspace(0, 2 * math.pi, 256, endpoint=False)
-    radii = np.linspace(0.7 * r, 1.3 * r, max(16, int(1.2 * r)))
-    xs = (cx + np.cos(angles)[:, None] * radii).astype(np.float32)
-    ys = (cy + np.sin(angles)[:, None] * radii).astype(np.float32)
-    profiles = cv2.remap(image.astype(np.float32), xs, ys, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-    inside, outside = np.median(profiles[:, :4]), np.median(profiles[:, -4:])
-    if abs(inside - outside) < 1e-3:
-        return (cx + 0.5) / scale - 0.5, (cy + 0.5) / scale - 0.5, r / scale
-    level = (inside + outside) / 2
-    above = (profiles - level) * np.sign(inside - outside) > 0
-    points = []
-    for k in range(len(angles)):
-        crossing = np.flatnonzero(above[k, :-1] & ~above[k, 1:])  # inside -> outside
-        if len(crossing):
-            j = crossing[-1]
-            a, b = profiles[k, j] - level, profiles[k, j + 1] - level
-            t = radii[j] + (radii[j + 1] - radii[j]) * a / (a - b)
-            points.append((xs[k, 0] + (t - radii[0]) * math.cos(angles[k]), ys[k, 0] + (t - radii[0]) * math.sin(angles[k])))
-    if len(points) < 16:
-        return (cx + 0.5) / scale - 0.5, (cy + 0.5) / scale - 0.5, r / scale
-    points = np.array(points, np.float64)
-    x, y, radius = _circle_fit(points)
-    residual = np.abs(np.hypot(points[:, 0] - x, points[:, 1] - y) - radius)
-    x, y, radius = _circle_fit(points[residual <= max(3 * np.median(residual), 0.05)])
-    return float((x + 0.5) / scale - 0.5), float((y + 0.5) / scale - 0.5), float(radius / scale)
-
-
-def _circle_fit(points):
-    """(cx, cy, r) of the least-squares circle through (K, 2) points (Kasa's linear fit)."""
-    x, y = points[:, 0], points[:, 1]
-    a = np.stack([x, y, np.ones_like(x)], axis=1)
-    (d, e, f), *_ = np.linalg.lstsq(a, x * x + y * y, rcond=None)
-    cx, cy = d / 2, e / 2
-    return cx, cy, math.sqrt(max(f + cx * cx + cy * cy, 0.0))
-
-
-def sphere_in(image, circle):
-    """A sphere's circle (cx, cy, r) refined on one image (sRGB-encoded
-    luminance) from its approximate place ``circle``."""
-    cx, cy, r = circle
-    x0, y0 = int(max(0, cx - 1.6 * r)), int(max(0, cy - 1.6 * r))
-    patch = image[y0 : int(cy + 1.6 * r) + 1, x0 : int(cx + 1.6 * r) + 1]
-    px, py, pr = _refined(patch, cx - x0, cy - y0, r, 1.0)
-    if abs(pr - r) > 0.1 * r or np.hypot(px + x0 - cx, py + y0 - cy) > 0.2 * r:
-        return circle  # not a clean disc here: keep the common one
-    return px + x0, py + y0, pr
-
-
 def _focal(option, spec, width):
     """Focal length in px: given, from EXIF (35 mm equivalent, or focal
     length and focal-plane resolution), or None (orthographic)."""
@@ -396,71 +214,6 @@ def _focal(option, spec, width):
     return None
 
 
-def _output_box(records, width, height, crop):
-    """(x0, y0, x1, y1): the largest box whose pixels every aligned photograph covers, within ``crop``."""
-    valid = np.ones((height, width), bool)
-    ones = np.ones((height, width), np.uint8)
-    for r in records:
-        if not r.note:
-            valid &= cv2.warpAffine(ones, r.warp, (width, height), flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP,
-                                    borderValue=0) > 0
-    x0, y0, x1, y1 = (crop[0], crop[1], crop[0] + crop[2], crop[1] + crop[3]) if crop else (0, 0, width, height)
-    # The covered area is convex (shifted and turned rectangles overlap in a
-    # convex region), so a box lies inside it when its edges do.
-    while x1 - x0 > 1 and y1 - y0 > 1:
-        sides = {"left": (~valid[y0:y1, x0]).sum(), "right": (~valid[y0:y1, x1 - 1]).sum(),
-                 "top": (~valid[y0, x0:x1]).sum(), "bottom": (~valid[y1 - 1, x0:x1]).sum()}
-        worst = max(sides, key=sides.get)
-        if sides[worst] == 0:
-            break
-        x0, x1 = x0 + (worst == "left"), x1 - (worst == "right")
-        y0, y1 = y0 + (worst == "top"), y1 - (worst == "bottom")
-    return x0, y0, x1, y1
-
-
-def highlight(luminance, circle):
-    """((x, y) sub-pixel, confidence) of the lamp's highlight on a sphere, or (None, why)."""
-    cx, cy, r = circle
-    x0, y0 = int(max(0, cx - r)), int(max(0, cy - r))
-    patch = luminance[y0 : int(cy + r) + 2, x0 : int(cx + r) + 2]
-    yy, xx = np.mgrid[: patch.shape[0], : patch.shape[1]]
-    disc = (xx + x0 - cx) ** 2 + (yy + y0 - cy) ** 2 < (0.97 * r) ** 2
-    values = np.where(disc, patch, 0)
-    peak, base = float(values.max()), float(np.median(patch[disc]))
-    if peak < 3 * base + 0.02:
-        return None, "no highlight on the sphere (in shadow?)"
-    threshold = base + 0.5 * (peak - base)
-    count, labels, stats, _ = cv2.connectedComponentsWithStats((values > threshold).astype(np.uint8))
-    main = labels[np.unravel_index(np.argmax(values), values.shape)]
-    if stats[main, cv2.CC_STAT_AREA] > MAX_BLOB * disc.sum():
-        return None, f"highlight is a blob of {stats[main, cv2.CC_STAT_AREA]} px (saturated, or not a point lamp)"
-    others = [values[labels == k].max() for k in range(1, count) if k != main]
-    second = max(others, default=base)
-    confidence = float(np.clip(1 - (second - base) / (peak - base), 0, 1))
-    if confidence < 0.3:
-        return None, "two highlights of similar brightness on the sphere"
-    weights = np.where(labels == main, values - threshold, 0)
-    total = weights.sum()
-    return ((float((weights * xx).sum() / total + x0), float((weights * yy).sum() / total + y0)), confidence)
-
-
-def light_from_highlight(point, circle, focal=None, centre=None):
-    """Unit light direction (x right, y up, z to the camera) from a highlight
-    at ``point`` on sphere ``circle``: the view ray reflected about the
-    sphere's normal there. The view is orthographic, or with ``focal`` (px)
-    the ray from the sphere to a camera over ``centre`` (the principal point)."""
-    cx, cy, r = circle
-    nx, ny = (point[0] - cx) / r, -(point[1] - cy) / r
-    n = np.array([nx, ny, math.sqrt(max(0.0, 1 - nx * nx - ny * ny))])
-    n /= np.linalg.norm(n)
-    view = np.array([0.0, 0.0, 1.0])
-    if focal:
-        view = np.array([centre[0] - cx, -(centre[1] - cy), focal])
-        view /= np.linalg.norm(view)
-    light = 2 * (n @ view) * n - view
-    return light / np.linalg.norm(light)
-
-
 def _write_stack(folder, paths, records, circles, focal, box, mode, options, size):
     x0, y0, x1, y1 = box
     centre = ((size[0] - 1) / 2, (size[1] - 1) / 2)
@@ -470,7 +223,7 @@ def _write_stack(folder, paths, records, circles, focal, box, mode, options, siz
         if record.note:
             continue
         linear = _read_linear(path, *size)
-        aligned = _warped(linear, record.warp, linear.shape) if record.warp is not None else linear
+        aligned = warped(linear, record.warp, linear.shape) if record.warp is not None else linear
         luminance = aligned @ LUMA
         _measure_light(record, luminance, circles, focal, centre)
         if not record.kept:
@@ -528,24 +281,8 @@ def _intensity(luminance, record, circles, mode, white):
         x, y, w, h = white
         return float(luminance[y : y + h, x : x + w].mean() / record.light[2])
     if mode == "sphere":
-        return float(np.mean([_sphere_diffuse(luminance, c, record.light) for c in circles]))
+        return float(np.mean([diffuse_slope(luminance, c, record.light) for c in circles]))
     return 1.0
-
-
-def _sphere_diffuse(luminance, circle, light):
-    """Slope of the sphere's luminance against n.l (the lamp's diffuse light
-    on the ball; the intercept takes what the ball reflects of the room),
-    away from the highlight."""
-    cx, cy, r = circle
-    yy, xx = np.mgrid[: luminance.shape[0], : luminance.shape[1]]
-    nx, ny = (xx - cx) / r, -(yy - cy) / r
-    inside = nx * nx + ny * ny < 0.9**2
-    nz = np.sqrt(np.clip(1 - nx * nx - ny * ny, 0, 1))
-    shade = np.clip(nx * light[0] + ny * light[1] + nz * light[2], 0, None)[inside]
-    values = luminance[inside]
-    keep = values < np.percentile(values, 98)  # not the highlight
-    slope, _ = np.polyfit(shade[keep], values[keep], 1)
-    return max(float(slope), 1e-9)
 
 
 def _write_16bit(path, srgb):
