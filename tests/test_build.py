@@ -200,3 +200,26 @@ def test_images_that_carry_nothing_are_left_out(tmp_path):
 def test_a_coin_keeps_every_image(small_face):
     info = read_face(str(small_face)).info
     assert "constant" not in info["relume"]["layers"]["relight"]
+
+
+def test_the_backdrop_in_stored_tiles_keeps_its_colour(tmp_path):
+    """Quantisation ranges cover the backdrop that stored tiles show, not
+    only the object: a blue cloth stays blue around the coin."""
+    import cv2
+
+    stack = tmp_path / "cloth"
+    synth(str(stack), SynthOptions(size=96, lights=16, test_lights=1, shadows=False, noise=0))
+    coin = read_image(str(stack / "truth" / "mask.png"))[..., 0] > 0.5
+    for image in sorted(stack.glob("image*.png")):
+        pixels = cv2.imread(str(image))
+        pixels[~coin] = (200, 60, 20)  # BGR: a saturated blue the coin's planes do not reach
+        cv2.imwrite(str(image), pixels)
+    build(str(stack), str(tmp_path / "face"), Options(basis="hsh2", tile_size=32, format="png",
+                                                      mask=str(stack / "truth" / "mask.png")))
+    face = read_face(str(tmp_path / "face"))
+    lp = open_stack(str(stack))
+    rgba = render(face, lp.lights[3])
+    backdrop = ~coin & (rgba[..., 3] > 0)
+    assert backdrop.sum() > 500
+    captured = read_image(lp.paths[3])[..., :3]
+    assert np.abs(rgba[..., :3][backdrop] / 255 - captured[backdrop]).max() < 3 / 255

@@ -164,7 +164,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None, stack=N
     clock.lap("decode, fit, normals")
     mask = given_mask if given_mask is not None else auto_mask(mean)
     del mean
-    scale, bias, rms = _ranges(sampled, mask, stride, nrelight)
+    scale, bias, rms = _ranges(sampled, _stored_pixels(mask, options.tile_size), stride, nrelight)
     del sampled
     layers = _layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms))
     clock.lap("mask, quantisation ranges")
@@ -206,8 +206,17 @@ def _fit_pass(source, planes):
     return mean, sampled, stride
 
 
+def _stored_pixels(mask, size):
+    """(H, W) bool: the pixels of the full-resolution tiles that are stored."""
+    have = present(mask, size, OVERLAP)
+    return np.repeat(np.repeat(have, size, axis=0), size, axis=1)[: mask.shape[0], : mask.shape[1]]
+
+
 def _ranges(samples, mask, stride, nrelight):
-    """Quantisation ranges from the sampled pixels that lie on the object."""
+    """Quantisation ranges from the sampled pixels that stored tiles hold
+    (``mask``): the object and the backdrop around it. Ranges chosen on the
+    object alone clip the backdrop's colour (the Relight sample on blue cloth:
+    27 dB outside the coin, 48 dB with it, for 0.15 dB less on the coin)."""
     picked = []
     for ys, rows in samples:
         inside = mask[ys][:, ::stride][:, : rows.shape[1]]
