@@ -211,6 +211,9 @@ def test_a_relight_face_of_plane_images_builds(tmp_path):
     assert np.abs(out[..., :3].astype(float) - np.clip(colour * lum[..., None], 0, 1) * 255).max() <= 1.01
     result = relume("build", folder, "--out", tmp_path / "face")
     assert result.returncode == 0, result.stderr
+    result = relume("render", folder, "--light", u, v, math.sqrt(1 - u * u - v * v), "-o", tmp_path / "r.png")
+    assert result.returncode == 0, result.stderr
+    assert np.abs(cv2.imread(str(tmp_path / "r.png"))[..., ::-1].astype(int) - out[..., :3]).max() <= 1
 
 
 def truncated_ptm(tmp_path):
@@ -277,3 +280,14 @@ def test_render_of_a_file_refuses_levels_and_derived_modes(tmp_path, faces):
     assert_refused(relume("render", tmp_path / "c.ptm", "--level", 3, "-o", tmp_path / "x.png"), "one level")
     assert_refused(relume("render", tmp_path / "c.ptm", "--mode", "normals", "-o", tmp_path / "x.png"),
                    "derived layers")
+
+
+def test_a_stack_folder_with_an_info_json_is_still_a_stack(tmp_path, small_stack):
+    import shutil
+
+    stack = tmp_path / "stack"
+    shutil.copytree(small_stack, stack)
+    (stack / "info.json").write_text("{}")  # a capture tool's notes, not a face
+    result = relume("build", stack, "--out", tmp_path / "face", "--tile-size", 32)
+    assert result.returncode == 0, result.stderr
+    assert json.loads((tmp_path / "face" / "info.json").read_text())["relume"]["stack"]["images"] == 25

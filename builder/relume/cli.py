@@ -214,13 +214,14 @@ def _summary_line(info):
 
 def _render(args):
     from .coefficients import FILE_SUFFIXES
+    from .faceplanes import is_untiled
     from .synth import write_rgba
 
     light = np.array(args.light, np.float64)
     if not np.all(np.isfinite(light)) or np.linalg.norm(light) < 1e-9:
         raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
     light = light / np.linalg.norm(light)
-    if args.face.lower().endswith(FILE_SUFFIXES):
+    if args.face.lower().endswith(FILE_SUFFIXES) or is_untiled(args.face):
         rgba = _render_file(args, light)
     else:
         from .manifest import read_face
@@ -236,7 +237,8 @@ def _render_file(args, light):
     from .render import render_coefficients
 
     if args.level is not None:
-        raise InputError(args.face, "a .rti or .ptm file holds one level; build it into a face for --level")
+        raise InputError(args.face, "a .rti or .ptm file (or a folder of plane images) holds one level; "
+                                    "build it into a face for --level")
     if args.mode != "relight":
         raise InputError(args.face, f"--mode {args.mode} needs the derived layers of a face: relume build "
                                     f"{args.face} --out FACE, then render FACE")

@@ -95,7 +95,9 @@ def is_fitted(path):
     """Whether ``path`` names fitted input (a .rti/.ptm file or a face folder) rather than a stack."""
     if path.lower().endswith(FILE_SUFFIXES):
         return True
-    return os.path.isdir(path) and os.path.isfile(os.path.join(path, "info.json"))
+    if not os.path.isdir(path) or not os.path.isfile(os.path.join(path, "info.json")):
+        return False
+    return not any(name.lower().endswith(".lp") for name in os.listdir(path))  # a stack's folder has one
 
 
 def open_coefficients(path):

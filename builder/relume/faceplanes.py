@@ -18,7 +18,7 @@ def read_face_coefficients(path):
     folder, manifest, info = read_manifest(path)
     with manifest_fields(manifest):
         lights = _lights(info)
-        if "relume" not in info and not os.path.exists(os.path.join(folder, "plane_0.dzi")):
+        if _plane_images(folder, info):
             return _relight_images(folder, manifest, info, lights)
     face = read_face(folder)
     data, covered = read_level(face, "relight")
@@ -27,6 +27,18 @@ def read_face_coefficients(path):
     return Coefficients(folder, kind, face.basis, face.width, face.height, lambda y0, y1: data[y0:y1],
                         layer.scale, layer.bias, face.theta_max, covered=None if covered.all() else covered,
                         lights=lights)
+
+
+def is_untiled(path):
+    """Whether ``path`` is a face folder of whole plane images (Relight's
+    layout), which has no levels or tiles to render from."""
+    if not os.path.isfile(os.path.join(path, "info.json")):
+        return False
+    return _plane_images(*read_manifest(path)[::2])
+
+
+def _plane_images(folder, info):
+    return "relume" not in info and not os.path.exists(os.path.join(folder, "plane_0.dzi"))
 
 
 def _relight_images(folder, manifest, info, lights):
