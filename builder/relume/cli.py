@@ -180,6 +180,8 @@ def _parser():
                                                 "planes", "prepare", "files", "tiles"),
                        action="append")
     bench.add_argument("--plots", metavar="DIR", help="also draw error against build time and bytes (needs matplotlib)")
+    bench.add_argument("--markdown", metavar="FILE", help="also write the tables, with the date and the command, "
+                                                        "to FILE")
     bench.set_defaults(run=_bench)
     return p
 
@@ -406,7 +408,12 @@ def _serve(args):
 def _bench(args):
     from .bench import run
 
-    run(quick=args.quick, data=args.data, only=args.only, plots=args.plots)
+    report = run(quick=args.quick, data=args.data, only=args.only, plots=args.plots)
+    if args.markdown:
+        command = "relume bench " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else "relume bench"
+        with open(args.markdown, "w", encoding="utf-8") as f:
+            f.write(f"# Benchmark run\n\n`{command}`\n\n{report}\n")
+        print(f"\n{args.markdown}: written")
 
 
 if __name__ == "__main__":
