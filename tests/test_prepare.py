@@ -59,7 +59,7 @@ def test_lights_from_a_steady_sphere(captures, tmp_path, light_set):
     errors = light_errors(records, capture)
     assert errors.mean() < 1.0 and errors.max() < 2.0, errors
     stack = read_lp(str(out / "stack.lp"))
-    assert list(stack.names) == [r.name.replace(".jpg", ".png") for r in records]
+    assert list(stack.names) == [r.name.replace(".jpg", ".tif") for r in records]
     np.testing.assert_allclose(stack.directions, [r.light for r in records], atol=1e-5)
 
 
@@ -128,7 +128,7 @@ def test_a_sphere_in_shadow_is_left_out_by_name(captures, tmp_path):
     assert result.returncode == 0, result.stderr
     assert "19 of 20" in result.stdout
     assert any("photo005.jpg" in line and "no highlight" in line for line in result.stdout.splitlines())
-    assert "photo005.png" not in (tmp_path / "stack" / "stack.lp").read_text()
+    assert "photo005.tif" not in (tmp_path / "stack" / "stack.lp").read_text()
 
 
 def damage(capture, kind):
@@ -217,7 +217,7 @@ def test_a_grey_patch_white_balances_a_colour_cast(captures, tmp_path):
         records, _ = prepare(str(folder), str(tmp_path / out), PrepareOptions(grey=grey))
     colour = {}
     for out in ("cast", "balanced"):
-        image = to_linear(read_image(str(tmp_path / out / "photo001.png")), "srgb")
+        image = to_linear(read_image(str(tmp_path / out / "photo001.tif")), "srgb")
         colour[out] = image[patch[1] : patch[1] + patch[3], patch[0] : patch[0] + patch[2]].reshape(-1, 3).mean(axis=0)
     assert colour["cast"][0] / colour["cast"][2] > 1.5
     np.testing.assert_allclose(colour["balanced"] / colour["balanced"].mean(), 1, atol=0.02)
@@ -251,3 +251,14 @@ def test_a_mask_is_cropped_with_the_stack(captures, tmp_path):
     np.testing.assert_array_equal(written > 0, mask[:, 10:SIZE] > 0)
     assert relume("build", tmp_path / "stack", "--mask", tmp_path / "stack" / "mask.png",
                   "--out", tmp_path / "face").returncode == 0
+
+
+def test_a_frame_larger_than_the_working_scale_is_aligned_at_full_size(tmp_path):
+    """Spheres are found and the camera registered on a reduced copy, then
+    refined on the full photographs: no precision lost to the reduction."""
+    folder = tmp_path / "large"
+    synth_capture(str(folder), CaptureOptions(size=768, lights=6, spheres=2, shake=2.0, seed=3))
+    records, summary = prepare(str(folder), str(tmp_path / "stack"))
+    angles, moved = capture_errors(str(folder), [r.light for r in records], [r.warp for r in records])
+    assert moved.max() < 0.35 and angles.mean() < 0.5, (moved, angles)
+    assert "6 of 6" in summary

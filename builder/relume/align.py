@@ -28,10 +28,16 @@ def align_spheres(work, records, scale, circles):
     for image, record in zip(work, records):
         centres = np.array([sphere_in(image, _scaled(c, scale))[:2] for c in circles])
         reference = centres if reference is None else reference
-        warp = _rigid(reference, centres)
-        moved = reference @ warp[:, :2].T + warp[:, 2]
-        record.residual = float(np.hypot(*(moved - centres).T).max() / scale)
-        record.warp = full_scale(warp, scale)
+        warp, residual = rigid_fit(reference, centres)
+        record.warp, record.residual = full_scale(warp, scale), residual / scale
+
+
+def rigid_fit(a, b):
+    """(warp, residual): the (2, 3) rotation and shift taking points a (K, 2)
+    to b (K, 2) in least squares, and the largest distance it leaves."""
+    warp = _rigid(a, b)
+    moved = a @ warp[:, :2].T + warp[:, 2]
+    return warp, float(np.hypot(*(moved - b).T).max())
 
 
 def _scaled(circle, scale):
@@ -108,14 +114,18 @@ def warped(image, warp, shape):
                           borderMode=cv2.BORDER_REPLICATE)
 
 
-def common_box(records, width, height, crop):
-    """(x0, y0, x1, y1): the largest box whose pixels every aligned photograph covers, within ``crop``."""
+def common_box(records, width, height, crop, margin=0):
+    """(x0, y0, x1, y1): the largest box whose pixels every aligned photograph
+    covers, within ``crop``, less ``margin`` px on each side that the warps
+    cut (for warps measured at a working scale and refined later)."""
     valid = np.ones((height, width), bool)
     ones = np.ones((height, width), np.uint8)
     for r in records:
         if not r.note:
             valid &= cv2.warpAffine(ones, r.warp, (width, height), flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP,
                                     borderValue=0) > 0
+    if margin:  # the frame's own edges stay: erode's border counts as covered
+        valid = cv2.erode(valid.astype(np.uint8), np.ones((2 * margin + 1, 2 * margin + 1), np.uint8)) > 0
     x0, y0, x1, y1 = (crop[0], crop[1], crop[0] + crop[2], crop[1] + crop[3]) if crop else (0, 0, width, height)
     # The covered area is convex (shifted and turned rectangles overlap in a
     # convex region), so a box lies inside it when its edges do.

@@ -10,6 +10,7 @@ write), never held all at once.
 """
 
 from dataclasses import dataclass, field
+import functools
 import json
 import math
 import os
@@ -18,7 +19,7 @@ import cv2
 import numpy as np
 import OpenImageIO as oiio
 
-from .align import ALIGNERS, common_box, warped
+from .align import ALIGNERS, common_box, rigid_fit, warped
 from .atomic import folder_beside
 from .encoding import detect, from_linear, to_linear
 from .errors import InputError
@@ -93,7 +94,7 @@ def prepare(photos, out, options=PrepareOptions()):
                                      f"{width}x{height} photographs")
     ALIGNERS[options.align](work, records, scale, circles)
     focal = _focal(options.focal_px, first["spec"], width)
-    box = common_box(records, width, height, options.crop)
+    box = common_box(records, width, height, options.crop, margin=math.ceil(1 / scale) if scale < 1 else 0)
     mode = options.normalise if options.normalise != "auto" else ("white" if options.white else "none")
     with folder_beside(out) as tmp:
         _write_stack(tmp, paths, records, circles, focal, box, mode, options, (width, height))
@@ -175,10 +176,11 @@ def _read_linear(path, width, height):
     if inp is None:
         raise InputError(path, "cannot decode image")
     spec = inp.spec()
+    native = INTEGER_TYPES.get(str(spec.format))
     try:
         if (spec.width, spec.height) != (width, height):
             raise InputError(path, f"image is {spec.width}x{spec.height}, the first photograph {width}x{height}")
-        pixels = inp.read_image(0, 0, 0, min(3, spec.nchannels), oiio.FLOAT)
+        pixels = inp.read_image(0, 0, 0, min(3, spec.nchannels), native[0] if native else oiio.FLOAT)
         if pixels is None or inp.has_error:
             raise InputError(path, "cannot decode image (corrupt data)")
     finally:
@@ -187,16 +189,40 @@ def _read_linear(path, width, height):
     if pixels.shape[2] < 3:
         pixels = np.repeat(pixels[..., :1], 3, axis=2)
     raw = path.lower().endswith(RAW_SUFFIXES)
-    encoding = "linear" if raw else detect(spec.getattribute("oiio:ColorSpace"), str(spec.format) == "float")
+    encoding = "linear" if raw else detect(spec.getattribute("oiio:ColorSpace"), native is None)
+    if native:  # integers: one table look-up per sample
+        return np.take(_linear_table(native[1], encoding), pixels)
     return to_linear(np.nan_to_num(pixels, nan=0.0, posinf=0.0, neginf=0.0), encoding)
+
+
+INTEGER_TYPES = {"uint8": (oiio.UINT8, 255), "uint16": (oiio.UINT16, 65535)}
+
+
+@functools.lru_cache(maxsize=4)
+def _linear_table(peak, encoding):
+    return to_linear(np.arange(peak + 1, dtype=np.float32) / np.float32(peak), encoding)
+
+
+ENCODE_STEPS = 1 << 20  # linear values resolved finer than a 16-bit sRGB step, even near black
+
+
+@functools.lru_cache(maxsize=1)
+def _srgb16_table():
+    return np.rint(from_linear(np.linspace(0, 1, ENCODE_STEPS, dtype=np.float32), "srgb") * 65535).astype(np.uint16)
+
+
+def _srgb16(linear):
+    """uint16 sRGB-encoded values of linear ones (clipped to 0-1), by table."""
+    index = np.clip(linear, 0, 1) * np.float32(ENCODE_STEPS - 1) + np.float32(0.5)
+    return np.take(_srgb16_table(), index.astype(np.uint32))
 
 
 def _work_image(linear, scale):
     """The photograph's luminance, sRGB-encoded, at the working scale (float32)."""
-    y = from_linear(linear @ LUMA, "srgb")
+    y = linear @ LUMA
     if scale < 1:
         y = cv2.resize(y, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
-    return y.astype(np.float32)
+    return from_linear(y, "srgb").astype(np.float32)
 
 
 def _focal(option, spec, width):
@@ -217,13 +243,18 @@ def _focal(option, spec, width):
 def _write_stack(folder, paths, records, circles, focal, box, mode, options, size):
     x0, y0, x1, y1 = box
     centre = ((size[0] - 1) / 2, (size[1] - 1) / 2)
-    gains, reference = None, None
+    gains, reference, first_centres = None, None, None
     names, lights = [], []
     for path, record in bar(list(zip(paths, records)), desc="write"):
         if record.note:
             continue
         linear = _read_linear(path, *size)
-        aligned = warped(linear, record.warp, linear.shape) if record.warp is not None else linear
+        if options.align == "spheres":  # the working scale's warp, refined at full size
+            unaligned = linear @ LUMA
+            centres = np.array([_sphere_at(unaligned, _moved(c, record.warp))[:2] for c in circles])
+            first_centres = centres if first_centres is None else first_centres
+            record.warp, record.residual = rigid_fit(first_centres, centres)
+        aligned = warped(linear, record.warp, linear.shape)
         luminance = aligned @ LUMA
         _measure_light(record, luminance, circles, focal, centre)
         if not record.kept:
@@ -234,8 +265,8 @@ def _write_stack(folder, paths, records, circles, focal, box, mode, options, siz
         level = _intensity(aligned @ LUMA, record, circles, mode, options.white)
         reference = reference or level
         record.gain = float(reference / level) if level > 0 else 1.0
-        out = from_linear(np.clip(aligned[y0:y1, x0:x1] * record.gain, 0, None), "srgb")
-        name = os.path.splitext(record.name)[0] + ".png"
+        out = _srgb16(aligned[y0:y1, x0:x1] * np.float32(record.gain))
+        name = os.path.splitext(record.name)[0] + ".tif"
         _write_16bit(os.path.join(folder, name), out)
         names.append(name)
         lights.append(record.light)
@@ -243,11 +274,26 @@ def _write_stack(folder, paths, records, circles, focal, box, mode, options, siz
         write_lp(os.path.join(folder, "stack.lp"), names, np.array(lights))
 
 
+def _sphere_at(luminance, circle):
+    """``sphere_in`` on a linear image, encoding only the patch around the sphere."""
+    cx, cy, r = circle
+    x0, y0 = int(max(0, cx - 1.7 * r)), int(max(0, cy - 1.7 * r))
+    patch = from_linear(luminance[y0 : int(cy + 1.7 * r) + 1, x0 : int(cx + 1.7 * r) + 1], "srgb")
+    x, y, radius = sphere_in(patch, (cx - x0, cy - y0, r))
+    return x + x0, y + y0, radius
+
+
+def _moved(circle, warp):
+    """A circle of the first photograph where ``warp`` puts it in another."""
+    cx, cy, r = circle
+    x, y = warp @ np.array([cx, cy, 1.0])
+    return x, y, r
+
+
 def _measure_light(record, luminance, circles, focal, centre):
     found = []
-    encoded = from_linear(luminance, "srgb")
     for k, circle in enumerate(circles):
-        circle = sphere_in(encoded, circle)  # where this photograph shows it: alignment is not exact
+        circle = _sphere_at(luminance, circle)  # where this photograph shows it: alignment is not exact
         point, confidence = highlight(luminance, circle)
         if point is None:
             record.note = f"sphere {k + 1}: {confidence}"
@@ -285,9 +331,10 @@ def _intensity(luminance, record, circles, mode, white):
     return 1.0
 
 
-def _write_16bit(path, srgb):
-    data = np.rint(np.clip(srgb, 0, 1) * 65535).astype(np.uint16)
+def _write_16bit(path, data):
+    """Uncompressed 16-bit TIFF: written in milliseconds (PNG or deflate take a second per 6 MP)."""
     spec = oiio.ImageSpec(data.shape[1], data.shape[0], 3, oiio.UINT16)
+    spec.attribute("compression", "none")
     out = oiio.ImageOutput.create(path)
     if out is None or not out.open(path, spec):
         raise OSError(f"{path}: cannot write ({oiio.geterror().strip()})")

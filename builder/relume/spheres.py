@@ -12,6 +12,7 @@ import math
 import cv2
 import numpy as np
 
+from .encoding import to_linear
 from .errors import InputError
 
 MAX_BLOB = 0.02  # a highlight larger than this share of its sphere's disc is not a point lamp
@@ -19,33 +20,31 @@ MAX_BLOB = 0.02  # a highlight larger than this share of its sphere's disc is no
 
 def find_spheres(photos, work, scale):
     """Mirror spheres as (cx, cy, r) px: circles of the median photograph
-    (Hough) inside which nearly every photograph shows one small bright
-    highlight, refined to the disc's area and centroid."""
+    (Hough), wholly in the frame, inside which nearly every photograph shows
+    one small highlight that ``highlight`` accepts (a coin's metal shows
+    broad or several ones), refined to their outline."""
     median = np.median(np.stack(work), axis=0)
     h, w = median.shape
     edges = np.clip(cv2.GaussianBlur(median, (0, 0), 1.0) * 255, 0, 255).astype(np.uint8)
     low = max(4, min(h, w) // 50)
     found = cv2.HoughCircles(edges, cv2.HOUGH_GRADIENT, dp=1, minDist=2 * low, param1=60, param2=20,
                              minRadius=low, maxRadius=min(h, w) // 4)
+    linear = [to_linear(image, "srgb") for image in work]
     spheres = []
     for cx, cy, r in ([] if found is None else found[0]):
-        if any(math.hypot(cx - sx, cy - sy) < r + sr for sx, sy, sr in spheres):
+        inside = r <= cx <= w - 1 - r and r <= cy <= h - 1 - r
+        if not inside or any(math.hypot(cx - sx, cy - sy) < r + sr for sx, sy, sr in spheres):
             continue
-        if _highlight_share(work, cx, cy, r) >= 0.6:
+        if _highlight_share(linear, (cx, cy, r)) >= 0.6:
             spheres.append(outline_circle(median, cx, cy, r, 1.0))
     if not spheres:
         raise InputError(photos, "found no mirror sphere; give its circle with --sphere X Y R (px)")
     return [((cx + 0.5) / scale - 0.5, (cy + 0.5) / scale - 0.5, r / scale) for cx, cy, r in spheres]
 
 
-def _highlight_share(images, cx, cy, r):
-    """Share of the images whose disc (cx, cy, r) holds a highlight much brighter than the disc."""
-    hits = 0
-    for image in images:
-        disc = _disc(image, cx, cy, 0.9 * r)
-        if disc.size and disc.max() > 1.6 * np.median(disc) + 0.05:
-            hits += 1
-    return hits / len(images)
+def _highlight_share(images, circle):
+    """Share of the (linear) images in which the circle holds one highlight."""
+    return sum(highlight(image, circle)[0] is not None for image in images) / len(images)
 
 
 def _disc(image, cx, cy, r):
