@@ -16,7 +16,7 @@ from .spheres import sphere_in
 
 
 def gradient(image):
-    blurred = cv2.GaussianBlur(image, (0, 0), 1.5)
+    blurred = cv2.GaussianBlur(image.astype(np.float32), (0, 0), 1.5)
     return cv2.magnitude(cv2.Sobel(blurred, cv2.CV_32F, 1, 0), cv2.Sobel(blurred, cv2.CV_32F, 0, 1))
 
 
@@ -65,6 +65,7 @@ def align_ecc(work, records, scale, circles):
     criteria = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 200, 1e-7)
     for image, record in zip(work, records):
         warp = np.eye(2, 3, dtype=np.float32)
+        image = image.astype(np.float32)
         if record is not records[0]:
             moving = gradient(image)
             (dx, dy), _ = cv2.phaseCorrelate(reference, moving)

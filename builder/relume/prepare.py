@@ -218,11 +218,11 @@ def _srgb16(linear):
 
 
 def _work_image(linear, scale):
-    """The photograph's luminance, sRGB-encoded, at the working scale (float32)."""
+    """The photograph's luminance, sRGB-encoded, at the working scale (float16)."""
     y = linear @ LUMA
     if scale < 1:
         y = cv2.resize(y, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
-    return from_linear(y, "srgb").astype(np.float32)
+    return from_linear(y, "srgb").astype(np.float16)  # 2 bytes a pixel: hundreds of photographs fit
 
 
 def _focal(option, spec, width):

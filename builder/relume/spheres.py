@@ -18,24 +18,30 @@ from .errors import InputError
 MAX_BLOB = 0.02  # a highlight larger than this share of its sphere's disc is not a point lamp
 
 
+MEDIAN_OF = 64  # photographs (evenly spaced) that the median photograph is taken over
+
+
 def find_spheres(photos, work, scale):
     """Mirror spheres as (cx, cy, r) px: circles of the median photograph
     (Hough), wholly in the frame, inside which nearly every photograph shows
     one small highlight that ``highlight`` accepts (a coin's metal shows
-    broad or several ones), refined to their outline."""
-    median = np.median(np.stack(work), axis=0)
+    broad or several ones), refined to their outline.
+
+    work: the photographs' sRGB-encoded luminance at ``scale``.
+    """
+    picked = work[:: max(1, len(work) // MEDIAN_OF)]
+    median = np.median(np.stack(picked).astype(np.float32), axis=0)
     h, w = median.shape
     edges = np.clip(cv2.GaussianBlur(median, (0, 0), 1.0) * 255, 0, 255).astype(np.uint8)
     low = max(4, min(h, w) // 50)
     found = cv2.HoughCircles(edges, cv2.HOUGH_GRADIENT, dp=1, minDist=2 * low, param1=60, param2=20,
                              minRadius=low, maxRadius=min(h, w) // 4)
-    linear = [to_linear(image, "srgb") for image in work]
     spheres = []
     for cx, cy, r in ([] if found is None else found[0]):
         inside = r <= cx <= w - 1 - r and r <= cy <= h - 1 - r
         if not inside or any(math.hypot(cx - sx, cy - sy) < r + sr for sx, sy, sr in spheres):
             continue
-        if _highlight_share(linear, (cx, cy, r)) >= 0.6:
+        if _highlight_share(work, (cx, cy, r)) >= 0.6:
             spheres.append(outline_circle(median, cx, cy, r, 1.0))
     if not spheres:
         raise InputError(photos, "found no mirror sphere; give its circle with --sphere X Y R (px)")
@@ -43,8 +49,14 @@ def find_spheres(photos, work, scale):
 
 
 def _highlight_share(images, circle):
-    """Share of the (linear) images in which the circle holds one highlight."""
-    return sum(highlight(image, circle)[0] is not None for image in images) / len(images)
+    """Share of the (sRGB-encoded) images in which the circle holds one highlight."""
+    cx, cy, r = circle
+    x0, y0 = int(cx - r), int(cy - r)
+    found = 0
+    for image in images:
+        patch = to_linear(image[y0 : int(cy + r) + 2, x0 : int(cx + r) + 2], "srgb")
+        found += highlight(patch, (cx - x0, cy - y0, r))[0] is not None
+    return found / len(images)
 
 
 def _disc(image, cx, cy, r):
