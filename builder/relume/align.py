@@ -99,14 +99,6 @@ def full_scale(warp, scale):
     return full
 
 
-def work_warp(warp, scale):
-    """Inverse of ``full_scale``."""
-    a, t = warp[:, :2], warp[:, 2]
-    offset = 0.5 / scale - 0.5
-    out = np.empty((2, 3))
-    out[:, :2] = a
-    out[:, 2] = (t - offset + a @ np.full(2, offset) + 0.5) * scale - 0.5
-    return out
 
 
 def warped(image, warp, shape):

@@ -59,9 +59,6 @@ def _highlight_share(images, circle):
     return found / len(images)
 
 
-def _disc(image, cx, cy, r):
-    yy, xx = np.ogrid[: image.shape[0], : image.shape[1]]
-    return image[(xx - cx) ** 2 + (yy - cy) ** 2 < r * r]
 
 
 def outline_circle(image, cx, cy, r, scale):
