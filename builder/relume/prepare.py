@@ -360,8 +360,9 @@ def _report(folder, records, circles, focal, box, mode, align):
     with open(os.path.join(folder, REPORT), "w") as f:
         json.dump(report, f, indent=1)
     x0, y0, x1, y1 = box
-    return (f"{len(kept)} of {len(records)} photographs, {x1 - x0}x{y1 - y0} px, {len(circles)} sphere(s), "
-            f"largest alignment residual {residual:.2f} px"
+    return (f"{len(kept)} of {len(records)} photographs, {x1 - x0}x{y1 - y0} px, {len(circles)} sphere(s)"
+            + (", one sphere: the shift only, no residual to check" if align == "spheres" and len(circles) == 1
+               else f", largest alignment residual {residual:.2f} px")
             + (f", spheres disagree by up to {disagreement:.2f} deg" if len(circles) > 1 else ""))
 
 
