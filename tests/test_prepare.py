@@ -188,6 +188,10 @@ def test_synth_writes_a_capture_session_with_its_truth(tmp_path):
     truth = json.loads((tmp_path / "photos" / "truth" / "capture.json").read_text())
     assert len(truth["spheres"]) == 2 and truth["shake"]["dx dy degrees"][0] == [0.0, 0.0, 0.0]
     assert any(any(s) for s in truth["shake"]["dx dy degrees"][1:])
+    assert truth["white_target"] is not None
+    plain = relume("synth", tmp_path / "plain", "--spheres", "1", "--size", "96", "--lights", "2", "--no-white-target")
+    assert plain.returncode == 0, plain.stderr
+    assert json.loads((tmp_path / "plain" / "truth" / "capture.json").read_text())["white_target"] is None
 
 
 def test_the_sphere_diffuse_shading_evens_out_the_lamps(captures, tmp_path):

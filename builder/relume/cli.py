@@ -131,6 +131,7 @@ def _parser():
     s.add_argument("--shake", type=float, default=0.0, metavar="PX", help="with --spheres: camera shake (px)")
     s.add_argument("--intensity-jitter", type=float, default=0.0, metavar="F",
                    help="with --spheres: each lamp's relative brightness varies by F")
+    s.add_argument("--no-white-target", action="store_true", help="with --spheres: no white target in the frame")
     s.set_defaults(run=_synth)
 
     pr = sub.add_parser("prepare", help="photographs with a mirror sphere -> an aligned 16-bit stack and its .lp")
@@ -350,10 +351,12 @@ def _synth_capture(args):
     if args.size < 64 or args.lights < 1:
         raise InputError(args.out, "--size must be at least 64 and --lights at least 1 with --spheres")
     options = CaptureOptions(size=args.size, lights=args.lights, light_set=args.light_set, spheres=args.spheres,
-                             shake=args.shake, intensity_jitter=args.intensity_jitter, bits=args.bits,
+                             shake=args.shake, intensity_jitter=args.intensity_jitter,
+                             white_target=not args.no_white_target, bits=args.bits,
                              format=args.format, seed=args.seed)
     synth_capture(args.out, options, progress=lambda items, total: bar(items, total, "render"))
-    print(f"{args.out}: {args.lights} photographs with {args.spheres} mirror sphere(s) and a white target; "
+    target = "" if args.no_white_target else " and a white target"
+    print(f"{args.out}: {args.lights} photographs with {args.spheres} mirror sphere(s){target}; "
           "true lights, shakes and intensities in truth/")
 
 
