@@ -211,6 +211,8 @@ def test_a_relight_face_of_plane_images_builds(tmp_path):
     assert np.abs(out[..., :3].astype(float) - np.clip(colour * lum[..., None], 0, 1) * 255).max() <= 1.01
     result = relume("build", folder, "--out", tmp_path / "face")
     assert result.returncode == 0, result.stderr
+    info = relume("info", folder)
+    assert info.returncode == 0 and "lptm" in info.stdout and "24 x 16" in info.stdout, info.stdout + info.stderr
     result = relume("render", folder, "--light", u, v, math.sqrt(1 - u * u - v * v), "-o", tmp_path / "r.png")
     assert result.returncode == 0, result.stderr
     assert np.abs(cv2.imread(str(tmp_path / "r.png"))[..., ::-1].astype(int) - out[..., :3]).max() <= 1

@@ -256,9 +256,10 @@ def _export(args):
 
 def _info(args):
     from .coefficients import FILE_SUFFIXES
+    from .faceplanes import is_untiled
     from .manifest import read_face
 
-    if args.face.lower().endswith(FILE_SUFFIXES):
+    if args.face.lower().endswith(FILE_SUFFIXES) or is_untiled(args.face):
         return _file_info(args)
     face = read_face(args.face)
     if args.json:
@@ -271,8 +272,10 @@ def _file_info(args):
     from .coefficients import open_coefficients
 
     c = open_coefficients(args.face)
+    size = sum(os.path.getsize(os.path.join(root, f)) for root, _, files in os.walk(c.path) for f in files) \
+        if os.path.isdir(c.path) else os.path.getsize(c.path)
     summary = {"path": c.path, "format": c.kind, "width": c.width, "height": c.height, "basis": c.basis.name,
-               "bytes": os.path.getsize(c.path)}
+               "bytes": size}
     if args.json:
         print(json.dumps(summary, indent=1))
         return
