@@ -193,7 +193,7 @@ def accuracy(data, quick, work, points=None):
     for name, stack_dir, test_dir in cases:
         decode = decode_only(stack_dir, oiio.UINT8)
         for basis in (("hsh3", "ptm") if quick else BASES):
-            for fmt in (("auto",) if quick else ("auto", "jpg", "png")):
+            for fmt in (("auto",) if quick else ("auto", "jpg", "png", "webp")):
                 f, b, bpp, similar, seconds, fit = accuracy_row(stack_dir, test_dir, basis, fmt, work)
                 if points is not None:
                     points.append({"stack": name, "basis": basis, "format": fmt, "db": b, "bpp": bpp,
@@ -492,7 +492,7 @@ def planes(data, quick, work):
         shutil.copy(os.path.join(still[0][1], "image001.png"), os.path.join(still[0][1], name))
     rows = []
     for name, stack_dir, _ in cases + still:
-        for basis in ("hsh3", "hsh4"):
+        for basis in ("hsh3", "hsh4", "lptm"):
             face_dir = os.path.join(work, "planes.face")
             build(stack_dir, face_dir, Options(basis=basis))
             face = read_face(face_dir)
