@@ -32,7 +32,7 @@ def choose_basis(stack, target_db, mask=None, candidates=CANDIDATES):
     None for the automatic mask.
     """
     samples, stride = sample_stack(stack)
-    inside = _sample_mask(samples, mask, stride)
+    inside = sample_mask(samples, mask, stride)
     scores = {}
     for name in candidates:
         scores[name] = round(loo_psnr(samples[:, inside], get_basis(name), stack.lights), 2)
@@ -49,7 +49,8 @@ def sample_stack(stack):
     return np.concatenate(rows, axis=1).astype(np.float64), stride
 
 
-def _sample_mask(samples, mask, stride):
+def sample_mask(samples, mask, stride):
+    """(h, w) bool: which of ``sample_stack``'s pixels lie on the object (``mask``, or the automatic one)."""
     if mask is not None:
         return mask[::stride, ::stride][: samples.shape[1], : samples.shape[2]]
     mean = samples.mean(axis=0)

@@ -33,11 +33,11 @@ from .build import Options, build, tile_format
 from .derive import band_surface
 from .fit import fit_band, solver
 from .lights import read_lp
-from .manifest import read_face
+from .manifest import disk_bytes, read_face
 from .render import relight, render_float
 from .stack import bands, native_type, open_stack, read_image
 from .quantise import image_steps
-from .synth import SynthOptions, light_directions, synth
+from .synth import SynthOptions, synth
 
 BASES = ("hsh1", "hsh2", "hsh3", "hsh4", "ptm", "lptm")
 
@@ -137,7 +137,7 @@ def built_row(stack_dir, test_dir, options, work):
     relit = [np.clip(render_float(face, light)[0], 0, 1) for light in lights]
     db = statistics.mean(psnr(r, t, mask) for r, t in zip(relit, truth))
     similar = statistics.mean(ssim(r, t, mask) for r, t in zip(relit, truth))
-    bpp = 8 * folder_bytes(face_dir) / (face.width * face.height)
+    bpp = 8 * disk_bytes(face_dir) / (face.width * face.height)
     shutil.rmtree(face_dir)
     return BuiltRow(face.basis.name, db, similar, bpp, seconds)
 
@@ -145,10 +145,6 @@ def built_row(stack_dir, test_dir, options, work):
 def held_out_psnr(relit, lights, truth, mask):
     """Mean PSNR over held-out lights of ``relit(light)`` (clipped to 0-1) against the true images."""
     return statistics.mean(psnr(np.clip(relit(l), 0, 1), t, mask) for l, t in zip(lights, truth))
-
-
-def folder_bytes(folder):
-    return sum(os.path.getsize(os.path.join(r, f)) for r, _, fs in os.walk(folder) for f in fs)
 
 
 def synthrti_cases(data, count=None):
@@ -408,7 +404,7 @@ def tile_auto(data, quick, work):
     """Whether choosing the basis per tile would pay: the images a per-tile
     choice needs (each tile the first candidate that meets the target at
     leave-one-out lights on its own pixels) against the per-face choice."""
-    from .autobasis import BUILD_MARGIN_DB, CANDIDATES, _sample_mask, loo_psnr, sample_stack
+    from .autobasis import BUILD_MARGIN_DB, CANDIDATES, sample_mask, loo_psnr, sample_stack
 
     cases = synthrti_cases(data, 3 if quick else None)
     cases += synth_case(work, "relume synth 8-bit", size=512, lights=49, test_lights=1)
@@ -420,7 +416,7 @@ def tile_auto(data, quick, work):
     for name, stack_dir, _ in cases:
         stack = open_stack(stack_dir)
         samples, stride = sample_stack(stack)
-        inside = _sample_mask(samples, None, stride)
+        inside = sample_mask(samples, None, stride)
         step = max(1, tile // stride)
         for target in (40, 35):
             def first(part):
@@ -469,18 +465,17 @@ def masking(data, quick, work):
             face_dir = os.path.join(work, "mask.face")
             info = build(folder, face_dir, Options(mask=mask))
             tiles = sum(row.count("1") for level in info["relume"]["levels"] for row in level["tiles"])
-            result[mask] = (tiles, folder_bytes(face_dir), info["relume"]["mask"]["coverage"])
+            result[mask] = (tiles, disk_bytes(face_dir), info["relume"]["mask"]["coverage"])
             shutil.rmtree(face_dir)
         (t0, b0, _), (t1, b1, coverage) = result["none"], result["auto"]
         rows.append((name, f"{100 * coverage:.0f} %", f"{t0} -> {t1}", f"{b0:,} -> {b1:,}", f"{100 * (1 - b1 / b0):.0f} %"))
     return table(("stack", "auto mask covers", "tile positions stored", "bytes", "saved"), rows)
 
 
-def image_contributions(face, lights=None):
-    """(images,) the most each relight image can move a relit value, in 8-bit output steps,
-    over a dome of lights down to 5 degrees (an image under half a step carries nothing)."""
-    lights = light_directions(200, "dome", min_elevation=5) if lights is None else lights
-    return image_steps(face.basis, face.layers["relight"].scale, face.theta_max, lights)
+def image_contributions(face):
+    """(images,) the most each relight image can move a relit value, in 8-bit output steps
+    (an image under half a step carries nothing)."""
+    return image_steps(face.basis, face.layers["relight"].scale, face.theta_max)
 
 
 def planes(data, quick, work):
@@ -562,7 +557,7 @@ def field_files(quick, work):
             a, b = render(face, light), render_coefficients(back, light)
             covered = a[..., 3] > 0
             scores.append(psnr(a[covered][:, :3] / 255, b[covered][:, :3] / 255))
-        rows.append((basis, back.kind, f"{min(scores):.1f}", f"{os.path.getsize(path):,}", f"{folder_bytes(face_dir):,}",
+        rows.append((basis, back.kind, f"{min(scores):.1f}", f"{os.path.getsize(path):,}", f"{disk_bytes(face_dir):,}",
                      f"{seconds:.2f}"))
     return (f"relume synth {size}x{size}, 36 lights; PSNR of the file relit against the face relit (relume render), "
             "worst of three lights\n\n"

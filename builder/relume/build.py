@@ -31,7 +31,6 @@ from .pyramid import Planes, build_levels, mask_levels
 from .quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
 from .sources import FittedSource, StackSource
 from .stack import open_stack
-from .synth import light_directions
 from .tiles import (FORMATS, JPEG_QUALITY, OVERLAP, TILE_SIZE, dzi_xml, grid, present, read_tile, tile_box,
                     tile_path, write_tile)
 
@@ -74,8 +73,7 @@ def build(source, out, options=Options(), timings=None):
     solve = solver(basis.weights(stack.lights), basis.name)
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
-    return _build_with(StackSource(stack, basis, solve, options.band_rows), out, given_mask, options, timings,
-                       choice, stack=stack)
+    return _build_with(StackSource(stack, basis, solve, options.band_rows), out, given_mask, options, timings, choice)
 
 
 def _build_fitted(path, out, options, timings):
@@ -90,11 +88,11 @@ def _build_fitted(path, out, options, timings):
     return _build_with(FittedSource(coefficients), out, given_mask, options, timings)
 
 
-def _build_with(source, out, given_mask, options, timings, choice=None, stack=None):
+def _build_with(source, out, given_mask, options, timings, choice=None):
     # The build already keeps the cores busy with its own threads (reader,
     # fit, normals, tiles); BLAS threads on top of them halve the speed.
     with folder_beside(out) as tmp, threadpool_limits(limits=1, user_api="blas"):
-        return _build_into(tmp, source, given_mask, options, _Clock(timings), choice, stack)
+        return _build_into(tmp, source, given_mask, options, _Clock(timings), choice)
 
 
 def tile_format(basis, requested="auto"):
@@ -154,7 +152,7 @@ class _Clock:
         self.last = now
 
 
-def _build_into(folder, source, given_mask, options, clock, choice=None, stack=None):
+def _build_into(folder, source, given_mask, options, clock, choice=None):
     work = os.path.join(folder, ".work")
     os.makedirs(work)
     basis = source.basis
@@ -171,8 +169,8 @@ def _build_into(folder, source, given_mask, options, clock, choice=None, stack=N
     levels = build_levels(planes, work)
     masks = mask_levels(mask)
     if choice and options.format == "jpg":
-        options = replace(options, jpeg_quality=_auto_quality(levels[-1], masks[-1], scale, bias, basis, stack,
-                                                              choice, options, work))
+        options = replace(options, jpeg_quality=_auto_quality(levels[-1], masks[-1], scale, bias, basis,
+                                                              source.lights, choice, options, work))
     clock.lap("pyramid")
     level_info = _write_levels(folder, levels, masks, layers, scale, bias, options)
     clock.lap("quantise, tiles")
@@ -180,7 +178,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None, stack=N
         level.remove()
     shutil.rmtree(work)
     info = _manifest(source, mask, given_mask, layers, scale, bias, rms, level_info, options, choice)
-    for name in (n for layer in layers.values() for n in layer["images"] if n not in layer.get("constant", ())):
+    for name, _ in _stored_images(layers):
         with open(os.path.join(folder, f"{name}.dzi"), "w") as f:
             f.write(dzi_xml(source.width, source.height, options.format, options.tile_size, OVERLAP))
     write_manifest(folder, info)
@@ -233,10 +231,10 @@ def _ranges(samples, mask, stride, nrelight):
 
 
 def _constant_images(basis, theta_max, scale, bias, rms):
-    """Names of the relight images that carry nothing (``IDLE_STEPS``, over
-    a dome down to 5 degrees); their planes become constants, in place:
+    """Names of the relight images that carry nothing (``IDLE_STEPS`` at any
+    light down to 5 degrees); their planes become constants, in place:
     scale 0 and bias mid-range, so any byte dequantises to the constant."""
-    steps = image_steps(basis, scale[: 3 * basis.images], theta_max, light_directions(200, "dome", min_elevation=5))
+    steps = image_steps(basis, scale[: 3 * basis.images], theta_max)
     idle = [j for j, s in enumerate(steps) if s < IDLE_STEPS and j != int(np.argmax(steps))]  # one is kept
     for j in idle:
         planes = slice(3 * j, 3 * j + 3)
@@ -252,16 +250,20 @@ def _layers(basis, constant=()):
     relight = [f"plane_{j}" for j in range(basis.images)]
     return {
         "relight": {"images": relight, "planes": slice(0, 3 * len(relight)), "constant": list(constant)},
-        "normals": {"images": ["normals"], "planes": slice(3 * len(relight), 3 * len(relight) + 3)},
-        "albedo": {"images": ["albedo"], "planes": slice(3 * len(relight) + 3, 3 * len(relight) + 6)},
+        "normals": {"images": ["normals"], "planes": slice(3 * len(relight), 3 * len(relight) + 3), "constant": []},
+        "albedo": {"images": ["albedo"], "planes": slice(3 * len(relight) + 3, 3 * len(relight) + 6), "constant": []},
     }
+
+
+def _stored_images(layers):
+    """(image name, its first plane) of every image the face stores."""
+    return [(name, 3 * j + layer["planes"].start)
+            for layer in layers.values() for j, name in enumerate(layer["images"]) if name not in layer["constant"]]
 
 
 def _write_levels(folder, levels, masks, layers, scale, bias, options):
     """Quantise every level and write its present tiles; returns level records."""
-    images = [(name, 3 * j + layer["planes"].start)
-              for layer in layers.values() for j, name in enumerate(layer["images"])
-              if name not in layer.get("constant", ())]
+    images = _stored_images(layers)
     for name, _ in images:
         for number in range(len(levels)):
             os.makedirs(os.path.join(folder, f"{name}_files", str(number)))
@@ -297,7 +299,7 @@ def _write_row(pool, folder, number, level, row, have, images, scale, bias, opti
         done.result()
 
 
-def _auto_quality(level, mask, scale, bias, basis, stack, choice, options, work):
+def _auto_quality(level, mask, scale, bias, basis, lights, choice, options, work):
     """The coarsest JPEG quality at which the relit error (the fit's, at
     leave-one-out lights, plus the tiles') still meets the target; noted in ``choice``."""
     nrelight = 3 * basis.images
@@ -306,7 +308,7 @@ def _auto_quality(level, mask, scale, bias, basis, stack, choice, options, work)
     chosen, predicted = None, None
     for quality in (JPEG_QUALITY, *AUTO_QUALITIES):
         rms = jpeg_plane_rms(tiles, scale[:nrelight], bias[:nrelight], quality, work)
-        tiles_db = _relit_psnr(basis, stack.lights, rms)
+        tiles_db = _relit_psnr(basis, lights, rms)
         total = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
         if chosen is not None and total < options.target_psnr + BUILD_MARGIN_DB:
             break

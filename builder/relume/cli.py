@@ -216,22 +216,21 @@ def _summary_line(info):
 
 
 def _render(args):
-    from .coefficients import FILE_SUFFIXES
     from .faceplanes import is_untiled
-    from .synth import write_rgba
+    from .atomic import write_image
 
     light = np.array(args.light, np.float64)
     if not np.all(np.isfinite(light)) or np.linalg.norm(light) < 1e-9:
         raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
     light = light / np.linalg.norm(light)
-    if args.face.lower().endswith(FILE_SUFFIXES) or is_untiled(args.face):
+    if is_untiled(args.face):
         rgba = _render_file(args, light)
     else:
         from .manifest import read_face
         from .render import render
 
         rgba = render(read_face(args.face), light, args.level, args.mode, args.specular)
-    write_rgba(args.output, rgba)
+    write_image(args.output, rgba)
     print(f"{args.output}: {rgba.shape[1]}x{rgba.shape[0]}")
 
 
@@ -255,11 +254,10 @@ def _export(args):
 
 
 def _info(args):
-    from .coefficients import FILE_SUFFIXES
     from .faceplanes import is_untiled
     from .manifest import read_face
 
-    if args.face.lower().endswith(FILE_SUFFIXES) or is_untiled(args.face):
+    if is_untiled(args.face):
         return _file_info(args)
     face = read_face(args.face)
     if args.json:
@@ -270,12 +268,11 @@ def _info(args):
 
 def _file_info(args):
     from .coefficients import open_coefficients
+    from .manifest import disk_bytes
 
     c = open_coefficients(args.face)
-    size = sum(os.path.getsize(os.path.join(root, f)) for root, _, files in os.walk(c.path) for f in files) \
-        if os.path.isdir(c.path) else os.path.getsize(c.path)
     summary = {"path": c.path, "format": c.kind, "width": c.width, "height": c.height, "basis": c.basis.name,
-               "bytes": size}
+               "bytes": disk_bytes(c.path)}
     if args.json:
         print(json.dumps(summary, indent=1))
         return
@@ -310,11 +307,11 @@ def print_info(face):
 
 def face_summary(face):
     """What ``relume info`` reports, as a dict."""
+    from .manifest import disk_bytes
+
     tiles = sum(int(l.present.sum()) for l in face.levels)
     slots = sum(l.present.size for l in face.levels)
-    total = 0
-    for root, _, files in os.walk(face.path):
-        total += sum(os.path.getsize(os.path.join(root, f)) for f in files)
+    total = disk_bytes(face.path)
     r = face.info.get("relume", {})
     return {
         "path": face.path, "width": face.width, "height": face.height, "basis": face.basis.name,

@@ -144,20 +144,6 @@ def basis_for_terms(path, terms):
     return get_basis(f"hsh{order}")
 
 
-def write_atomically(path, chunks):
-    """Write byte strings to ``path`` through a temporary file renamed into place."""
-    tmp = os.path.join(os.path.dirname(os.path.abspath(path)), f".{os.path.basename(path)}.part")
-    try:
-        with open(tmp, "wb") as f:
-            for chunk in chunks:
-                f.write(chunk)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
-
-
 class Header:
     """The text header of a .rti or .ptm file: whitespace-separated tokens
     read one by one, each failure naming the file and the line."""

@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 
-from .coefficients import Coefficients
+from .coefficients import FILE_SUFFIXES, Coefficients
 from .errors import InputError
 from .manifest import OPENLIME_THETA_MAX, manifest_fields, openlime_layer, read_face, read_manifest
 from .render import read_level
@@ -30,8 +30,10 @@ def read_face_coefficients(path):
 
 
 def is_untiled(path):
-    """Whether ``path`` is a face folder of whole plane images (Relight's
-    layout), which has no levels or tiles to render from."""
+    """Whether ``path`` is fitted input with no levels or tiles to render
+    from: a .rti or .ptm file, or a folder of whole plane images (Relight's layout)."""
+    if path.lower().endswith(FILE_SUFFIXES):
+        return True
     if not os.path.isfile(os.path.join(path, "info.json")):
         return False
     return _plane_images(*read_manifest(path)[::2])

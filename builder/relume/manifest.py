@@ -94,6 +94,13 @@ def decode_tiles(rows):
     return np.array([[ch == "1" for ch in row] for row in rows], bool).reshape(len(rows), -1)
 
 
+def disk_bytes(path):
+    """Bytes on disk of a file, or of every file in a folder (a face)."""
+    if not os.path.isdir(path):
+        return os.path.getsize(path)
+    return sum(os.path.getsize(os.path.join(root, f)) for root, _, files in os.walk(path) for f in files)
+
+
 def write_manifest(folder, info):
     with open(os.path.join(folder, MANIFEST), "w", encoding="utf-8") as f:
         json.dump(info, f, indent=1)

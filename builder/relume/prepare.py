@@ -20,13 +20,14 @@ import numpy as np
 import OpenImageIO as oiio
 
 from .align import ALIGNERS, common_box, rigid_fit, warped
-from .atomic import folder_beside
+from .atomic import folder_beside, write_image
 from .encoding import detect, from_linear, to_linear
 from .errors import InputError
 from .fit import LUMA
 from .lights import write_lp
 from .progress import bar
-from .spheres import diffuse_slope, find_spheres, highlight, light_from_highlight, sphere_in
+from .spheres import diffuse_slope, find_spheres, highlight, light_from_highlight, patch_around, sphere_in
+from .stack import oiio_error
 
 PHOTO_SUFFIXES = (".jpg", ".jpeg", ".png", ".tif", ".tiff", ".exr")
 RAW_SUFFIXES = (".cr2", ".cr3", ".nef", ".arw", ".dng", ".orf", ".rw2", ".raf", ".pef", ".srw")
@@ -100,7 +101,7 @@ def prepare(photos, out, options=PrepareOptions()):
         _write_stack(tmp, paths, records, circles, focal, box, mode, options, (width, height))
         if mask is not None:
             x0, y0, x1, y1 = box
-            _write_mask(os.path.join(tmp, MASK), mask[y0:y1, x0:x1])
+            write_image(os.path.join(tmp, MASK), mask[y0:y1, x0:x1, None].astype(np.uint8) * np.uint8(255))
         kept = [r for r in records if r.kept]
         if len(kept) < MIN_IMAGES:
             raise InputError(photos, f"only {len(kept)} of {len(records)} photographs have a usable highlight; "
@@ -148,21 +149,18 @@ def _mask(path, width, height):
     return pixels.max(axis=2) > 0
 
 
-def _write_mask(path, mask):
-    spec = oiio.ImageSpec(mask.shape[1], mask.shape[0], 1, oiio.UINT8)
-    out = oiio.ImageOutput.create(path)
-    if out is None or not out.open(path, spec):
-        raise OSError(f"{path}: cannot write ({oiio.geterror().strip()})")
-    out.write_image(np.ascontiguousarray(mask[..., None], np.uint8) * np.uint8(255))
-    out.close()
+def _input(path):
+    """An open ImageInput (camera RAW read linear and demosaiced); InputError if it does not open."""
+    config = oiio.ImageSpec()
+    config.attribute("raw:ColorSpace", "linear")
+    inp = oiio.ImageInput.open(path, config)
+    if inp is None:
+        raise InputError(path, f"cannot decode image ({oiio_error(path=path)})")
+    return inp
 
 
 def _open(path):
-    config = oiio.ImageSpec()
-    config.attribute("raw:ColorSpace", "linear")  # RAW: linear, demosaiced
-    inp = oiio.ImageInput.open(path, config)
-    if inp is None:
-        raise InputError(path, f"cannot decode image ({oiio.geterror().strip().splitlines()[-1:] or ['unknown']})")
+    inp = _input(path)
     spec = inp.spec()
     inp.close()
     return {"width": spec.width, "height": spec.height, "spec": spec}
@@ -170,11 +168,7 @@ def _open(path):
 
 def _read_linear(path, width, height):
     """(H, W, 3) float32 linear RGB of a photograph."""
-    config = oiio.ImageSpec()
-    config.attribute("raw:ColorSpace", "linear")
-    inp = oiio.ImageInput.open(path, config)
-    if inp is None:
-        raise InputError(path, "cannot decode image")
+    inp = _input(path)
     spec = inp.spec()
     native = INTEGER_TYPES.get(str(spec.format))
     try:
@@ -267,7 +261,8 @@ def _write_stack(folder, paths, records, circles, focal, box, mode, options, siz
         record.gain = float(reference / level) if level > 0 else 1.0
         out = _srgb16(aligned[y0:y1, x0:x1] * np.float32(record.gain))
         name = os.path.splitext(record.name)[0] + ".tif"
-        _write_16bit(os.path.join(folder, name), out)
+        # uncompressed: written in milliseconds, where PNG or deflate take a second per 6 MP
+        write_image(os.path.join(folder, name), out, [("compression", "none")])
         names.append(name)
         lights.append(record.light)
     if names:
@@ -276,10 +271,8 @@ def _write_stack(folder, paths, records, circles, focal, box, mode, options, siz
 
 def _sphere_at(luminance, circle):
     """``sphere_in`` on a linear image, encoding only the patch around the sphere."""
-    cx, cy, r = circle
-    x0, y0 = int(max(0, cx - 1.7 * r)), int(max(0, cy - 1.7 * r))
-    patch = from_linear(luminance[y0 : int(cy + 1.7 * r) + 1, x0 : int(cx + 1.7 * r) + 1], "srgb")
-    x, y, radius = sphere_in(patch, (cx - x0, cy - y0, r))
+    patch, x0, y0 = patch_around(luminance, circle, 1.7)
+    x, y, radius = sphere_in(from_linear(patch, "srgb"), (circle[0] - x0, circle[1] - y0, circle[2]))
     return x + x0, y + y0, radius
 
 
@@ -329,17 +322,6 @@ def _intensity(luminance, record, circles, mode, white):
     if mode == "sphere":
         return float(np.mean([diffuse_slope(luminance, c, record.light) for c in circles]))
     return 1.0
-
-
-def _write_16bit(path, data):
-    """Uncompressed 16-bit TIFF: written in milliseconds (PNG or deflate take a second per 6 MP)."""
-    spec = oiio.ImageSpec(data.shape[1], data.shape[0], 3, oiio.UINT16)
-    spec.attribute("compression", "none")
-    out = oiio.ImageOutput.create(path)
-    if out is None or not out.open(path, spec):
-        raise OSError(f"{path}: cannot write ({oiio.geterror().strip()})")
-    out.write_image(np.ascontiguousarray(data))
-    out.close()
 
 
 def _report(folder, records, circles, focal, box, mode, align):

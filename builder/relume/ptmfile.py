@@ -22,9 +22,9 @@ coefficient is (byte - bias) * scale on a 0-255 scale. Rows run bottom to top.
 import cv2
 import numpy as np
 
+from .atomic import write_file
 from .bases import get_basis
-from .coefficients import (Coefficients, Header, absolute_colour, byte_ranges, check_size, mapped, read_head,
-                           write_atomically)
+from .coefficients import Coefficients, Header, absolute_colour, byte_ranges, check_size, mapped, read_head
 from .errors import InputError
 
 FORMATS = {"PTM_FORMAT_RGB": ("ptm", False), "PTM_FORMAT_LRGB": ("lptm", False),
@@ -186,14 +186,14 @@ def write_ptm(path, coefficients, compressed=False, quality=JPEG_QUALITY):
     header = (f"PTM_1.2\n{name}\n{width}\n{height}\n" + " ".join(f"{v:.9g}" for v in scale) + "\n"
               + " ".join(str(int(v)) for v in bias) + "\n")
     if not compressed:
-        write_atomically(path, [header.encode("ascii")] + [b.tobytes() for b in blocks])
+        write_file(path, [header.encode("ascii")] + [b.tobytes() for b in blocks])
         return
     streams = [_encode_jpeg(np.ascontiguousarray(block[..., k]), quality)
                for block in blocks for k in range(block.shape[-1])]
     n = len(streams)
     header += "\n".join([str(quality), *[" ".join(["0"] * n)] * 3, " ".join(map(str, range(n))),
                          " ".join(["-1"] * n), " ".join(str(len(s)) for s in streams), " ".join(["0"] * n)]) + "\n"
-    write_atomically(path, [header.encode("ascii")] + streams)
+    write_file(path, [header.encode("ascii")] + streams)
 
 
 def _ranges(basis, lo, hi):

@@ -56,10 +56,15 @@ def dequantise(data, scale, bias):
 IDLE_STEPS = 0.5
 
 
-def image_steps(basis, scale, theta_max, lights):
+def image_steps(basis, scale, theta_max, lights=None):
     """(images,) the most each stored relight image can move a relit value,
-    in 8-bit output steps, over ``lights`` (N, 3): its planes' ranges times
-    the largest weight the basis gives them."""
+    in 8-bit output steps, over ``lights`` (N, 3; default a dome of 200 down
+    to 5 degrees): its planes' ranges times the largest weight the basis
+    gives them."""
+    if lights is None:
+        from .synth import light_directions
+
+        lights = light_directions(200, "dome", min_elevation=5)
     weights = np.abs(basis.weights(lights, theta_max)[:, list(basis.storage)]).max(axis=0)
     if basis.colorspace == "lrgb":
         per_plane = np.concatenate([np.ones(3), weights]) * np.asarray(scale) * 255

@@ -8,9 +8,12 @@ and the pixels, rows top to bottom, each pixel its red terms, green terms,
 blue terms, one byte each; value = byte / 255 * scale + bias, on a 0-1 scale.
 """
 
+import itertools
+
 import numpy as np
 
-from .coefficients import Coefficients, Header, basis_for_terms, byte_ranges, mapped, read_head, write_atomically
+from .atomic import write_file
+from .coefficients import Coefficients, Header, basis_for_terms, byte_ranges, check_size, mapped, read_head
 from .errors import InputError
 
 HSH_TYPE = 3
@@ -37,9 +40,8 @@ def read_rti(path):
         raise InputError(path, f"element size {element}; Relume reads one byte per coefficient", h.line)
     basis = basis_for_terms(path, terms)
     offset = h.data_offset()
-    ranges = np.fromfile(path, "<f4", 2 * terms, offset=offset) if size >= offset + 8 * terms else np.zeros(0)
-    if len(ranges) < 2 * terms:
-        raise InputError(path, f"file is truncated: no room for {terms} scales and biases after the header")
+    check_size(path, size, offset + 8 * terms, f"{terms} scales and biases")
+    ranges = np.fromfile(path, "<f4", 2 * terms, offset=offset)
     if not np.all(np.isfinite(ranges)):
         raise InputError(path, "scales or biases are not finite numbers")
     raw = mapped(path, offset + 8 * terms, (height, width, 3, terms), size)
@@ -72,9 +74,4 @@ def write_rti(path, coefficients):
             yield q.reshape(h, w, terms, 3).transpose(0, 1, 3, 2).tobytes()
 
     chunks = [header.encode("ascii"), scale.astype("<f4").tobytes(), lo.astype("<f4").tobytes()]
-    write_atomically(path, _chain(chunks, rows()))
-
-
-def _chain(first, rest):
-    yield from first
-    yield from rest
+    write_file(path, itertools.chain(chunks, rows()))

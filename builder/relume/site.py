@@ -15,7 +15,7 @@ import shutil
 import numpy as np
 
 from . import __version__
-from .atomic import folder_beside
+from .atomic import folder_beside, write_image
 from .build import Options, build
 from .content import read_collection
 from .manifest import read_face
@@ -23,7 +23,6 @@ from .progress import bar
 from .render import render
 from .serve import WEB
 from .stack import stack_files
-from .synth import write_rgba
 
 STAMP = "source.json"  # in each built face: what it was built from
 THUMB_PX = 384  # the largest level at most this size becomes the thumbnail
@@ -120,4 +119,4 @@ def _thumbnail(face_dir, path):
     face = read_face(face_dir)
     level = next((l for l in reversed(face.levels) if max(l.width, l.height) <= THUMB_PX), face.levels[0])
     light = np.array(THUMB_LIGHT) / np.linalg.norm(THUMB_LIGHT)
-    write_rgba(path, render(face, light, level.number))
+    write_image(path, render(face, light, level.number))

@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from .bases import THETA_MAX
+from .coefficients import BAND_ROWS
 from .derive import band_surface, colour_albedo
 from .fit import LUMA, fit_band
 from .render import plane_weights
@@ -82,12 +83,12 @@ class FittedSource:
         self.theta_max = coefficients.theta_max
         self.virtual = coefficients.lights is None
         self.lights = light_directions(VIRTUAL_LIGHTS) if self.virtual else coefficients.lights
-        self.band_count = math.ceil(self.height / 256)
+        self.band_count = math.ceil(self.height / BAND_ROWS)
         self.scratch = Scratch()
         self._luminance, self._mean = _weights(self.basis, self.lights, self.theta_max)
 
     def bands(self):
-        for y0, y1, planes in self.coefficients.bands(256):
+        for y0, y1, planes in self.coefficients.bands(BAND_ROWS):
             yield (y0, y1, *self._rows(planes))
 
     def _rows(self, planes):

@@ -50,13 +50,23 @@ def find_spheres(photos, work, scale):
 
 def _highlight_share(images, circle):
     """Share of the (sRGB-encoded) images in which the circle holds one highlight."""
-    cx, cy, r = circle
-    x0, y0 = int(cx - r), int(cy - r)
     found = 0
     for image in images:
-        patch = to_linear(image[y0 : int(cy + r) + 2, x0 : int(cx + r) + 2], "srgb")
-        found += highlight(patch, (cx - x0, cy - y0, r))[0] is not None
+        patch, x0, y0 = patch_around(image, circle, 1.0)
+        found += highlight(to_linear(patch, "srgb"), _shifted(circle, x0, y0))[0] is not None
     return found / len(images)
+
+
+def patch_around(image, circle, reach):
+    """(patch, x0, y0): the part of ``image`` within ``reach`` radii of the
+    circle's centre (clipped to the image), and where it starts."""
+    cx, cy, r = circle
+    x0, y0 = int(max(0, cx - reach * r)), int(max(0, cy - reach * r))
+    return image[y0 : int(cy + reach * r) + 2, x0 : int(cx + reach * r) + 2], x0, y0
+
+
+def _shifted(circle, x0, y0):
+    return circle[0] - x0, circle[1] - y0, circle[2]
 
 
 
@@ -106,8 +116,7 @@ def sphere_in(image, circle):
     """A sphere's circle (cx, cy, r) refined on one image (sRGB-encoded
     luminance) from its approximate place ``circle``."""
     cx, cy, r = circle
-    x0, y0 = int(max(0, cx - 1.6 * r)), int(max(0, cy - 1.6 * r))
-    patch = image[y0 : int(cy + 1.6 * r) + 1, x0 : int(cx + 1.6 * r) + 1]
+    patch, x0, y0 = patch_around(image, circle, 1.6)
     px, py, pr = outline_circle(patch, cx - x0, cy - y0, r, 1.0)
     if abs(pr - r) > 0.1 * r or np.hypot(px + x0 - cx, py + y0 - cy) > 0.2 * r:
         return circle  # not a clean disc here: keep the common one
@@ -117,8 +126,7 @@ def sphere_in(image, circle):
 def highlight(luminance, circle):
     """((x, y) sub-pixel, confidence) of the lamp's highlight on a sphere, or (None, why)."""
     cx, cy, r = circle
-    x0, y0 = int(max(0, cx - r)), int(max(0, cy - r))
-    patch = luminance[y0 : int(cy + r) + 2, x0 : int(cx + r) + 2]
+    patch, x0, y0 = patch_around(luminance, circle, 1.0)
     yy, xx = np.mgrid[: patch.shape[0], : patch.shape[1]]
     disc = (xx + x0 - cx) ** 2 + (yy + y0 - cy) ** 2 < (0.97 * r) ** 2
     values = np.where(disc, patch, 0)
@@ -161,13 +169,14 @@ def diffuse_slope(luminance, circle, light):
     """Slope of the sphere's luminance against n.l (the lamp's diffuse light
     on the ball; the intercept takes what the ball reflects of the room),
     away from the highlight."""
-    cx, cy, r = circle
-    yy, xx = np.mgrid[: luminance.shape[0], : luminance.shape[1]]
+    patch, x0, y0 = patch_around(luminance, circle, 1.0)
+    cx, cy, r = _shifted(circle, x0, y0)
+    yy, xx = np.mgrid[: patch.shape[0], : patch.shape[1]]
     nx, ny = (xx - cx) / r, -(yy - cy) / r
     inside = nx * nx + ny * ny < 0.9**2
     nz = np.sqrt(np.clip(1 - nx * nx - ny * ny, 0, 1))
     shade = np.clip(nx * light[0] + ny * light[1] + nz * light[2], 0, None)[inside]
-    values = luminance[inside]
+    values = patch[inside]
     keep = values < np.percentile(values, 98)  # not the highlight
     slope, _ = np.polyfit(shade[keep], values[keep], 1)
     return max(float(slope), 1e-9)

@@ -111,7 +111,7 @@ def _resolve(lp, folder, listing, name, line):
 def _spec(path):
     inp = oiio.ImageInput.open(path)
     if inp is None:
-        raise InputError(path, f"cannot decode image ({_oiio_error(path=path)})")
+        raise InputError(path, f"cannot decode image ({oiio_error(path=path)})")
     spec = inp.spec()
     inp.close()
     if spec.width <= 0 or spec.height <= 0:
@@ -119,7 +119,7 @@ def _spec(path):
     return spec
 
 
-def _oiio_error(text=None, path=None):
+def oiio_error(text=None, path=None):
     """The last line of an OpenImageIO error, without the file name it repeats."""
     lines = (oiio.geterror() if text is None else text).strip().splitlines()
     line = lines[-1] if lines else "unknown format"
@@ -184,10 +184,10 @@ def bands(stack, rows=None):
 
 def _read_rows(inp, path, y0, y1, channels, oiio_type):
     if inp is None:
-        raise InputError(path, f"cannot decode image ({_oiio_error(path=path)})")
+        raise InputError(path, f"cannot decode image ({oiio_error(path=path)})")
     pixels = inp.read_scanlines(0, 0, y0, y1, 0, 0, channels, oiio_type)
     if pixels is None or pixels.size == 0 or inp.has_error:
-        message = _oiio_error(inp.geterror(), path) if inp.has_error else "corrupt data"
+        message = oiio_error(inp.geterror(), path) if inp.has_error else "corrupt data"
         raise InputError(path, f"cannot decode image rows {y0}-{y1} ({message})")
     pixels = pixels.reshape(y1 - y0, -1, channels)
     if pixels.dtype.kind == "f" and not np.isfinite(pixels).all():
@@ -199,12 +199,12 @@ def read_image(path):
     """One whole image as (H, W, C) float32 (for ground truth and tests)."""
     inp = oiio.ImageInput.open(path)
     if inp is None:
-        raise InputError(path, f"cannot decode image ({_oiio_error(path=path)})")
+        raise InputError(path, f"cannot decode image ({oiio_error(path=path)})")
     spec = inp.spec()
     try:
         pixels = inp.read_image(0, 0, 0, spec.nchannels, oiio.FLOAT)
         failed = pixels is None or inp.has_error
-        message = _oiio_error(inp.geterror(), path) if inp.has_error else "corrupt data"
+        message = oiio_error(inp.geterror(), path) if inp.has_error else "corrupt data"
     finally:
         inp.close()
     if failed:

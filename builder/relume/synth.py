@@ -17,7 +17,6 @@ import numpy as np
 import OpenImageIO as oiio
 
 from .encoding import from_linear
-from .errors import InputError
 from .lights import write_lp
 
 LIGHT_SETS = ("dome", "ring", "free")
@@ -207,19 +206,3 @@ def synth(out, options=SynthOptions(), progress=lambda it, total: it):
     write_image(os.path.join(truth, "albedo.png"), coin.albedo, 8, encode=True)
     write_image(os.path.join(truth, "mask.png"), coin.mask[..., None].astype(np.float32), 8)
     return out
-
-
-def write_rgba(path, rgba):
-    """Write an (H, W, 4) uint8 image atomically (temporary file, then rename)."""
-    tmp = f"{path}.tmp{os.getpid()}{os.path.splitext(path)[1]}"
-    try:
-        spec = oiio.ImageSpec(rgba.shape[1], rgba.shape[0], rgba.shape[2], oiio.UINT8)
-        out = oiio.ImageOutput.create(tmp)
-        if out is None or not out.open(tmp, spec):
-            raise InputError(path, f"cannot write image ({oiio.geterror().strip()})")
-        out.write_image(np.ascontiguousarray(rgba))
-        out.close()
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)

@@ -17,7 +17,7 @@ import os
 import cv2
 import numpy as np
 
-from .lights import write_lp
+from .lights import read_lp, write_lp
 from .synth import light_directions, make_coin, render_coin, write_image
 
 LAMP_SIGMA = math.radians(2.5)  # angular spread of the lamp's reflection
@@ -122,8 +122,6 @@ def capture_errors(folder, lights, warps):
     the truth of the session in ``folder``: per photograph, the angle to the
     true light, and the largest displacement over the frame's corners between
     the estimated and the true warp (reference px -> photograph px)."""
-    from .lights import read_lp
-
     truth = read_lp(os.path.join(folder, "truth", "lights.lp")).directions
     with open(os.path.join(folder, "truth", "capture.json")) as f:
         capture = json.load(f)

@@ -225,11 +225,11 @@ export class Viewer {
     const p = plan(this.face, this.camera.visiblePolygon(), this.camera.view.center, this.camera.scale() * dpr);
     const layers = MODE_LAYERS[this.mode];
     this.targets = p.targets;
-    this.keep = new Set(p.wanted.flatMap((t) => layers.map((l) => `${l}:${tileKey(t)}`)));
+    this.keep = new Set(p.wanted.flatMap((t) => layers.map((l) => layerKey(l, t))));
     const jobs = [];
     for (const tile of p.wanted) {
       for (const layer of layers) {
-        const key = `${layer}:${tileKey(tile)}`;
+        const key = layerKey(layer, tile);
         if (this.cache.has(key)) continue;
         const number = this.face.levels[tile.index].number;
         const { images, stored } = this.face.layers[layer];
@@ -264,12 +264,11 @@ export class Viewer {
     this.frameRequested = false;
     if (!this.face || !this.renderer) return;
     const layers = MODE_LAYERS[this.mode];
-    const key = (tile, layer) => `${layer}:${tileKey(tile)}`;
-    const ready = (tile) => layers.every((l) => this.cache.has(key(tile, l)));
+    const ready = (tile) => layers.every((l) => this.cache.has(layerKey(l, tile)));
     const items = drawList(this.face, this.targets, ready).map(({ tile, rect }) => ({
       rect,
       uv: texCoords(this.face, tile.index, tile.col, tile.row, rect),
-      textures: Object.fromEntries(layers.map((l) => [l, this.cache.get(key(tile, l)).texture])),
+      textures: Object.fromEntries(layers.map((l) => [l, this.cache.get(layerKey(l, tile)).texture])),
     }));
     this.renderer.draw({
       width: this.canvas.width, height: this.canvas.height, clip: this.camera.clipMatrix(),
@@ -323,6 +322,11 @@ export class Viewer {
   showMessage(text) {
     this.message.textContent = text;
   }
+}
+
+/** The cache and loader key of one layer's tile: `LAYER:TILE`. */
+function layerKey(layer, tile) {
+  return `${layer}:${tileKey(tile)}`;
 }
 
 function element(tag, className, parent) {
