@@ -218,3 +218,16 @@ def test_demo_builds_the_demo_collection_into_a_site(tmp_path):
     assert (site / "index.html").is_file() and (site / "thumbs" / "stater-reverse.png").is_file()
     again = relume("demo", "--out", tmp_path / "demo", "--no-serve")
     assert "6 faces (0 built, 6 reused)" in again.stdout, again.stdout
+
+
+def test_a_latin_1_light_file_with_accented_names_builds(tmp_path, stack):
+    lines = lp_lines(stack)
+    renamed = [lines[0]]
+    for k, line in enumerate(lines[1:]):
+        name, rest = line.split(" ", 1)
+        accented = f"Médaille à {k:02d}.png"
+        os.rename(stack / name, stack / accented)
+        renamed.append(f"{accented} {rest}")
+    (stack / "stack.lp").write_bytes(("\n".join(renamed) + "\n").encode("latin-1"))
+    result = relume("build", stack / "stack.lp", "--out", tmp_path / "face", "--tile-size", "32")
+    assert result.returncode == 0, result.stderr

@@ -163,3 +163,103 @@ def test_an_invalid_collection_writes_no_site(collection, tmp_path):
     result = relume("site", collection, "--out", out)
     assert result.returncode == 2 and "nowhere" in result.stderr
     assert not out.exists() and os.listdir(tmp_path) == ["content"]
+
+
+def reencode(path, encoding, declared):
+    """Save the collection in another encoding, with a declaration that says so."""
+    with open(path, encoding="utf-8") as f:
+        text = f.read().replace('encoding="UTF-8"', f'encoding="{declared}"')
+    with open(path, "wb") as f:
+        f.write(text.encode(encoding))
+
+
+@pytest.mark.parametrize("encoding, declared", [("utf-16", "UTF-16"), ("latin-1", "ISO-8859-1"),
+                                                ("cp1252", "windows-1252")])
+def test_a_collection_in_any_encoding_is_published_as_utf8(collection, tmp_path, encoding, declared):
+    edit(collection, "Testprägestätte", "Testprägestätte « Ø »", count=2)
+    reencode(collection, encoding, declared)
+    result = relume("site", collection, "--out", tmp_path / "site")
+    assert result.returncode == 0, result.stderr
+    published = (tmp_path / "site" / "content" / "collection.xml").read_bytes()
+    assert published.startswith(b"<?xml version='1.0' encoding='UTF-8'?>")
+    assert published.decode("utf-8").count("Testprägestätte « Ø »") == 2
+    assert "Zwei Münzen, um den Kiosk zu prüfen." in published.decode("utf-8")
+
+
+def test_errors_in_a_utf16_collection_point_at_their_line_and_column(collection):
+    edit(collection, 'categories="second">', 'categories="nowhere">')
+    line = line_of(collection, 'categories="nowhere"')
+    reencode(collection, "utf-16", "UTF-16")
+    code, lines = validate(collection)
+    with open(collection, encoding="utf-16") as f:
+        column = f.read().splitlines()[line - 1].index("categories=") + 1
+    assert code == 2 and lines == [f"{collection}:{line}:{column}: coin 'beta' names category 'nowhere', "
+                                   "which is not a category"], lines
+
+
+def test_bytes_that_are_not_the_declared_encoding_name_their_line(collection):
+    with open(collection, "rb") as f:
+        data = f.read()
+    with open(collection, "wb") as f:  # Latin-1 bytes under a UTF-8 declaration
+        f.write(data.replace("Testprägestätte".encode("utf-8"), "Testprägestätte".encode("latin-1"), 1))
+    code, lines = validate(collection)
+    assert code == 2 and lines[0].startswith(f"{collection}:{line_of_bytes(data, 'Testprägestätte')}:"), lines
+    assert "UTF-8" in lines[0]
+
+
+def line_of_bytes(data, needle):
+    return data[: data.index(needle.encode("utf-8"))].count(b"\n") + 1
+
+
+def test_a_doctype_is_pointed_at_where_it_stands(collection):
+    edit(collection, "<collection version", "<!DOCTYPE collection>\n<collection version")
+    code, lines = validate(collection)
+    assert code == 2 and lines == [f"{collection}:4:1: a DOCTYPE is not allowed (collections use no DTD or entities)"]
+
+
+def test_a_huge_text_is_refused_in_a_curator_s_words(collection):
+    edit(collection, "<p>The second coin.</p>", "<p>" + "x" * 11_000_000 + "</p>")
+    code, lines = validate(collection)
+    line = line_of(collection, "<description xml:lang=\"en\"><p>xxx")
+    assert code == 2 and len(lines) == 1 and lines[0].startswith(f"{collection}:{line}:"), lines[0][:200]
+    assert "longer than 10,000,000 characters" in lines[0] and "XML_PARSE_HUGE" not in lines[0]
+    assert len(lines[0]) < 400
+
+
+@pytest.mark.parametrize("svg, what", [
+    ('<svg xmlns="http://www.w3.org/2000/svg">\n<script>alert(1)</script></svg>', "<script> on line 2"),
+    ('<svg xmlns="http://www.w3.org/2000/svg"><rect width="9" height="9" onload="alert(1)"/></svg>', "onload="),
+    ('<svg xmlns="http://www.w3.org/2000/svg" xmlns:l="http://www.w3.org/1999/xlink"><a l:href=" JavaScript:alert(1)">'
+     '<text>x</text></a></svg>', "href="),
+    ('<svg xmlns="http://www.w3.org/2000/svg"><foreignObject><div xmlns="http://www.w3.org/1999/xhtml">x</div>'
+     '</foreignObject></svg>', "<foreignObject>"),
+])
+def test_an_svg_that_holds_script_is_refused(collection, svg, what):
+    with open(os.path.join(os.path.dirname(collection), "media", "legend.svg"), "w", encoding="utf-8") as f:
+        f.write(svg)
+    code, lines = validate(collection)
+    line = line_of(collection, 'src="media/legend.svg"')
+    assert code == 2 and len(lines) == 1 and lines[0].startswith(f"{collection}:{line}:"), lines
+    assert "holds script" in lines[0] and what in lines[0], lines[0]
+
+
+def test_a_face_with_very_many_hotspots_warns_but_validates(collection):
+    spots = "".join(f'<hotspot id="many-{k}"><circle x="64" y="64" r="3"/><title xml:lang="en">Spot {k}</title>'
+                    f'<story xml:lang="en"><p>Spot.</p></story></hotspot>\n' for k in range(150))
+    edit(collection, '<source stack="stacks/alpha-reverse"/>', '<source stack="stacks/alpha-reverse"/>\n' + spots)
+    result = relume("validate", collection)
+    line = line_of(collection, '<face side="reverse">')
+    assert result.returncode == 0, result.stderr
+    assert result.stderr.strip().splitlines() == [
+        f"{collection}:{line}:7: warning: this face has 150 hotspots; more than 100 crowd the coin: group them, or "
+        "move some to the description"]
+
+
+def test_the_published_site_names_no_folder_of_the_curator(collection, tmp_path):
+    out = tmp_path / "site"
+    assert relume("site", collection, "--out", out).returncode == 0
+    for folder, _, files in os.walk(out):
+        for name in files:
+            if name.endswith((".json", ".xml", ".dzi", ".html", ".js")):
+                with open(os.path.join(folder, name), encoding="utf-8", errors="replace") as f:
+                    assert str(tmp_path) not in f.read(), os.path.join(folder, name)

@@ -50,3 +50,10 @@ def test_wrong_light_files_name_the_line(tmp_path, text, line, words):
 def test_empty_light_file(tmp_path):
     with pytest.raises(InputError, match="empty"):
         read_lp(write(tmp_path, "\n\n"))
+
+
+@pytest.mark.parametrize("encoding", ["utf-8", "utf-8-sig", "cp1252", "latin-1"])
+def test_accented_names_read_in_the_encodings_capture_tools_write(tmp_path, encoding):
+    path = tmp_path / "dirs.lp"
+    path.write_bytes("2\nC:\\Prises\\Médaille Ø 01.jpg 0 0 1\nrevers à gauche.jpg 0.6 0 0.8\n".encode(encoding))
+    assert read_lp(path).names == ("Médaille Ø 01.jpg", "revers à gauche.jpg")

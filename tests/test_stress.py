@@ -15,7 +15,7 @@ from relume.manifest import read_face
 from relume.render import read_level, relight, render_float
 from relume.synth import light_directions, write_image
 
-from conftest import relume
+from conftest import assert_refused, relume
 
 SIZE = 32
 
@@ -76,13 +76,40 @@ def test_a_black_stack_builds_a_black_face(tmp_path):
     assert np.abs(render_float(face, (0.3, 0.2, 0.93))[0]).max() < 1e-6
 
 
-def test_hdr_values_nan_and_inf_in_exr(tmp_path):
-    lights = light_directions(25, "dome")
+def hdr_stack(folder, lights, nan_images=slice(None)):
+    """An EXR stack of large values with NaN, +Inf and -Inf pixels in some images."""
     images = lambertian(lights) * 1e5
-    images[:, 3, 4] = np.nan
-    images[:, 5, 6] = np.inf
+    images[nan_images, 3, 4] = np.nan
+    images[nan_images, 5, 6] = np.inf
     images[::3, 7, 8] = -np.inf
-    build(write_stack(tmp_path / "h", images.astype(np.float32), lights, ext="exr"), tmp_path / "h.face")
+    return write_stack(folder, images.astype(np.float32), lights, ext="exr")
+
+
+def test_non_finite_pixels_stop_the_build_naming_the_image_and_count(tmp_path):
+    lights = light_directions(25, "dome")
+    stack = hdr_stack(tmp_path / "h", lights)
+    result = relume("build", stack, "--out", tmp_path / "h.face", "--format", "png", "--tile-size", 16)
+    assert_refused(result, "image 000.exr: 3 pixels are not finite (NaN or infinite)", "--non-finite zero")
+    assert not (tmp_path / "h.face").exists()
+
+
+def test_an_all_nan_image_is_refused(tmp_path):
+    lights = light_directions(9, "dome")
+    images = lambertian(lights).astype(np.float32)
+    images[4] = np.nan
+    stack = write_stack(tmp_path / "n", images, lights, ext="exr")
+    result = relume("build", stack, "--out", tmp_path / "n.face")
+    assert_refused(result, f"image 004.exr: {SIZE * SIZE:,} pixels are not finite")
+
+
+def test_non_finite_pixels_set_to_zero_when_asked_are_reported(tmp_path):
+    lights = light_directions(25, "dome")
+    stack = hdr_stack(tmp_path / "h", lights, nan_images=slice(0, 2))
+    result = build(stack, tmp_path / "h.face", "--non-finite", "zero")
+    warnings = [l for l in result.stderr.splitlines() if "not finite" in l]
+    assert len(warnings) == 10, result.stderr  # images 0 and 1 (NaN, Inf, -Inf) and 3, 6, ... 24 (-Inf)
+    assert any("image 000.exr: 3 pixels are" in l and "set to 0" in l for l in warnings)
+    assert any("image 003.exr: 1 pixel is not finite" in l for l in warnings)
     face = assert_sane(tmp_path / "h.face", peak=1e5)
     # The large values survive quantisation (8-bit steps of the plane's range), not clipped at 1.
     rgb, _ = render_float(face, (0, 0, 1))

@@ -1,58 +1,238 @@
 """Writing atomically: a folder, a file or an image is made under a hidden
-name beside its destination, then renamed into place, so that a failure or
-an interrupt leaves the old one (or nothing) where it was."""
+name beside its destination, then swapped into place, so that a failure, an
+interrupt or a kill leaves the old one (or the new one) where it was.
+
+A folder is swapped with one exchange rename (``renameat2`` with
+``RENAME_EXCHANGE``) where the kernel and file system have it; elsewhere
+with two renames, and a kill between them leaves the old folder under a
+hidden ``.old`` name that the next write of the same destination puts back.
+Every writer holds a lock on its hidden copy (``flock``: the kernel drops it
+when the process dies, even by ``kill -9``), so the next writer of the same
+destination can tell a dead build's leftovers from a live one's and remove
+them.
+"""
 
 from contextlib import contextmanager
+import ctypes
+import errno
+import fcntl
 import os
+import re
 import shutil
+import signal
 import tempfile
 
-import numpy as np
-import OpenImageIO as oiio
-
 from .errors import InputError
+from .imagebytes import image_bytes
+
+_AT_FDCWD = -100
+_RENAME_EXCHANGE = 2
+_LIBC = ctypes.CDLL(None, use_errno=True)
+_SIGNALS = {signal.SIGINT, signal.SIGTERM}
+_HELD = set()  # this process's hidden copies: files written inside them need no lock (and must not wait on ours)
 
 
 @contextmanager
 def folder_beside(out):
-    """Yield a new hidden folder beside ``out``; on success it replaces ``out``."""
-    parent = os.path.dirname(os.path.abspath(out))
-    os.makedirs(parent, exist_ok=True)
-    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(os.path.abspath(out))}.", dir=parent)
+    """Yield a new hidden folder beside ``out``; on success it replaces ``out``.
+
+    Any OSError while making or swapping it names ``out``, never the hidden folder.
+    """
+    out = os.path.abspath(out)
+    with _reported(out):
+        parent = _parent(out)
+        with _locked(parent):
+            _recover(out)
+            tmp = tempfile.mkdtemp(prefix=_prefix(out), suffix=".new", dir=parent)
+            hold = _hold(tmp)
     try:
-        yield tmp
-        _replace(tmp, out)
+        with _reported(out, tmp):
+            yield tmp
+            os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp made it private
+            _swap(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-
-
-def _replace(tmp, out):
-    """Move the finished folder into place, then drop the old one."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp made it private
-    old = None
-    if os.path.exists(out):
-        old = tmp + ".old"
-        os.rename(out, old)
-    os.rename(tmp, out)
-    if old:
-        shutil.rmtree(old, ignore_errors=True)
+    finally:
+        _release(hold, tmp)
 
 
 @contextmanager
 def file_beside(path):
     """Yield a hidden path beside ``path`` (same suffix, for writers that go
     by it); on success it replaces ``path``."""
-    folder, name = os.path.split(os.path.abspath(path))
-    tmp = os.path.join(folder, f".{os.getpid()}.{name}")
+    path = os.path.abspath(path)
+    with _reported(path):
+        parent = _parent(path)
+        with _locked(parent):
+            _recover(path)
+            hold, tmp = tempfile.mkstemp(prefix=_prefix(path), suffix=f".new{os.path.splitext(path)[1]}", dir=parent)
+            fcntl.flock(hold, fcntl.LOCK_EX)
     try:
-        yield tmp
-        os.replace(tmp, path)
+        with _reported(path, tmp):
+            yield tmp
+            os.chmod(tmp, 0o666 & ~_umask())
+            with _signals_held():
+                os.replace(tmp, path)
     finally:
+        os.close(hold)
         if os.path.exists(tmp):
             os.remove(tmp)
+
+
+def recover(path):
+    """Before reading ``path``: put back a folder that a killed swap left
+    hidden (where ``path`` is writable; a reader that cannot write skips it)."""
+    path = os.path.abspath(path)
+    try:
+        with _locked(os.path.dirname(path)):
+            _recover(path)
+    except OSError:
+        pass
+
+
+def _recover(out):
+    """Put back a folder that a killed swap left hidden, and remove the hidden
+    copies of writes of ``out`` that died; leaves those of live ones."""
+    parent, pattern = os.path.dirname(out), _leftover_pattern(out)
+    try:
+        names = sorted(n for n in os.listdir(parent) if pattern.match(n))
+    except FileNotFoundError:
+        return
+    dead = [os.path.join(parent, n) for n in names if not _is_held(os.path.join(parent, n))]
+    for path in dead:
+        if path.endswith(".old") and not os.path.lexists(out):
+            os.rename(path, out)  # the old folder, whole: the swap never got to put the new one in
+    for path in dead:
+        if os.path.isdir(path) and not os.path.islink(path):
+            shutil.rmtree(path, ignore_errors=True)
+        elif os.path.lexists(path):
+            os.remove(path)
+
+
+def _swap(tmp, out):
+    """Move the finished folder ``tmp`` to ``out``, then drop the old one."""
+    with _signals_held():
+        if not os.path.lexists(out):
+            os.rename(tmp, out)
+            return
+        if _exchange(tmp, out):
+            shutil.rmtree(tmp, ignore_errors=True)  # tmp now holds the old folder
+            return
+        old = tmp[: -len(".new")] + ".old"
+        os.rename(out, old)
+        os.rename(tmp, out)
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _exchange(a, b):
+    """Swap two paths in one step; False where the kernel or file system cannot."""
+    if os.environ.get("RELUME_NO_EXCHANGE"):  # for testing the two-rename path
+        return False
+    if _LIBC.renameat2(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+        return True
+    code = ctypes.get_errno()
+    if code in (errno.EINVAL, errno.ENOSYS, errno.ENOTSUP):
+        return False
+    raise OSError(code, os.strerror(code), b)
+
+
+@contextmanager
+def _signals_held():
+    """Hold SIGINT and SIGTERM until the block ends, so that no interrupt lands between two renames."""
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+@contextmanager
+def _locked(folder):
+    """Hold ``folder``'s lock: writers beside each other take turns to recover, create and swap."""
+    if os.path.realpath(folder) in _HELD:
+        yield
+        return
+    fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)
+
+
+def _hold(path):
+    """A descriptor of ``path`` holding its lock, which marks it as a live build's."""
+    fd = os.open(path, os.O_RDONLY)
+    fcntl.flock(fd, fcntl.LOCK_EX)
+    _HELD.add(os.path.realpath(path))
+    return fd
+
+
+def _release(fd, path):
+    _HELD.discard(os.path.realpath(path))
+    os.close(fd)
+
+
+def _is_held(path):
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        return False
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)
+
+
+def _prefix(out):
+    return f".{os.path.basename(out)}."
+
+
+def _leftover_pattern(out):
+    """Names of hidden copies of ``out``: ``.NAME.`` + mkdtemp's 8 characters + ``.new`` or ``.old``."""
+    return re.compile(rf"^{re.escape(_prefix(out))}[a-z0-9_]{{8}}\.(new|old)({re.escape(os.path.splitext(out)[1])})?$")
+
+
+def _parent(out):
+    parent = os.path.dirname(out)
+    os.makedirs(parent, exist_ok=True)
+    return parent
+
+
+def _umask():
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
+
+
+# Conditions of the disk written to, whichever file met them first.
+_DISK_ERRORS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EFBIG}
+
+
+@contextmanager
+def _reported(out, tmp=None):
+    """Report a failure to write as one line that names ``out`` (the user's
+    path), never the hidden copy; errors of reading pass through."""
+    try:
+        yield
+    except InputError as e:
+        if tmp and tmp in e.path:
+            raise InputError(e.path.replace(tmp, out), e.message, e.line) from None
+        raise
+    except OSError as e:
+        if tmp and not _about_output(e, tmp):
+            raise
+        reason = e.strerror or str(e).replace(tmp or out, out)
+        raise InputError(out, f"cannot write ({reason})") from None
+
+
+def _about_output(error, tmp):
+    names = [str(n) for n in (error.filename, error.filename2) if n is not None]
+    return error.errno in _DISK_ERRORS or any(n.startswith(tmp) for n in names) or tmp in str(error)
 
 
 def write_file(path, chunks):
@@ -62,20 +242,10 @@ def write_file(path, chunks):
             f.write(chunk)
 
 
-OIIO_TYPES = {np.dtype(np.uint8): oiio.UINT8, np.dtype(np.uint16): oiio.UINT16}
-
-
-def write_image(path, pixels, attributes=()):
-    """Write (H, W, C) uint8 or uint16 pixels through OpenImageIO, with
-    ``attributes`` ((name, value) pairs) on its spec."""
-    spec = oiio.ImageSpec(pixels.shape[1], pixels.shape[0], pixels.shape[2], OIIO_TYPES[pixels.dtype])
-    for name, value in attributes:
-        spec.attribute(name, value)
-    with file_beside(path) as tmp:
-        out = oiio.ImageOutput.create(tmp)
-        if out is None or not out.open(tmp, spec):
-            raise InputError(path, f"cannot write image ({oiio.geterror().strip()})")
-        ok = out.write_image(np.ascontiguousarray(pixels))
-        out.close()
-        if not ok:
-            raise InputError(path, f"cannot write image ({out.geterror().strip()})")
+def write_image(path, pixels):
+    """Write (H, W, C) uint8 or uint16 pixels as the image file ``path`` names (by its suffix)."""
+    try:
+        data = image_bytes(pixels, os.path.splitext(path)[1])
+    except ValueError as e:
+        raise InputError(path, str(e))
+    write_file(path, [data])

@@ -31,8 +31,8 @@ from .pyramid import Planes, build_levels, mask_levels
 from .quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
 from .sources import FittedSource, StackSource
 from .stack import open_stack
-from .tiles import (FORMATS, JPEG_QUALITY, OVERLAP, TILE_SIZE, dzi_xml, grid, present, read_tile, tile_box,
-                    tile_path, write_tile)
+from .tiles import (FORMATS, JPEG_QUALITY, OVERLAP, TILE_SIZE, dzi_xml, grid, present, read_tile, revision,
+                    tile_box, tile_path, write_tile)
 
 DEFAULT_BASIS = "hsh3"
 SAMPLES = 2**14  # pixels sampled to choose the quantisation ranges
@@ -49,6 +49,7 @@ class Options:
     encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
     target_psnr: float = 40.0  # dB at leave-one-out lights, for basis 'auto'
     jpeg_quality: int = JPEG_QUALITY  # 'auto' bases lower it while the target holds
+    non_finite: str = "error"  # NaN or infinite samples of a float stack: 'error' or 'zero'
 
 
 def build(source, out, options=Options(), timings=None):
@@ -65,7 +66,7 @@ def build(source, out, options=Options(), timings=None):
         return _build_fitted(source, out, options, timings)
     if options.basis not in ("auto", None):
         _basis(source, options.basis)  # an unknown name fails before any reading
-    stack = open_stack(source, options.encoding)
+    stack = open_stack(source, options.encoding, options.non_finite)
     given_mask = _given_mask(options.mask, stack)
     _check_destination(out)
     basis, choice = _chosen_basis(stack, given_mask, options)
@@ -178,6 +179,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
         level.remove()
     shutil.rmtree(work)
     info = _manifest(source, mask, given_mask, layers, scale, bias, rms, level_info, options, choice)
+    info["relume"]["revision"] = revision(folder)
     for name, _ in _stored_images(layers):
         with open(os.path.join(folder, f"{name}.dzi"), "w") as f:
             f.write(dzi_xml(source.width, source.height, options.format, options.tile_size, OVERLAP))
@@ -371,7 +373,7 @@ def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, option
             "tile_size": options.tile_size, "overlap": OVERLAP, "layout": "deepzoom, level 0 is 1x1 px",
             "tile_quality": options.jpeg_quality if options.format == "jpg" else "lossless",
             "levels": levels, "layers": relume_layers,
-            "mask": {"source": "auto" if given_mask is None else str(options.mask),
+            "mask": {"source": "auto" if given_mask is None else os.path.basename(str(options.mask)),
                      "coverage": round(float(mask.mean()), 4)},
             "basis_choice": choice or {"requested": basis.name},
             "fit": fit,

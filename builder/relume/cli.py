@@ -9,7 +9,9 @@ from contextlib import contextmanager
 import json
 import math
 import os
+import signal
 import sys
+import threading
 
 import numpy as np
 
@@ -24,10 +26,21 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM (what ``timeout`` and systemd send), handled like an interrupt."""
+
+
+def _terminate(signum, frame):
+    raise _Terminated()
+
+
 def main(argv=None):
     args = _parser().parse_args(argv)
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _terminate)
     try:
         with _quiet_libraries():
+            _put_back(args)
             return args.run(args) or 0
     except InputError as e:
         print(f"relume: {e}", file=sys.stderr)
@@ -35,13 +48,22 @@ def main(argv=None):
     except ContentErrors as e:
         print(str(e), file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:
         print("relume: interrupted; nothing was written", file=sys.stderr)
-        return 130
+        return 143 if isinstance(e, _Terminated) else 130
     except OSError as e:
         where = f"{e.filename}: " if e.filename else ""
         print(f"relume: {where}{e.strerror or e}", file=sys.stderr)
         return 2
+
+
+def _put_back(args):
+    """A face or site that a killed swap left hidden is put back before the command reads it."""
+    from .atomic import recover
+
+    for name in ("face", "path", "stack"):
+        if isinstance(getattr(args, name, None), str):
+            recover(getattr(args, name))
 
 
 @contextmanager
@@ -70,6 +92,7 @@ def _quiet_libraries():
 def _parser():
     from .bases import BASES
     from .encoding import ENCODINGS
+    from .stack import NON_FINITE
     from .synth import LIGHT_SETS
     from .tiles import FORMATS
 
@@ -91,6 +114,8 @@ def _parser():
     b.add_argument("--tile-size", type=int, default=256)
     b.add_argument("--encoding", default="auto", choices=ENCODINGS,
                    help="how the images encode light (auto: from their metadata; for the normals)")
+    b.add_argument("--non-finite", default="error", choices=NON_FINITE,
+                   help="NaN or infinite pixels of float images: stop with an error, or set them to 0 and say so")
     b.set_defaults(run=_build)
 
     r = sub.add_parser("render", help="relight a face from its tiles (or a .rti or .ptm file)")
@@ -194,7 +219,8 @@ def _build(args):
     if args.tile_size < 16 or args.tile_size & (args.tile_size - 1):
         raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {args.tile_size}")
     info = build(args.stack, out, Options(args.basis, args.format, args.mask, args.tile_size,
-                                          encoding=args.encoding, target_psnr=args.target_psnr))
+                                          encoding=args.encoding, target_psnr=args.target_psnr,
+                                          non_finite=args.non_finite))
     print(f"{out}: {_summary_line(info)}")
 
 
@@ -389,6 +415,8 @@ def _validate(args):
     from .content import read_collection
 
     collection = read_collection(args.content)
+    for line in collection.warning_lines():
+        print(line, file=sys.stderr)
     print(f"{args.content}: valid ({len(collection.faces)} faces, {len(collection.media)} media files)")
 
 

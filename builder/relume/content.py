@@ -6,6 +6,7 @@ returns.
 Parsing never resolves entities, loads a DTD or touches the network.
 """
 
+import codecs
 from dataclasses import dataclass, field
 import json
 import os
@@ -56,6 +57,11 @@ class Collection:
     path: str
     faces: list = field(default_factory=list)
     media: list = field(default_factory=list)  # paths relative to the XML's folder
+    warnings: list = field(default_factory=list)  # Problems that do not stop a site: FILE:LINE:COL: warning: ...
+    utf8: bytes = b""  # the document, as the site writes it (UTF-8, whatever the curator's encoding)
+
+    def warning_lines(self):
+        return [f"{self.path}:{w.line}:{w.column}: warning: {w.message}" for w in self.warnings]
 
 
 class ContentErrors(Exception):
@@ -79,6 +85,7 @@ def read_collection(path):
     problems += _cross_check(tree.getroot(), collection, lines)
     if problems:
         raise ContentErrors(path, sorted(problems, key=lambda p: (p.line, p.column)))
+    collection.utf8 = etree.tostring(tree, encoding="UTF-8", xml_declaration=True) + b"\n"
     return collection
 
 
@@ -91,16 +98,58 @@ def parse(path):
             data = f.read()
     except OSError as e:
         raise InputError(path, f"cannot read ({e.strerror})")
-    lines = data.decode("utf-8", errors="replace").split("\n")
+    encoding, text = source_text(data)
+    lines = text.split("\n")
     try:
         tree = etree.fromstring(data, parser).getroottree()
     except etree.XMLSyntaxError as e:
-        problems = [Problem(x.line, x.column or 1, x.message) for x in e.error_log] or \
-            [Problem(e.position[0], e.position[1] or 1, e.msg)]
-        return None, problems, lines
+        problems = [Problem(x.line, x.column or 1, _syntax_message(x.message, encoding)) for x in e.error_log] or \
+            [Problem(e.position[0], e.position[1] or 1, _syntax_message(e.msg, encoding))]
+        return None, problems[:1] if _over_limit(problems[0]) else problems, lines
     if tree.docinfo.doctype:
-        return None, [Problem(1, 1, "a DOCTYPE is not allowed (collections use no DTD or entities)")], lines
+        line = next((n for n, text in enumerate(lines, 1) if "<!DOCTYPE" in text), 1)
+        column = lines[line - 1].find("<!DOCTYPE") + 1 or 1
+        return None, [Problem(line, column, "a DOCTYPE is not allowed (collections use no DTD or entities)")], lines
     return tree, [], lines
+
+
+def source_text(data):
+    """(encoding, text) of the document as XML reads it (a byte-order mark,
+    else the declaration's encoding, else UTF-8), for pointing at lines and columns."""
+    for bom, codec in ((codecs.BOM_UTF32_LE, "UTF-32"), (codecs.BOM_UTF32_BE, "UTF-32"),
+                       (codecs.BOM_UTF8, "UTF-8-sig"), (codecs.BOM_UTF16_LE, "UTF-16"), (codecs.BOM_UTF16_BE, "UTF-16")):
+        if data.startswith(bom):
+            return codec.replace("-sig", ""), data.decode(codec, errors="replace")
+    declared = re.match(rb"""<\?xml[^>]*encoding\s*=\s*["']([A-Za-z0-9._-]+)["']""", data)
+    encoding = declared.group(1).decode("ascii") if declared else "UTF-8"
+    try:
+        return encoding, data.decode(encoding, errors="replace")
+    except LookupError:  # an encoding Python does not know: libxml2 says so at 1:1
+        return encoding, data.decode("utf-8", errors="replace")
+
+
+# libxml2's limits against hostile input, in a curator's words.
+_LIMITS = {
+    "Text node too long": "a text is longer than 10,000,000 characters, the most a collection may hold in one "
+                          "place; shorten it, or give long material as a media file",
+    "Huge input lookup": "a name or value is longer than the most a collection may hold; shorten it",
+    "Buffer size limit exceeded": "the document holds more in one place than a collection may; shorten it",
+}
+
+
+def _syntax_message(message, encoding):
+    message = message.strip()
+    for words, ours in _LIMITS.items():
+        if words in message:
+            return ours
+    if "Invalid bytes in character encoding" in message or "Input is not proper UTF-8" in message:
+        return (f"these bytes are not {encoding}, the encoding the file is read in; save it as {encoding}, "
+                "or name its encoding in the first line (<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>)")
+    return message
+
+
+def _over_limit(problem):
+    return problem.message in _LIMITS.values()
 
 
 _SCHEMA = None
@@ -177,6 +226,8 @@ def _cross_check(root, collection, lines):
         for attribute in ("src", "captions"):
             if media.get(attribute) is not None:
                 relative = _relative_file(media, attribute, folder, problem)
+                if relative and relative.lower().endswith(".svg"):
+                    _check_svg(media, attribute, os.path.join(folder, relative), problem)
                 if relative:
                     collection.media.append(relative)
     for coin in root.iter("coin"):
@@ -191,6 +242,7 @@ def _cross_check(root, collection, lines):
                 size = _face_size(source, face, problem)
                 for hotspot in face.findall("hotspot"):
                     _check_hotspot(hotspot, size, problem)
+                _count_hotspots(face, collection, lines)
     return problems
 
 
@@ -272,6 +324,43 @@ def _face_size(source, face, problem):
     except (OSError, ValueError, KeyError) as e:
         problem(element, f"cannot read the face ({e})")
     return None
+
+
+# Past this many, rings cover a coin and visitors no longer find the stories.
+HOTSPOTS_PER_FACE = 100
+
+
+def _count_hotspots(face, collection, lines):
+    count = len(face.findall("hotspot"))
+    if count > HOTSPOTS_PER_FACE:
+        collection.warnings.append(Problem(*_at(face, lines), f"this face has {count:,} hotspots; more than "
+                                           f"{HOTSPOTS_PER_FACE} crowd the coin: group them, or move some to the "
+                                           "description"))
+
+
+# What would run in a browser that opens an SVG by itself.
+_SVG_SCRIPT = etree.XPath("//*[local-name()='script' or local-name()='foreignObject' or local-name()='iframe' "
+                          "or local-name()='embed' or local-name()='object' or local-name()='handler']"
+                          " | //@*[starts-with(translate(local-name(), 'ON', 'on'), 'on')]"
+                          " | //@*[contains(translate(., 'JAVSCRIPT', 'javscript'), 'javascript:')]")
+
+
+def _check_svg(element, attribute, path, problem):
+    """An SVG holding script (elements, event handlers or javascript: links) is refused: opened by itself, it runs."""
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False)
+    try:
+        found = _SVG_SCRIPT(etree.parse(path, parser))
+    except (etree.XMLSyntaxError, OSError) as e:
+        problem(element, f"{attribute}={element.get(attribute)!r}: not a readable SVG ({e})", attribute)
+        return
+    if found:
+        first = found[0]
+        if isinstance(first, etree._ElementUnicodeResult):  # an attribute
+            node, what = first.getparent(), f"{etree.QName(first.attrname).localname}="
+        else:
+            node, what = first, f"<{etree.QName(first).localname}>"
+        problem(element, f"{attribute}={element.get(attribute)!r} holds script ({what} on line {node.sourceline}); "
+                         "the kiosk shows no script: save the SVG without it", attribute)
 
 
 def _check_hotspot(hotspot, size, problem):

@@ -39,8 +39,8 @@ def basename(name):
 def read_lp(path):
     """Parse and check a ``.lp`` file; raise InputError naming the line."""
     try:
-        with open(path, encoding="utf-8-sig", errors="replace") as f:
-            raw = f.read().splitlines()
+        with open(path, "rb") as f:
+            raw = _text(f.read()).splitlines()
     except OSError as e:
         raise InputError(path, f"cannot read light file ({e.strerror})")
     numbered = [(i + 1, text.strip()) for i, text in enumerate(raw) if text.strip()]
@@ -65,6 +65,15 @@ def read_lp(path):
         lines.append(line)
     _check_unique(path, names, lines)
     return LightFile(str(path), tuple(names), np.array(dirs), tuple(lines))
+
+
+def _text(data):
+    """The file's text: UTF-8 (with or without a BOM), else Windows-1252, the
+    code page of the Windows capture tools that write names such as 'Médaille 01.jpg'."""
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        return data.decode("cp1252", errors="replace")
 
 
 _ENTRY = re.compile(r"^(.*?)\s+(\S+)\s+(\S+)\s+(\S+)$")

@@ -262,7 +262,7 @@ def _write_stack(folder, paths, records, circles, focal, box, mode, options, siz
         out = _srgb16(aligned[y0:y1, x0:x1] * np.float32(record.gain))
         name = os.path.splitext(record.name)[0] + ".tif"
         # uncompressed: written in milliseconds, where PNG or deflate take a second per 6 MP
-        write_image(os.path.join(folder, name), out, [("compression", "none")])
+        write_image(os.path.join(folder, name), out)
         names.append(name)
         lights.append(record.light)
     if names:

@@ -8,9 +8,11 @@ stack, basis and builder are unchanged since the last build of the same site
 is reused, not rebuilt. The site is written atomically, like a face.
 """
 
+import hashlib
 import json
 import os
 import shutil
+import sys
 
 import numpy as np
 
@@ -24,7 +26,7 @@ from .render import render
 from .serve import WEB
 from .stack import stack_files
 
-STAMP = "source.json"  # in each built face: what it was built from
+STAMP = "source.json"  # in each built face: a digest of what it was built from (no path is published)
 THUMB_PX = 384  # the largest level at most this size becomes the thumbnail
 THUMB_LIGHT = (0.45, 0.45, 0.77)
 
@@ -32,6 +34,8 @@ THUMB_LIGHT = (0.45, 0.45, 0.77)
 def build_site(content_path, out):
     """Validate, build and write the site; returns a one-line summary."""
     collection = read_collection(content_path)
+    for line in collection.warning_lines():
+        print(line, file=sys.stderr)
     out = os.path.abspath(out)
     built = reused = 0
     with folder_beside(out) as tmp:
@@ -55,16 +59,20 @@ def build_site(content_path, out):
 
 
 def _copy_content(collection, folder):
+    """The collection as UTF-8 (what the app reads, whatever the curator saved it in) and its media."""
     os.makedirs(folder)
     source = os.path.dirname(collection.path)
-    shutil.copy2(collection.path, os.path.join(folder, "collection.xml"))
+    with open(os.path.join(folder, "collection.xml"), "wb") as f:
+        f.write(collection.utf8)
     for relative in collection.media:
         os.makedirs(os.path.dirname(os.path.join(folder, relative)), exist_ok=True)
         shutil.copy2(os.path.join(source, relative), os.path.join(folder, relative))
 
 
 def fingerprint(source):
-    """What a face is built from: the builder, the basis, and every input file's size and time."""
+    """A digest of what a face is built from: the builder, the basis, and
+    every input file's path, size and time. Only the digest is written into
+    the published face, so the site shows nothing of the curator's folders."""
     if source.face:
         files = [os.path.join(source.face, "info.json")]
     elif source.fitted:
@@ -73,9 +81,10 @@ def fingerprint(source):
         lp, paths = stack_files(source.stack)  # names only: read_collection has checked the images
         files = [lp.path, *paths]
     stats = [(os.path.abspath(f), os.stat(f)) for f in files]
-    return {"builder": __version__, "basis": source.basis, "stack": source.stack, "fitted": source.fitted,
-            "face": source.face,
-            "files": [[path, st.st_size, st.st_mtime_ns] for path, st in stats]}
+    inputs = {"builder": __version__, "basis": source.basis, "stack": source.stack, "fitted": source.fitted,
+              "face": source.face, "files": [[path, st.st_size, st.st_mtime_ns] for path, st in stats]}
+    digest = hashlib.sha256(json.dumps(inputs, sort_keys=True).encode("utf-8")).hexdigest()
+    return {"builder": __version__, "inputs": digest}
 
 
 def _fitted_files(path):

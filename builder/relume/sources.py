@@ -10,6 +10,7 @@ of lights: the file holds no photographs to run it on.
 
 from concurrent.futures import ThreadPoolExecutor
 import math
+import os
 
 import numpy as np
 
@@ -107,7 +108,8 @@ class FittedSource:
         c = self.coefficients
         lights = f"virtual dome of {len(self.lights)} (the file records none)" if self.virtual else len(self.lights)
         fit = {"source": c.kind, "lights": lights, "warnings": []}
-        return fit, {"source": c.path, "format": c.kind, "encoding": self.encoding}
+        # the file's name only: a face is published, its builder's folders are not
+        return fit, {"source": os.path.basename(c.path.rstrip(os.sep)), "format": c.kind, "encoding": self.encoding}
 
 
 def _weights(basis, lights, theta_max):

@@ -8,7 +8,7 @@ on the band height, not on the number or size of the images.
 """
 
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import os
 
 import numpy as np
@@ -17,6 +17,7 @@ import OpenImageIO as oiio
 from .encoding import detect
 from .errors import InputError
 from .lights import read_lp
+from .progress import warn
 
 BAND_BYTES = 48 * 2**20  # one band of the whole stack as float32: small enough to stay near the cache
 
@@ -41,6 +42,8 @@ class Stack:
     channels: int
     bits: str
     encoding: str  # 'srgb' or 'linear' (see encoding.detect)
+    non_finite: str = "error"  # NaN or infinite samples: 'error', or 'zero' (set to 0, reported)
+    reported: set = field(default_factory=set, compare=False)  # images whose non-finite pixels were reported
 
     @property
     def count(self):
@@ -71,10 +74,16 @@ def stack_files(stack):
     return lp, [_resolve(lp, folder, listing, name, line) for name, line in zip(lp.names, lp.lines)]
 
 
-def open_stack(stack, encoding="auto"):
+NON_FINITE = ("error", "zero")
+
+
+def open_stack(stack, encoding="auto", non_finite="error"):
     """Find, parse and check a stack without decoding its pixels.
 
     encoding: 'auto' (from the first image's metadata), 'srgb' or 'linear'.
+    non_finite: what NaN or infinite samples of float images get: 'error'
+    (the build stops, naming the image), or 'zero' (set to 0, with a warning
+    per image).
     """
     lp, paths = stack_files(stack)
     specs = [_spec(p) for p in paths]
@@ -88,7 +97,7 @@ def open_stack(stack, encoding="auto"):
     if encoding == "auto":
         encoding = detect(first.getattribute("oiio:ColorSpace"), str(first.format) not in INTEGER_PEAKS)
     return Stack(lp.path, tuple(paths), lp.directions, first.width, first.height, channels, str(first.format),
-                 encoding)
+                 encoding, non_finite)
 
 
 def _listing(folder):
@@ -153,8 +162,9 @@ def bands(stack, rows=None):
     """Yield ``(y0, y1, band)`` over the stack, top to bottom.
 
     band: (N, y1 - y0, width, channels) in the stack's native type (see
-    ``native_type``); float samples that are not finite are set to 0. A
-    reader thread decodes the next band while the caller works on this one.
+    ``native_type``); float samples that are not finite stop the build or
+    are set to 0 (``stack.non_finite``). A reader thread decodes the next
+    band while the caller works on this one.
     """
     rows = rows or band_rows(stack)
     dtype, oiio_type, _ = native_type(stack)
@@ -165,7 +175,7 @@ def bands(stack, rows=None):
         y0, y1 = span
         band = np.empty((stack.count, y1 - y0, stack.width, stack.channels), dtype)
         for i, (inp, path) in enumerate(zip(inputs, stack.paths)):
-            band[i] = _read_rows(inp, path, y0, y1, stack.channels, oiio_type)
+            band[i] = _finite_rows(stack, path, _read_rows(inp, path, y0, y1, stack.channels, oiio_type))
         return band
 
     try:
@@ -189,10 +199,26 @@ def _read_rows(inp, path, y0, y1, channels, oiio_type):
     if pixels is None or pixels.size == 0 or inp.has_error:
         message = oiio_error(inp.geterror(), path) if inp.has_error else "corrupt data"
         raise InputError(path, f"cannot decode image rows {y0}-{y1} ({message})")
-    pixels = pixels.reshape(y1 - y0, -1, channels)
-    if pixels.dtype.kind == "f" and not np.isfinite(pixels).all():
-        pixels = np.nan_to_num(pixels, nan=0.0, posinf=0.0, neginf=0.0)
-    return pixels
+    return pixels.reshape(y1 - y0, -1, channels)
+
+
+def _finite_rows(stack, path, pixels):
+    """The rows, with any NaN or infinite sample refused or set to 0 (as ``stack.non_finite`` says)."""
+    if pixels.dtype.kind != "f" or np.isfinite(pixels).all():
+        return pixels
+    if stack.non_finite == "error":
+        raise InputError(path, f"{_non_finite_pixels(path)} not finite (NaN or infinite); "
+                               "repair the image, or build with --non-finite zero to set them to 0")
+    if path not in stack.reported:
+        stack.reported.add(path)
+        warn(f"{path}: {_non_finite_pixels(path)} not finite (NaN or infinite); set to 0")
+    return np.nan_to_num(pixels, nan=0.0, posinf=0.0, neginf=0.0)
+
+
+def _non_finite_pixels(path):
+    """How many pixels of the image have a sample that is NaN or infinite, in words ("3 pixels are")."""
+    count = int(np.count_nonzero(~np.isfinite(read_image(path)).all(axis=-1)))
+    return f"{count:,} pixel is" if count == 1 else f"{count:,} pixels are"
 
 
 def read_image(path):

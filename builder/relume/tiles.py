@@ -6,6 +6,7 @@ pixels of its neighbours on every inner side, so bilinear filtering across a
 seam reads the same texels as it would inside one texture.
 """
 
+import hashlib
 import math
 import os
 
@@ -13,10 +14,10 @@ import numpy as np
 import OpenImageIO as oiio
 
 from .errors import InputError
+from .imagebytes import JPEG_QUALITY, image_bytes
 
 TILE_SIZE = 256
 OVERLAP = 1
-JPEG_QUALITY = 98
 FORMATS = ("jpg", "png", "webp")
 
 
@@ -45,26 +46,32 @@ def present(mask, size=TILE_SIZE, overlap=OVERLAP):
     return out
 
 
+def revision(face):
+    """A digest of every tile of a face folder (16 hex digits): viewers add
+    it to tile URLs (``?v=``), so a server may cache tiles for good and a
+    rebuilt face is never shown with stale ones."""
+    digest = hashlib.blake2b(digest_size=8)
+    for folder, dirs, files in os.walk(face):
+        dirs.sort()  # walked in name order: the same digest on every machine
+        if "_files" not in os.path.relpath(folder, face):
+            continue
+        for name in sorted(files):
+            path = os.path.join(folder, name)
+            digest.update(os.path.relpath(path, face).encode("utf-8") + b"\0")
+            with open(path, "rb") as f:
+                digest.update(f.read())
+    return digest.hexdigest()
+
+
 def tile_path(face, image, level, col, row, fmt):
     return os.path.join(face, f"{image}_files", str(level), f"{col}_{row}.{fmt}")
 
 
 def write_tile(path, pixels, fmt, quality=JPEG_QUALITY):
     """Write (h, w, 3) uint8 pixels as one tile (``quality``: JPEG's, 1-100)."""
-    spec = oiio.ImageSpec(pixels.shape[1], pixels.shape[0], pixels.shape[2], oiio.UINT8)
-    if fmt == "jpg":
-        spec.attribute("Compression", f"jpeg:{quality}")
-        spec.attribute("jpeg:subsampling", "4:4:4")  # chroma holds coefficients, not colour
-    elif fmt == "webp":
-        spec.attribute("Compression", "webp:100")
-        spec.attribute("compression", "lossless")
-    out = oiio.ImageOutput.create(path)
-    if out is None or not out.open(path, spec):
-        raise OSError(f"{path}: cannot write tile ({oiio.geterror().strip()})")
-    ok = out.write_image(np.ascontiguousarray(pixels))
-    out.close()
-    if not ok:
-        raise OSError(f"{path}: cannot write tile ({out.geterror().strip()})")
+    data = image_bytes(pixels, fmt, quality)
+    with open(path, "wb") as f:
+        f.write(data)
 
 
 def read_tile(path):
