@@ -71,6 +71,7 @@ def _parser():
     from .bases import BASES
     from .encoding import ENCODINGS
     from .synth import LIGHT_SETS
+    from .synthcapture import SPHERE_STYLES
     from .tiles import FORMATS
 
     p = _Parser(prog="relume", description="Relightable images of coins (RTI).")
@@ -132,6 +133,12 @@ def _parser():
     s.add_argument("--intensity-jitter", type=float, default=0.0, metavar="F",
                    help="with --spheres: each lamp's relative brightness varies by F")
     s.add_argument("--no-white-target", action="store_true", help="with --spheres: no white target in the frame")
+    s.add_argument("--sphere-style", default="chrome", choices=SPHERE_STYLES,
+                   help="with --spheres: chrome balls that reflect a lit room (default), or black glass balls on "
+                        "black velvet under a dark dome, the usual dome setup (a faint dark disc that casts a "
+                        "shadow, one small saturated highlight)")
+    s.add_argument("--sphere-radius", type=float, metavar="PX",
+                   help="with --spheres: the spheres' radius in px (default 0.12 of --size, at most 0.14)")
     s.set_defaults(run=_synth)
 
     pr = sub.add_parser("prepare", help="photographs with a mirror sphere -> an aligned 16-bit stack and its .lp")
@@ -344,19 +351,23 @@ def _synth(args):
 
 def _synth_capture(args):
     from .progress import bar
-    from .synthcapture import CaptureOptions, synth_capture
+    from .synthcapture import CaptureOptions, largest_radius, synth_capture
 
     if args.format == "jpg" and args.bits != 8:
         raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
     if args.size < 64 or args.lights < 1:
         raise InputError(args.out, "--size must be at least 64 and --lights at least 1 with --spheres")
+    if args.sphere_radius is not None and not 4 <= args.sphere_radius <= largest_radius(args.size):
+        raise InputError(args.out, f"--sphere-radius must be between 4 and {largest_radius(args.size):g} px "
+                                   f"with --size {args.size}")
     options = CaptureOptions(size=args.size, lights=args.lights, light_set=args.light_set, spheres=args.spheres,
+                             sphere_style=args.sphere_style, sphere_radius=args.sphere_radius,
                              shake=args.shake, intensity_jitter=args.intensity_jitter,
                              white_target=not args.no_white_target, bits=args.bits,
                              format=args.format, seed=args.seed)
     synth_capture(args.out, options, progress=lambda items, total: bar(items, total, "render"))
     target = "" if args.no_white_target else " and a white target"
-    print(f"{args.out}: {args.lights} photographs with {args.spheres} mirror sphere(s){target}; "
+    print(f"{args.out}: {args.lights} photographs with {args.spheres} {args.sphere_style} mirror sphere(s){target}; "
           "true lights, shakes and intensities in truth/")
 
 
