@@ -12,23 +12,20 @@ import math
 import cv2
 import numpy as np
 
-from .spheres import sphere_in
-
 
 def gradient(image):
     blurred = cv2.GaussianBlur(image.astype(np.float32), (0, 0), 1.5)
     return cv2.magnitude(cv2.Sobel(blurred, cv2.CV_32F, 1, 0), cv2.Sobel(blurred, cv2.CV_32F, 0, 1))
 
 
-def align_spheres(work, records, scale, circles):
-    """Each photograph's warp from the first, from where it shows the spheres:
-    their outlines do not move with the light, so neither does the estimate.
-    One sphere gives the shift, two or more the shift and the turn."""
-    reference = None
-    for image, record in zip(work, records):
-        centres = np.array([sphere_in(image, _scaled(c, scale))[:2] for c in circles])
-        reference = centres if reference is None else reference
-        warp, residual = rigid_fit(reference, centres)
+def align_spheres(work, records, scale, tracks):
+    """Each photograph's warp from the first, from where it shows the spheres
+    (``spheretrack``): their outlines do not move with the light, so neither
+    does the estimate. One sphere gives the shift, two or more the shift and
+    the turn."""
+    centres = np.stack([t.centres for t in tracks], axis=1)  # (N, spheres, 2)
+    for record, seen in zip(records, centres):
+        warp, residual = rigid_fit(centres[0], seen)
         record.warp, record.residual = full_scale(warp, scale), residual / scale
 
 
@@ -38,11 +35,6 @@ def rigid_fit(a, b):
     warp = _rigid(a, b)
     moved = a @ warp[:, :2].T + warp[:, 2]
     return warp, float(np.hypot(*(moved - b).T).max())
-
-
-def _scaled(circle, scale):
-    cx, cy, r = circle
-    return (cx + 0.5) * scale - 0.5, (cy + 0.5) * scale - 0.5, r * scale
 
 
 def _rigid(a, b):
@@ -56,7 +48,7 @@ def _rigid(a, b):
     return np.hstack([rotation, (cb - rotation @ ca)[:, None]])
 
 
-def align_ecc(work, records, scale, circles):
+def align_ecc(work, records, scale, tracks):
     """Each photograph's warp from the first: ECC (Euclidean) on gradient
     magnitudes over the whole frame; phase correlation gives the starting
     shift. The moving light biases it (about a pixel on the synthetic coin):
@@ -80,7 +72,7 @@ def align_ecc(work, records, scale, circles):
         record.warp = full_scale(warp.astype(np.float64), scale)
 
 
-def align_none(work, records, scale, circles):
+def align_none(work, records, scale, tracks):
     for record in records:
         record.warp = np.eye(2, 3)
 

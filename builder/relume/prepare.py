@@ -1,12 +1,14 @@
 """``relume prepare``: a folder of photographs in, a clean stack out.
 
-photographs -> linear RGB -> mirror spheres (given, or found; ``spheres``)
--> alignment to the first (on the spheres' outlines, or ECC; ``align``) ->
-the highlight in each image -> light direction (the view ray reflected about
-the sphere's normal) -> white balance, intensity normalisation, crop to the
-area common to all -> 16-bit images and ``stack.lp`` (and ``prepare.json``,
-what was measured) written atomically. Photographs are read twice (measure, then
-write), never held all at once.
+photographs -> linear RGB -> mirror spheres (given, or found from their
+highlights; ``spherefind``) -> each sphere followed through the session, and
+its true radius (``spheretrack``) -> alignment to the first (on the spheres'
+centres, or ECC; ``align``) -> the highlight in each image -> light
+direction (the view ray reflected about the sphere's normal) -> white
+balance, intensity normalisation, crop to the area common to all -> 16-bit
+images and ``stack.lp`` (and ``prepare.json``, what was measured) written
+atomically. Photographs are read twice (measure, then write), never held
+all at once.
 """
 
 from dataclasses import dataclass, field
@@ -19,14 +21,16 @@ import cv2
 import numpy as np
 import OpenImageIO as oiio
 
-from .align import ALIGNERS, common_box, rigid_fit, warped
+from .align import ALIGNERS, common_box, warped
 from .atomic import folder_beside, write_image
 from .encoding import detect, from_linear, to_linear
 from .errors import InputError
 from .fit import LUMA
 from .lights import write_lp
-from .progress import bar
-from .spheres import diffuse_slope, find_spheres, highlight, light_from_highlight, patch_around, sphere_in
+from .progress import bar, warn
+from .spherefind import find_spheres
+from .spheres import diffuse_slope, highlight, light_from_highlight, rescaled
+from .spheretrack import track_sphere
 from .stack import oiio_error
 
 PHOTO_SUFFIXES = (".jpg", ".jpeg", ".png", ".tif", ".tiff", ".exr")
@@ -35,6 +39,7 @@ WORK_PX = 1024  # alignment and sphere finding run on images at most this large
 REPORT = "prepare.json"
 MASK = "mask.png"  # for relume build --mask
 MIN_IMAGES = 3
+RECOMMENDED_DIAMETER = 200  # px: smaller spheres give less accurate lights (README, "Sphere size")
 RAW_MISSING = ("this OpenImageIO has no camera RAW reader (it was built without LibRaw): use one built with it "
                "(Debian's python3-openimageio is), or convert the RAW files to 16-bit linear TIFF first")
 
@@ -64,6 +69,7 @@ class Photo:
     gain: float = 1.0
     note: str = ""
     highlights: list = field(default_factory=list)
+    spheres: list = field(default_factory=list)  # [(cx, cy, r)] px: where this photograph shows each sphere
 
     @property
     def kept(self):
@@ -88,17 +94,21 @@ def prepare(photos, out, options=PrepareOptions()):
     scale = min(1.0, WORK_PX / max(width, height))
     records = [Photo(os.path.basename(p)) for p in paths]
     work = [_work_image(_read_linear(p, width, height), scale) for p in bar(paths, desc="measure")]
-    circles = [tuple(map(float, c)) for c in options.spheres] or find_spheres(photos, work, scale)
+    circles = ([tuple(map(float, c)) for c in options.spheres]
+               or [rescaled(c, 1 / scale) for c in find_spheres(photos, work)])
     for cx, cy, r in circles:
         if not (r > 2 and r <= cx <= width - r and r <= cy <= height - r):
             raise InputError(photos, f"sphere {cx:g},{cy:g} radius {r:g} does not lie inside the "
                                      f"{width}x{height} photographs")
-    ALIGNERS[options.align](work, records, scale, circles)
+    tracks = [track_sphere(work, rescaled(c, scale)) for c in bar(circles, desc="spheres")]
+    for i, record in enumerate(records):
+        record.spheres = [rescaled((*t.centres[i], t.radius), 1 / scale) for t in tracks]
+    ALIGNERS[options.align](work, records, scale, tracks)
     focal = _focal(options.focal_px, first["spec"], width)
     box = common_box(records, width, height, options.crop, margin=math.ceil(1 / scale) if scale < 1 else 0)
     mode = options.normalise if options.normalise != "auto" else ("white" if options.white else "none")
     with folder_beside(out) as tmp:
-        _write_stack(tmp, paths, records, circles, focal, box, mode, options, (width, height))
+        _write_stack(tmp, paths, records, focal, box, mode, options, (width, height))
         if mask is not None:
             x0, y0, x1, y1 = box
             write_image(os.path.join(tmp, MASK), mask[y0:y1, x0:x1, None].astype(np.uint8) * np.uint8(255))
@@ -106,8 +116,17 @@ def prepare(photos, out, options=PrepareOptions()):
         if len(kept) < MIN_IMAGES:
             raise InputError(photos, f"only {len(kept)} of {len(records)} photographs have a usable highlight; "
                                      "nothing written")
-        summary = _report(tmp, records, circles, focal, box, mode, options.align)
+        summary = _report(tmp, records, tracks, scale, focal, box, mode, options.align)
+    _warn_if_small(photos, [t.radius / scale for t in tracks])
     return records, summary
+
+
+def _warn_if_small(photos, radii):
+    """One warning line where a sphere is smaller than the field recommends."""
+    smallest = 2 * min(radii)
+    if smallest < RECOMMENDED_DIAMETER:
+        warn(f"{photos}: a mirror sphere is {smallest:.0f} px across, under the {RECOMMENDED_DIAMETER} px "
+             "the field recommends: its lights are less accurate (see the README's sphere sizes)")
 
 
 def photo_paths(folder):
@@ -234,22 +253,18 @@ def _focal(option, spec, width):
     return None
 
 
-def _write_stack(folder, paths, records, circles, focal, box, mode, options, size):
+def _write_stack(folder, paths, records, focal, box, mode, options, size):
     x0, y0, x1, y1 = box
     centre = ((size[0] - 1) / 2, (size[1] - 1) / 2)
-    gains, reference, first_centres = None, None, None
+    gains, reference = None, None
     names, lights = [], []
     for path, record in bar(list(zip(paths, records)), desc="write"):
         if record.note:
             continue
         linear = _read_linear(path, *size)
-        if options.align == "spheres":  # the working scale's warp, refined at full size
-            unaligned = linear @ LUMA
-            centres = np.array([_sphere_at(unaligned, _moved(c, record.warp))[:2] for c in circles])
-            first_centres = centres if first_centres is None else first_centres
-            record.warp, record.residual = rigid_fit(first_centres, centres)
         aligned = warped(linear, record.warp, linear.shape)
         luminance = aligned @ LUMA
+        circles = [_in_reference(c, record.warp) for c in record.spheres]
         _measure_light(record, luminance, circles, focal, centre)
         if not record.kept:
             continue
@@ -269,24 +284,16 @@ def _write_stack(folder, paths, records, circles, focal, box, mode, options, siz
         write_lp(os.path.join(folder, "stack.lp"), names, np.array(lights))
 
 
-def _sphere_at(luminance, circle):
-    """``sphere_in`` on a linear image, encoding only the patch around the sphere."""
-    patch, x0, y0 = patch_around(luminance, circle, 1.7)
-    x, y, radius = sphere_in(from_linear(patch, "srgb"), (circle[0] - x0, circle[1] - y0, circle[2]))
-    return x + x0, y + y0, radius
-
-
-def _moved(circle, warp):
-    """A circle of the first photograph where ``warp`` puts it in another."""
+def _in_reference(circle, warp):
+    """A circle of a photograph where its alignment ``warp`` puts it in the reference's pixels."""
     cx, cy, r = circle
-    x, y = warp @ np.array([cx, cy, 1.0])
+    x, y = np.linalg.solve(warp[:, :2], np.array([cx, cy]) - warp[:, 2])
     return x, y, r
 
 
 def _measure_light(record, luminance, circles, focal, centre):
     found = []
     for k, circle in enumerate(circles):
-        circle = _sphere_at(luminance, circle)  # where this photograph shows it: alignment is not exact
         point, confidence = highlight(luminance, circle)
         if point is None:
             record.note = f"sphere {k + 1}: {confidence}"
@@ -324,28 +331,31 @@ def _intensity(luminance, record, circles, mode, white):
     return 1.0
 
 
-def _report(folder, records, circles, focal, box, mode, align):
+def _report(folder, records, tracks, scale, focal, box, mode, align):
     """Write prepare.json; returns the summary line."""
     kept = [r for r in records if r.kept]
     residual = max(r.residual for r in records)
     disagreement = max((r.disagreement for r in kept), default=0.0)
     report = {
-        "spheres": [[round(v, 3) for v in c] for c in circles], "focal_px": focal,
+        "spheres": [[round(v, 3) for v in c] for c in records[0].spheres], "focal_px": focal,
+        "sphere_outlines": [t.outline for t in tracks],
+        "camera_shake_px": [round(t.shake / scale, 3) for t in tracks],
         "view": "perspective" if focal else "orthographic", "crop": list(box), "normalise": mode,
         "align": align, "alignment_residual_px": round(residual, 3),
         "photographs": [{"name": r.name, "kept": r.kept, "light": None if r.light is None else r.light.round(6).tolist(),
                          "confidence": r.confidence, "disagreement_deg": r.disagreement, "gain": r.gain,
                          "warp": r.warp.round(6).tolist(), "residual_px": round(r.residual, 3),
+                         "spheres": [[round(v, 3) for v in c] for c in r.spheres],
                          "highlights": r.highlights, "note": r.note}
                         for r in records],
     }
     with open(os.path.join(folder, REPORT), "w") as f:
         json.dump(report, f, indent=1)
     x0, y0, x1, y1 = box
-    return (f"{len(kept)} of {len(records)} photographs, {x1 - x0}x{y1 - y0} px, {len(circles)} sphere(s)"
-            + (", one sphere: the shift only, no residual to check" if align == "spheres" and len(circles) == 1
+    return (f"{len(kept)} of {len(records)} photographs, {x1 - x0}x{y1 - y0} px, {len(tracks)} sphere(s)"
+            + (", one sphere: the shift only, no residual to check" if align == "spheres" and len(tracks) == 1
                else f", largest alignment residual {residual:.2f} px")
-            + (f", spheres disagree by up to {disagreement:.2f} deg" if len(circles) > 1 else ""))
+            + (f", spheres disagree by up to {disagreement:.2f} deg" if len(tracks) > 1 else ""))
 
 
 def table(records):

@@ -1,0 +1,246 @@
+"""Following a mirror sphere through a session: where each photograph shows
+it (its centre, to a few hundredths of a pixel) and its true radius.
+
+A ball on a table casts a shadow, and under a high lamp a thin crescent of
+it hugs the ball's far side, where it moves the outline outward: only the
+outline on the lamp's side (rays within ``LAMP_SIDE`` of the highlight's
+direction from the centre) is read, where nothing but the backdrop lies
+beyond the ball. Along those rays each photograph is matched to the
+session's mean profile (the template), which gives each ray's shift
+whatever the outline's shape; the shifts give the centre, and a radius term
+common to the whole session absorbs the template's own offset (one half of
+a circle alone cannot tell a larger ball from a shifted one).
+
+The outline is not where the ball ends: a black glass ball reflects what
+lies beyond its rim more and more toward the rim (Fresnel), so its dark
+body fades into the backdrop over the last few per cent of its radius, and
+the usual edge estimates (midpoint, steepest slope) sit about 1 % of the
+radius inside the true rim, whatever the resolution: lights 0.3-0.7 deg too
+steep. ``limb_radius`` fits the template with the two physical outlines, a
+step blurred by the lens (chrome) or that step with the Fresnel ramp of a
+dielectric ball (black glass, acrylic: 4 % head-on), and keeps the better.
+
+Coordinates are those of the images given (the working scale); units px.
+"""
+
+from dataclasses import dataclass
+import math
+
+import cv2
+import numpy as np
+
+from .encoding import to_linear
+from .spheres import highlight, patch_around
+
+RAYS = 256
+ANGLES = np.linspace(0, 2 * math.pi, RAYS, endpoint=False)
+SAMPLE = 0.25  # px between samples along a ray
+SPAN = (0.6, 1.4)  # radii, in the sphere's, that the ray profiles run between
+INSIDE, OUTSIDE = (0.82, 0.92), (1.08, 1.25)  # where a profile's two levels are read
+SEARCHES = (0.25, 0.1, 0.0, 0.0)  # radii: how far each pass looks for a ray's outline (a shaken camera's start far off) ...
+MOST_SHIFT = 3.0  # ... but at least this many px
+MATCH = (0.88, 1.12)  # radii matched to the template (SEARCHES[0] inside SPAN on both sides)
+LIMB = (0.9, 1.12)  # radii the outline models are fitted over (the ball's horizon ring lies inside 0.72)
+LAMP_SIDE = math.radians(85)  # no shadow lies beyond the rim within 90 deg of the lamp's side
+GLASS_F0 = 0.04  # what glass and acrylic, the usual black balls, reflect head-on
+JOLT = 5  # a centre this many of its deviations (shake and error) from the median: the camera moved
+
+
+@dataclass
+class Track:
+    """One sphere through a session."""
+
+    centres: np.ndarray  # (N, 2) px: where each photograph shows it
+    errors: np.ndarray  # (N,) px: the standard error of each centre
+    radius: float  # px: the true radius (the outline model's)
+    outline: str  # the model that fits the outline: "step" (chrome) or "fresnel rim" (black glass)
+    shake: float  # px: the camera's movement between photographs, net of the measuring noise
+
+
+def track_sphere(work, circle):
+    """A ``Track`` of sphere ``circle`` (cx, cy, r) through the photographs
+    ``work`` (sRGB-encoded luminance, one (H, W) array each)."""
+    cx, cy, r = circle
+    centres = np.tile(np.array([cx, cy], np.float64), (len(work), 1))
+    errors = np.zeros(len(work))
+    for search in SEARCHES:
+        most = max(MOST_SHIFT, search * r)
+        linear = [_linear_patch(image, c, r) for image, c in zip(work, centres)]
+        sides = [_lamp_side(patch, c, r) for patch, c in zip(linear, centres)]
+        template = _template(linear, centres, r, sides)
+        fits = [_shifts(patch, c, r, side, template, most) for patch, c, side in zip(linear, centres, sides)]
+        measured = [_offset_fit(angles, shifts)[2] for angles, shifts in fits if len(shifts) >= 8]
+        if not measured:
+            break  # no outline to follow: the circle stays as given
+        common = float(np.median(measured))
+        for i, (angles, shifts) in enumerate(fits):
+            if len(shifts) >= 8:
+                (dx, dy), errors[i] = _centre_fit(angles, shifts - common)
+                centres[i] += (dx, dy)
+        r += common
+    linear = [_linear_patch(image, c, r) for image, c in zip(work, centres)]
+    template = _template(linear, centres, r, [_lamp_side(patch, c, r) for patch, c in zip(linear, centres)])
+    radius, outline = limb_radius(template, _radii(r), r)
+    steady, shake = steadied(centres, errors)
+    return Track(steady, errors, radius, outline, shake)
+
+
+def _linear_patch(image, centre, r):
+    """(linear patch, its origin (x0, y0)) around a sphere."""
+    patch, x0, y0 = patch_around(image, (centre[0], centre[1], r), SPAN[1] + 0.1)
+    return to_linear(patch.astype(np.float32), "srgb"), np.array([x0, y0], np.float64)
+
+
+def _radii(r):
+    return np.arange(SPAN[0] * r, SPAN[1] * r, SAMPLE)
+
+
+def _profiles(patch, origin, centre, r):
+    """(RAYS, M) linear levels along rays from ``centre``."""
+    radii = _radii(r)
+    cx, cy = centre - origin
+    xs = (cx + np.cos(ANGLES)[:, None] * radii).astype(np.float32)
+    ys = (cy + np.sin(ANGLES)[:, None] * radii).astype(np.float32)
+    return cv2.remap(patch, xs, ys, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+
+
+def _levels(profiles, r):
+    """(inside, outside) levels of each profile (rows)."""
+    radii = _radii(r)
+    inside = np.median(profiles[..., (radii > INSIDE[0] * r) & (radii < INSIDE[1] * r)], axis=-1)
+    outside = np.median(profiles[..., (radii > OUTSIDE[0] * r) & (radii < OUTSIDE[1] * r)], axis=-1)
+    return inside, outside
+
+
+def _lamp_side(linear, centre, r):
+    """(RAYS,) bool: the rays on the lamp's side of the sphere (all of them
+    when the lamp is overhead or no highlight shows)."""
+    patch, origin = linear
+    cx, cy = centre - origin
+    point, _ = highlight(patch, (cx, cy, r))
+    if point is None or math.hypot(point[0] - cx, point[1] - cy) < 1.0:
+        return np.ones(RAYS, bool)
+    towards = math.atan2(point[1] - cy, point[0] - cx)
+    return np.abs(np.angle(np.exp(1j * (ANGLES - towards)))) <= LAMP_SIDE
+
+
+def _clean_rays(profiles, side, r):
+    """(rays, polarity): the rays of ``side`` whose outline has the contrast
+    most of them have (not crossing the coin, another sphere or a shadow's
+    edge), and its sign (+1: the sphere darker than what lies beyond it)."""
+    inside, outside = _levels(profiles, r)
+    contrast = outside - inside
+    typical = np.median(contrast[side])
+    return side & (contrast * np.sign(typical) > 0.3 * abs(typical)), np.sign(typical)
+
+
+def _template(linear, centres, r, sides):
+    """(M,) the session's mean outline profile, 0 inside and 1 outside: each
+    photograph's mean over its clean rays, weighted by its contrast squared."""
+    total, weight = 0.0, 0.0
+    for (patch, origin), centre, side in zip(linear, centres, sides):
+        profiles = _profiles(patch, origin, centre, r)
+        rays, _ = _clean_rays(profiles, side, r)
+        if not rays.any():
+            continue
+        mean = profiles[rays].mean(axis=0)
+        inside, outside = _levels(mean, r)
+        if outside == inside:
+            continue
+        total = total + (mean - inside) / (outside - inside) * (outside - inside) ** 2
+        weight += (outside - inside) ** 2
+    return total / weight
+
+
+def _shifts(linear, centre, r, side, template, most):
+    """(angles, shifts px) of the clean rays whose profile matches the
+    template shifted by less than ``most`` px (least squares with a gain and
+    an offset per ray; sub-sample by a parabola)."""
+    patch, origin = linear
+    profiles = _profiles(patch, origin, centre, r)
+    rays, polarity = _clean_rays(profiles, side, r)
+    rays = np.flatnonzero(rays)
+    radii = _radii(r)
+    window = np.flatnonzero((radii > MATCH[0] * r) & (radii < MATCH[1] * r))
+    most = int(most / SAMPLE)
+    window = window[(window - most >= 0) & (window + most < len(radii))]
+    offsets = np.arange(-most, most + 1)
+    moved = template[window[None, :] - offsets[:, None]]
+    moved = moved - moved.mean(axis=1, keepdims=True)
+    seen = profiles[rays][:, window] * polarity  # the template rises outward
+    seen = seen - seen.mean(axis=1, keepdims=True)
+    fit = seen @ moved.T
+    residual = (seen**2).sum(axis=1)[:, None] - np.where(fit > 0, fit**2, 0) / (moved**2).sum(axis=1)
+    best = np.argmin(residual, axis=1)
+    inner = (best > 0) & (best < len(offsets) - 1)
+    rows, best = np.flatnonzero(inner), best[inner]
+    a, b, c = residual[rows, best - 1], residual[rows, best], residual[rows, best + 1]
+    curve = a - 2 * b + c
+    step = np.where(curve > 0, 0.5 * (a - c) / np.where(curve > 0, curve, 1), 0)
+    return ANGLES[rays[rows]], (offsets[best] + step) * SAMPLE
+
+
+def _offset_fit(angles, shifts):
+    """(dx, dy, dr): the centre's and the radius's change that the shifts say."""
+    a = np.stack([np.cos(angles), np.sin(angles), np.ones_like(angles)], axis=1)
+    return np.linalg.lstsq(a, shifts, rcond=None)[0]
+
+
+def _centre_fit(angles, shifts):
+    """((dx, dy), standard error px): the centre's change, rays that
+    disagree (more than three robust deviations) left out."""
+    a = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    keep = np.ones(len(shifts), bool)
+    for _ in range(3):
+        move = np.linalg.lstsq(a[keep], shifts[keep], rcond=None)[0]
+        residual = np.abs(a @ move - shifts)
+        keep = residual <= max(3 * 1.4826 * np.median(residual[keep]), 0.02)
+    spread = np.sqrt(np.mean((a[keep] @ move - shifts[keep]) ** 2))
+    error = spread * math.sqrt(np.trace(np.linalg.inv(a[keep].T @ a[keep])) / 2)
+    return move, float(error)
+
+
+def limb_radius(template, radii, r):
+    """(radius px, outline name): the sphere's true radius from its mean
+    outline profile ``template`` over ``radii``: the better least-squares
+    fit (with a gain and an offset) of a step (chrome) and of a step with the
+    Fresnel ramp of glass (black glass), each blurred by a Gaussian, over a
+    grid of radii (0.01 px) and blurs (0.05 px)."""
+    part = (radii > LIMB[0] * r) & (radii < LIMB[1] * r)
+    seen = template[part] - template[part].mean()
+    fine = 0.01
+    u = np.arange(-0.3 * r - 12, 0.3 * r + 12, fine)  # px from the rim
+    c = np.sqrt(np.clip(1 - ((r + np.minimum(u, 0)) / r) ** 2, 0, 1))
+    shapes = {"step": (u >= 0).astype(np.float64),
+              "fresnel rim": np.where(u >= 0, 1.0, GLASS_F0 + (1 - GLASS_F0) * (1 - c) ** 5)}
+    candidates = np.arange(r - 0.05 * r, r + 0.05 * r, 0.01)
+    offsets = radii[part][None, :] - candidates[:, None]
+    best = (np.inf, r, "step")
+    for sigma in np.arange(0.3, 2.01, 0.05):
+        for name, shape in shapes.items():
+            blurred = cv2.GaussianBlur(shape[None, :], (0, 0), sigmaX=sigma / fine, sigmaY=0,
+                                       borderType=cv2.BORDER_REPLICATE)[0]
+            model = np.interp(offsets, u, blurred)
+            model -= model.mean(axis=1, keepdims=True)
+            fit = model @ seen
+            error = (seen @ seen) - np.where(fit > 0, fit**2, 0) / np.maximum((model**2).sum(axis=1), 1e-12)
+            k = int(np.argmin(error))
+            if error[k] < best[0]:
+                best = (float(error[k]), float(candidates[k]), name)
+    return best[1], best[2]
+
+
+def steadied(centres, errors):
+    """(centres, shake px): each photograph's centre drawn toward the
+    session's median as far as its own measuring error explains its
+    scatter (the camera's shake, estimated as the scatter less the error,
+    is the prior): a steady camera's photographs all get the one, well
+    measured place; a shaken camera's keep their own; a jolt well beyond
+    the shake is kept as measured."""
+    median = np.median(centres, axis=0)
+    away = centres - median
+    scatter = (1.4826 * np.median(np.abs(away), axis=0)) ** 2
+    noise = errors[:, None] ** 2
+    shake = np.maximum(scatter - np.median(noise), 0)
+    gain = np.where(away**2 > JOLT**2 * (shake + noise), 1.0, shake / np.maximum(shake + noise, 1e-12))
+    return median + gain * away, float(math.sqrt(shake.sum()))
