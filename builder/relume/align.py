@@ -3,8 +3,9 @@ area they all cover.
 
 A warp is a (2, 3) affine map from the first photograph's pixels to another
 photograph's; images are resampled onto the first one's pixels with it.
-Measured at a working scale (at most ``prepare.WORK_PX``) and carried to
-full size exactly.
+From the spheres (``record.spheres``, measured at full size where the
+photographs are large: ``spheretrack``), or by ECC at a working scale (at
+most ``prepare.WORK_PX``) carried to full size exactly.
 """
 
 import math
@@ -18,15 +19,14 @@ def gradient(image):
     return cv2.magnitude(cv2.Sobel(blurred, cv2.CV_32F, 1, 0), cv2.Sobel(blurred, cv2.CV_32F, 0, 1))
 
 
-def align_spheres(work, records, scale, tracks):
+def align_spheres(work, records, scale):
     """Each photograph's warp from the first, from where it shows the spheres
-    (``spheretrack``): their outlines do not move with the light, so neither
-    does the estimate. One sphere gives the shift, two or more the shift and
-    the turn."""
-    centres = np.stack([t.centres for t in tracks], axis=1)  # (N, spheres, 2)
-    for record, seen in zip(records, centres):
-        warp, residual = rigid_fit(centres[0], seen)
-        record.warp, record.residual = full_scale(warp, scale), residual / scale
+    (``record.spheres``, full size, from ``spheretrack``): their outlines do
+    not move with the light, so neither does the estimate. One sphere gives
+    the shift, two or more the shift and the turn."""
+    reference = np.array([s[:2] for s in records[0].spheres])
+    for record in records:
+        record.warp, record.residual = rigid_fit(reference, np.array([s[:2] for s in record.spheres]))
 
 
 def rigid_fit(a, b):
@@ -48,7 +48,7 @@ def _rigid(a, b):
     return np.hstack([rotation, (cb - rotation @ ca)[:, None]])
 
 
-def align_ecc(work, records, scale, tracks):
+def align_ecc(work, records, scale):
     """Each photograph's warp from the first: ECC (Euclidean) on gradient
     magnitudes over the whole frame; phase correlation gives the starting
     shift. The moving light biases it (about a pixel on the synthetic coin):
@@ -72,7 +72,7 @@ def align_ecc(work, records, scale, tracks):
         record.warp = full_scale(warp.astype(np.float64), scale)
 
 
-def align_none(work, records, scale, tracks):
+def align_none(work, records, scale):
     for record in records:
         record.warp = np.eye(2, 3)
 
@@ -99,18 +99,15 @@ def warped(image, warp, shape):
                           borderMode=cv2.BORDER_REPLICATE)
 
 
-def common_box(records, width, height, crop, margin=0):
+def common_box(records, width, height, crop):
     """(x0, y0, x1, y1): the largest box whose pixels every aligned photograph
-    covers, within ``crop``, less ``margin`` px on each side that the warps
-    cut (for warps measured at a working scale and refined later)."""
+    covers, within ``crop``."""
     valid = np.ones((height, width), bool)
     ones = np.ones((height, width), np.uint8)
     for r in records:
         if not r.note:
             valid &= cv2.warpAffine(ones, r.warp, (width, height), flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP,
                                     borderValue=0) > 0
-    if margin:  # the frame's own edges stay: erode's border counts as covered
-        valid = cv2.erode(valid.astype(np.uint8), np.ones((2 * margin + 1, 2 * margin + 1), np.uint8)) > 0
     x0, y0, x1, y1 = (crop[0], crop[1], crop[0] + crop[2], crop[1] + crop[3]) if crop else (0, 0, width, height)
     # The covered area is convex (shifted and turned rectangles overlap in a
     # convex region), so a box lies inside it when its edges do.

@@ -30,7 +30,7 @@ from .lights import write_lp
 from .progress import bar, warn
 from .spherefind import find_spheres
 from .spheres import diffuse_slope, highlight, light_from_highlight, rescaled
-from .spheretrack import track_sphere
+from .spheretrack import track_spheres
 from .stack import oiio_error
 
 PHOTO_SUFFIXES = (".jpg", ".jpeg", ".png", ".tif", ".tiff", ".exr")
@@ -100,12 +100,12 @@ def prepare(photos, out, options=PrepareOptions()):
         if not (r > 2 and r <= cx <= width - r and r <= cy <= height - r):
             raise InputError(photos, f"sphere {cx:g},{cy:g} radius {r:g} does not lie inside the "
                                      f"{width}x{height} photographs")
-    tracks = [track_sphere(work, rescaled(c, scale)) for c in bar(circles, desc="spheres")]
+    tracks = track_spheres(work, circles, scale, lambda i: _read_linear(paths[i], width, height) @ LUMA)
     for i, record in enumerate(records):
-        record.spheres = [rescaled((*t.centres[i], t.radius), 1 / scale) for t in tracks]
-    ALIGNERS[options.align](work, records, scale, tracks)
+        record.spheres = [(*t.centres[i], t.radius) for t in tracks]
+    ALIGNERS[options.align](work, records, scale)
     focal = _focal(options.focal_px, first["spec"], width)
-    box = common_box(records, width, height, options.crop, margin=math.ceil(1 / scale) if scale < 1 else 0)
+    box = common_box(records, width, height, options.crop)
     mode = options.normalise if options.normalise != "auto" else ("white" if options.white else "none")
     with folder_beside(out) as tmp:
         _write_stack(tmp, paths, records, focal, box, mode, options, (width, height))
@@ -116,8 +116,8 @@ def prepare(photos, out, options=PrepareOptions()):
         if len(kept) < MIN_IMAGES:
             raise InputError(photos, f"only {len(kept)} of {len(records)} photographs have a usable highlight; "
                                      "nothing written")
-        summary = _report(tmp, records, tracks, scale, focal, box, mode, options.align)
-    _warn_if_small(photos, [t.radius / scale for t in tracks])
+        summary = _report(tmp, records, tracks, focal, box, mode, options.align)
+    _warn_if_small(photos, [t.radius for t in tracks])
     return records, summary
 
 
@@ -331,7 +331,7 @@ def _intensity(luminance, record, circles, mode, white):
     return 1.0
 
 
-def _report(folder, records, tracks, scale, focal, box, mode, align):
+def _report(folder, records, tracks, focal, box, mode, align):
     """Write prepare.json; returns the summary line."""
     kept = [r for r in records if r.kept]
     residual = max(r.residual for r in records)
@@ -339,7 +339,7 @@ def _report(folder, records, tracks, scale, focal, box, mode, align):
     report = {
         "spheres": [[round(v, 3) for v in c] for c in records[0].spheres], "focal_px": focal,
         "sphere_outlines": [t.outline for t in tracks],
-        "camera_shake_px": [round(t.shake / scale, 3) for t in tracks],
+        "camera_shake_px": [round(t.shake, 3) for t in tracks],
         "view": "perspective" if focal else "orthographic", "crop": list(box), "normalise": mode,
         "align": align, "alignment_residual_px": round(residual, 3),
         "photographs": [{"name": r.name, "kept": r.kept, "light": None if r.light is None else r.light.round(6).tolist(),

@@ -24,16 +24,16 @@ Coordinates are those of the images given (the working scale); units px.
 """
 
 from dataclasses import dataclass
+import functools
 import math
 
 import cv2
 import numpy as np
 
 from .encoding import to_linear
-from .spheres import highlight, patch_around
+from .spheres import highlight, rescaled
 
-RAYS = 256
-ANGLES = np.linspace(0, 2 * math.pi, RAYS, endpoint=False)
+MIN_RAYS, MAX_RAYS = 256, 2048  # rays from the centre: about one per px of the outline
 SAMPLE = 0.25  # px between samples along a ray
 SPAN = (0.6, 1.4)  # radii, in the sphere's, that the ray profiles run between
 INSIDE, OUTSIDE = (0.82, 0.92), (1.08, 1.25)  # where a profile's two levels are read
@@ -44,6 +44,8 @@ LIMB = (0.9, 1.12)  # radii the outline models are fitted over (the ball's horiz
 LAMP_SIDE = math.radians(85)  # no shadow lies beyond the rim within 90 deg of the lamp's side
 GLASS_F0 = 0.04  # what glass and acrylic, the usual black balls, reflect head-on
 JOLT = 5  # a centre this many of its deviations (shake and error) from the median: the camera moved
+AROUND = 1.8  # radii: the part of each photograph a sphere is followed in (SPAN, the first search, the shake)
+PARTS_BUDGET = 256 * 2**20  # bytes of those parts held at once: beyond, they are followed at a lower resolution
 
 
 @dataclass
@@ -57,51 +59,99 @@ class Track:
     shake: float  # px: the camera's movement between photographs, net of the measuring noise
 
 
-def track_sphere(work, circle):
-    """A ``Track`` of sphere ``circle`` (cx, cy, r) through the photographs
-    ``work`` (sRGB-encoded luminance, one (H, W) array each)."""
+def track_spheres(work, circles, scale, luminance_of):
+    """[Track] of the spheres ``circles`` ((cx, cy, r) px of the photographs)
+    through the session, in the photographs' px: followed in each sphere's
+    part of the working images ``work`` (sRGB-encoded luminance at
+    ``scale``) where they are the photographs' size, else in its part of the
+    photographs read again (``luminance_of(i)``: photograph i's (H, W) linear
+    luminance) at full resolution or as near as ``PARTS_BUDGET`` allows:
+    outlines measured there align large photographs to a fifth of a pixel."""
+    boxes = [_box(c, len(work) * len(circles)) if scale < 1 else _box(c, 0) for c in circles]
+    parts = [[] for _ in circles]
+    for i, image in enumerate(work):
+        luminance = luminance_of(i) if scale < 1 else None
+        for (x0, y0, x1, y1, factor), kept in zip(boxes, parts):
+            if luminance is None:
+                kept.append(to_linear(image[y0:y1, x0:x1].astype(np.float32), "srgb").astype(np.float16))
+            else:
+                part = luminance[y0:y1, x0:x1]
+                kept.append(cv2.resize(part, None, fx=factor, fy=factor, interpolation=cv2.INTER_AREA)
+                            .astype(np.float16) if factor < 1 else part.astype(np.float16))
+    tracks = []
+    for (cx, cy, r), (x0, y0, _, _, factor), kept in zip(circles, boxes, parts):
+        track = track_sphere(kept, rescaled((cx - x0, cy - y0, r), factor))
+        centres = (track.centres + 0.5) / factor - 0.5 + (x0, y0)
+        tracks.append(Track(centres, track.errors / factor, track.radius / factor, track.outline, track.shake / factor))
+    return tracks
+
+
+def _box(circle, parts):
+    """(x0, y0, x1, y1, factor): the part of the photographs a sphere is
+    followed in, and the factor it is reduced by to fit ``PARTS_BUDGET``
+    among ``parts`` such parts (0: not reduced)."""
     cx, cy, r = circle
-    centres = np.tile(np.array([cx, cy], np.float64), (len(work), 1))
-    errors = np.zeros(len(work))
+    side = 2 * AROUND * r
+    factor = min(1.0, math.sqrt(PARTS_BUDGET / (parts * 2 * side * side))) if parts else 1.0
+    x0, y0 = max(0, int(cx - AROUND * r)), max(0, int(cy - AROUND * r))
+    return x0, y0, int(cx + AROUND * r) + 2, int(cy + AROUND * r) + 2, factor
+
+
+def track_sphere(parts, circle):
+    """A ``Track`` of sphere ``circle`` (cx, cy, r) through the photographs'
+    ``parts`` around it (linear luminance, one (H, W) array each)."""
+    cx, cy, r = circle
+    angles = np.linspace(0, 2 * math.pi, int(np.clip(2 * math.pi * r, MIN_RAYS, MAX_RAYS)), endpoint=False)
+    points = [highlight(part.astype(np.float32), circle)[0] for part in parts]
+    centres = np.tile(np.array([cx, cy], np.float64), (len(parts), 1))
+    errors = np.zeros(len(parts))
     for search in SEARCHES:
         most = max(MOST_SHIFT, search * r)
-        linear = [_linear_patch(image, c, r) for image, c in zip(work, centres)]
-        sides = [_lamp_side(patch, c, r) for patch, c in zip(linear, centres)]
-        template = _template(linear, centres, r, sides)
-        fits = [_shifts(patch, c, r, side, template, most) for patch, c, side in zip(linear, centres, sides)]
-        measured = [_offset_fit(angles, shifts)[2] for angles, shifts in fits if len(shifts) >= 8]
+        views = [_view(part, c, r, point, angles) for part, c, point in zip(parts, centres, points)]
+        template = _template(views, r)
+        fits = [_shifts(view, r, template, most) for view in views]
+        measured = [_offset_fit(a, shifts)[2] for a, shifts in fits if len(shifts) >= 8]
         if not measured:
             break  # no outline to follow: the circle stays as given
         common = float(np.median(measured))
-        for i, (angles, shifts) in enumerate(fits):
+        for i, (a, shifts) in enumerate(fits):
             if len(shifts) >= 8:
-                (dx, dy), errors[i] = _centre_fit(angles, shifts - common)
+                (dx, dy), errors[i] = _centre_fit(a, shifts - common)
                 centres[i] += (dx, dy)
-        r += common
-    linear = [_linear_patch(image, c, r) for image, c in zip(work, centres)]
-    template = _template(linear, centres, r, [_lamp_side(patch, c, r) for patch, c in zip(linear, centres)])
+        r = _midpoint(template, _radii(r), r) + common
+    template = _template([_view(part, c, r, point, angles) for part, c, point in zip(parts, centres, points)], r)
     radius, outline = limb_radius(template, _radii(r), r)
     steady, shake = steadied(centres, errors)
     return Track(steady, errors, radius, outline, shake)
 
 
-def _linear_patch(image, centre, r):
-    """(linear patch, its origin (x0, y0)) around a sphere."""
-    patch, x0, y0 = patch_around(image, (centre[0], centre[1], r), SPAN[1] + 0.1)
-    return to_linear(patch.astype(np.float32), "srgb"), np.array([x0, y0], np.float64)
+def _view(part, centre, r, point, angles):
+    """(profiles (rays, M), angles, lamp side (rays,) bool): one photograph's
+    outline profiles along rays from ``centre``, and which rays lie on the
+    lamp's side of the sphere (toward the highlight ``point``; all of them
+    when the lamp is overhead or no highlight shows)."""
+    radii = _radii(r)
+    xs = (centre[0] + np.cos(angles)[:, None] * radii).astype(np.float32)
+    ys = (centre[1] + np.sin(angles)[:, None] * radii).astype(np.float32)
+    profiles = cv2.remap(part.astype(np.float32), xs, ys, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    if point is None or math.hypot(point[0] - centre[0], point[1] - centre[1]) < 1.0:
+        return profiles, angles, np.ones(len(angles), bool)
+    towards = math.atan2(point[1] - centre[1], point[0] - centre[0])
+    return profiles, angles, np.abs(np.angle(np.exp(1j * (angles - towards)))) <= LAMP_SIDE
 
 
 def _radii(r):
     return np.arange(SPAN[0] * r, SPAN[1] * r, SAMPLE)
 
 
-def _profiles(patch, origin, centre, r):
-    """(RAYS, M) linear levels along rays from ``centre``."""
-    radii = _radii(r)
-    cx, cy = centre - origin
-    xs = (cx + np.cos(ANGLES)[:, None] * radii).astype(np.float32)
-    ys = (cy + np.sin(ANGLES)[:, None] * radii).astype(np.float32)
-    return cv2.remap(patch, xs, ys, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+def _midpoint(template, radii, r):
+    """px: where the template crosses half way, nearest ``r`` (the outline's place, as an edge estimate puts it)."""
+    crossing = np.flatnonzero(np.diff(np.sign(template - 0.5)) != 0)
+    if not len(crossing):
+        return r
+    j = crossing[np.argmin(np.abs(radii[crossing] - r))]
+    a, b = template[j] - 0.5, template[j + 1] - 0.5
+    return float(radii[j] + (radii[j + 1] - radii[j]) * a / (a - b))
 
 
 def _levels(profiles, r):
@@ -110,18 +160,6 @@ def _levels(profiles, r):
     inside = np.median(profiles[..., (radii > INSIDE[0] * r) & (radii < INSIDE[1] * r)], axis=-1)
     outside = np.median(profiles[..., (radii > OUTSIDE[0] * r) & (radii < OUTSIDE[1] * r)], axis=-1)
     return inside, outside
-
-
-def _lamp_side(linear, centre, r):
-    """(RAYS,) bool: the rays on the lamp's side of the sphere (all of them
-    when the lamp is overhead or no highlight shows)."""
-    patch, origin = linear
-    cx, cy = centre - origin
-    point, _ = highlight(patch, (cx, cy, r))
-    if point is None or math.hypot(point[0] - cx, point[1] - cy) < 1.0:
-        return np.ones(RAYS, bool)
-    towards = math.atan2(point[1] - cy, point[0] - cx)
-    return np.abs(np.angle(np.exp(1j * (ANGLES - towards)))) <= LAMP_SIDE
 
 
 def _clean_rays(profiles, side, r):
@@ -134,12 +172,11 @@ def _clean_rays(profiles, side, r):
     return side & (contrast * np.sign(typical) > 0.3 * abs(typical)), np.sign(typical)
 
 
-def _template(linear, centres, r, sides):
+def _template(views, r):
     """(M,) the session's mean outline profile, 0 inside and 1 outside: each
     photograph's mean over its clean rays, weighted by its contrast squared."""
     total, weight = 0.0, 0.0
-    for (patch, origin), centre, side in zip(linear, centres, sides):
-        profiles = _profiles(patch, origin, centre, r)
+    for profiles, _, side in views:
         rays, _ = _clean_rays(profiles, side, r)
         if not rays.any():
             continue
@@ -152,12 +189,11 @@ def _template(linear, centres, r, sides):
     return total / weight
 
 
-def _shifts(linear, centre, r, side, template, most):
+def _shifts(view, r, template, most):
     """(angles, shifts px) of the clean rays whose profile matches the
     template shifted by less than ``most`` px (least squares with a gain and
     an offset per ray; sub-sample by a parabola)."""
-    patch, origin = linear
-    profiles = _profiles(patch, origin, centre, r)
+    profiles, angles, side = view
     rays, polarity = _clean_rays(profiles, side, r)
     rays = np.flatnonzero(rays)
     radii = _radii(r)
@@ -177,7 +213,7 @@ def _shifts(linear, centre, r, side, template, most):
     a, b, c = residual[rows, best - 1], residual[rows, best], residual[rows, best + 1]
     curve = a - 2 * b + c
     step = np.where(curve > 0, 0.5 * (a - c) / np.where(curve > 0, curve, 1), 0)
-    return ANGLES[rays[rows]], (offsets[best] + step) * SAMPLE
+    return angles[rays[rows]], (offsets[best] + step) * SAMPLE
 
 
 def _offset_fit(angles, shifts):
@@ -204,30 +240,38 @@ def limb_radius(template, radii, r):
     """(radius px, outline name): the sphere's true radius from its mean
     outline profile ``template`` over ``radii``: the better least-squares
     fit (with a gain and an offset) of a step (chrome) and of a step with the
-    Fresnel ramp of glass (black glass), each blurred by a Gaussian, over a
-    grid of radii (0.01 px) and blurs (0.05 px)."""
+    Fresnel ramp of glass (black glass), each blurred by a Gaussian, over
+    radii and blurs searched coarse (0.05, 0.1 px) then fine (0.005, 0.025)."""
     part = (radii > LIMB[0] * r) & (radii < LIMB[1] * r)
-    seen = template[part] - template[part].mean()
-    fine = 0.01
-    u = np.arange(-0.3 * r - 12, 0.3 * r + 12, fine)  # px from the rim
+    u = np.arange(-0.3 * r - 12, 0.3 * r + 12, 0.01)  # px from the rim
     c = np.sqrt(np.clip(1 - ((r + np.minimum(u, 0)) / r) ** 2, 0, 1))
     shapes = {"step": (u >= 0).astype(np.float64),
               "fresnel rim": np.where(u >= 0, 1.0, GLASS_F0 + (1 - GLASS_F0) * (1 - c) ** 5)}
-    candidates = np.arange(r - 0.05 * r, r + 0.05 * r, 0.01)
-    offsets = radii[part][None, :] - candidates[:, None]
     best = (np.inf, r, "step")
-    for sigma in np.arange(0.3, 2.01, 0.05):
-        for name, shape in shapes.items():
-            blurred = cv2.GaussianBlur(shape[None, :], (0, 0), sigmaX=sigma / fine, sigmaY=0,
-                                       borderType=cv2.BORDER_REPLICATE)[0]
-            model = np.interp(offsets, u, blurred)
-            model -= model.mean(axis=1, keepdims=True)
-            fit = model @ seen
-            error = (seen @ seen) - np.where(fit > 0, fit**2, 0) / np.maximum((model**2).sum(axis=1), 1e-12)
-            k = int(np.argmin(error))
-            if error[k] < best[0]:
-                best = (float(error[k]), float(candidates[k]), name)
+    for name, shape in shapes.items():
+        fit = functools.partial(_best_outline, template[part] - template[part].mean(), radii[part], u, shape)
+        _, radius, sigma = fit(np.arange(0.3, 2.01, 0.1), np.arange(0.98 * r, 1.02 * r, 0.05))  # a Fresnel rim: ~1 % in
+        error, radius, _ = fit(np.arange(max(0.3, sigma - 0.1), sigma + 0.11, 0.025),
+                               np.arange(radius - 0.1, radius + 0.1, 0.005))
+        best = min(best, (error, radius, name))
     return best[1], best[2]
+
+
+def _best_outline(seen, radii, u, shape, sigmas, candidates):
+    """(error, radius, blur) of the outline ``shape`` (over ``u``, px from the
+    rim) blurred and placed to fit the centred profile ``seen`` over ``radii`` best."""
+    offsets = radii[None, :] - candidates[:, None]
+    best = (np.inf, None, None)
+    for sigma in sigmas:
+        blurred = cv2.GaussianBlur(shape[None, :], (0, 0), sigmaX=sigma / 0.01, sigmaY=0,
+                                   borderType=cv2.BORDER_REPLICATE)[0]
+        model = np.interp(offsets, u, blurred)
+        model -= model.mean(axis=1, keepdims=True)
+        fit = model @ seen
+        error = seen @ seen - np.where(fit > 0, fit**2, 0) / np.maximum((model**2).sum(axis=1), 1e-12)
+        k = int(np.argmin(error))
+        best = min(best, (float(error[k]), float(candidates[k]), float(sigma)))
+    return best
 
 
 def steadied(centres, errors):
