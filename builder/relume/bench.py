@@ -507,29 +507,10 @@ def planes(data, quick, work):
 
 
 def preparing(quick, work):
-    """Lights and alignment of ``relume prepare`` against the truth of ``relume synth --spheres``, and its time."""
-    from .prepare import PrepareOptions, prepare
-    from .synthcapture import CaptureOptions, capture_errors, synth_capture
+    """Lights and alignment of ``relume prepare`` against synthetic truth, and its time (``benchprepare``)."""
+    from .benchprepare import preparing as tables
 
-    size, lights = (256, 24) if quick else (512, 49)
-    rows = []
-    for light_set in ("dome", "free"):
-        for shake in (0.0, 1.5):
-            for spheres in (1, 2):
-                folder = os.path.join(work, f"capture-{light_set}-{shake}-{spheres}")
-                synth_capture(folder, CaptureOptions(size=size, lights=lights, light_set=light_set, spheres=spheres,
-                                                     shake=shake))
-                started = time.perf_counter()
-                records, _ = prepare(folder, folder + ".stack", PrepareOptions())
-                seconds = time.perf_counter() - started
-                angles, moved = capture_errors(folder, [r.light for r in records], [r.warp for r in records])
-                rows.append((light_set, f"{shake:g}", spheres, f"{angles.mean():.2f} / {angles.max():.2f}",
-                             f"{moved.mean():.2f} / {moved.max():.2f}", f"{1000 * seconds / len(records):.0f}"))
-    w = int(round(size * 1.45))
-    return (f"{lights} photographs of {w}x{size} px (sphere radius {0.12 * size:.0f} px), JPEG; shake: standard "
-            f"deviation of the shift in px (the turn: 0.1 deg per px)\n\n"
-            + table(("lights", "shake px", "spheres", "light error deg (mean / worst)",
-                     "alignment error px (mean / worst)", "ms per photograph"), rows))
+    return tables(quick, work)
 
 
 def field_files(quick, work):

@@ -36,8 +36,10 @@ from .spheres import highlight, rescaled
 MIN_RAYS, MAX_RAYS = 256, 2048  # rays from the centre: about one per px of the outline
 SAMPLE = 0.25  # px between samples along a ray
 SPAN = (0.6, 1.4)  # radii, in the sphere's, that the ray profiles run between
-INSIDE, OUTSIDE = (0.82, 0.92), (1.08, 1.25)  # where a profile's two levels are read
-SEARCHES = (0.25, 0.1, 0.0, 0.0)  # radii: how far each pass looks for a ray's outline (a shaken camera's start far off) ...
+INSIDE, OUTSIDE = (0.82, 0.92), (1.08, 1.25)  # where a profile's two levels are read ...
+NEAR = (1.02, 1.07)  # ... and the backdrop next to the rim, where a shadow's crescent would lie
+STEEPEST = (0.78, 1.3)  # radii where a ray's steepest step is looked for, to start from (the horizon ring: 0.71)
+SEARCHES = (0.1, 0.0, 0.0)  # radii: how far each matching pass looks for a ray's outline ...
 MOST_SHIFT = 3.0  # ... but at least this many px
 MATCH = (0.88, 1.12)  # radii matched to the template (SEARCHES[0] inside SPAN on both sides)
 LIMB = (0.9, 1.12)  # radii the outline models are fitted over (the ball's horizon ring lies inside 0.72)
@@ -105,9 +107,15 @@ def track_sphere(parts, circle):
     points = [highlight(part.astype(np.float32), circle)[0] for part in parts]
     centres = np.tile(np.array([cx, cy], np.float64), (len(parts), 1))
     errors = np.zeros(len(parts))
+    look = functools.partial(_views, parts, points, angles)
+    r = _midpoint(_template(look(centres, r), r), _radii(r), r)  # the matched part of the rays centred on the outline
+    for i, view in enumerate(look(centres, r)):  # a start within a pixel or so: each ray's steepest step
+        a, shifts = _steepest(view, r)
+        if len(shifts) >= 8:
+            centres[i] += _centre_fit(a, shifts - np.median(shifts))[0]
     for search in SEARCHES:
         most = max(MOST_SHIFT, search * r)
-        views = [_view(part, c, r, point, angles) for part, c, point in zip(parts, centres, points)]
+        views = look(centres, r)
         template = _template(views, r)
         fits = [_shifts(view, r, template, most) for view in views]
         measured = [_offset_fit(a, shifts)[2] for a, shifts in fits if len(shifts) >= 8]
@@ -119,10 +127,14 @@ def track_sphere(parts, circle):
                 (dx, dy), errors[i] = _centre_fit(a, shifts - common)
                 centres[i] += (dx, dy)
         r = _midpoint(template, _radii(r), r) + common
-    template = _template([_view(part, c, r, point, angles) for part, c, point in zip(parts, centres, points)], r)
+    template = _template(look(centres, r), r)
     radius, outline = limb_radius(template, _radii(r), r)
     steady, shake = steadied(centres, errors)
     return Track(steady, errors, radius, outline, shake)
+
+
+def _views(parts, points, angles, centres, r):
+    return [_view(part, c, r, point, angles) for part, c, point in zip(parts, centres, points)]
 
 
 def _view(part, centre, r, point, angles):
@@ -163,13 +175,20 @@ def _levels(profiles, r):
 
 
 def _clean_rays(profiles, side, r):
-    """(rays, polarity): the rays of ``side`` whose outline has the contrast
-    most of them have (not crossing the coin, another sphere or a shadow's
-    edge), and its sign (+1: the sphere darker than what lies beyond it)."""
+    """(rays, polarity): the rays of the lamp's ``side`` whose outline has the
+    contrast most of them have (not crossing the coin, another sphere or a
+    shadow's edge), and the rays elsewhere that see the same backdrop as
+    those, as flat next to the rim as further out (no shadow: a chrome ball
+    held up, or lit from above); and the sign (+1: the sphere darker than
+    what lies beyond it)."""
     inside, outside = _levels(profiles, r)
     contrast = outside - inside
     typical = np.median(contrast[side])
-    return side & (contrast * np.sign(typical) > 0.3 * abs(typical)), np.sign(typical)
+    radii = _radii(r)
+    near = np.median(profiles[:, (radii > NEAR[0] * r) & (radii < NEAR[1] * r)], axis=1)
+    unshaded = ((np.abs(outside - np.median(outside[side])) < 0.15 * abs(typical))
+                & (np.abs(near - outside) < 0.05 * abs(typical)))
+    return (side | unshaded) & (contrast * np.sign(typical) > 0.3 * abs(typical)), np.sign(typical)
 
 
 def _template(views, r):
@@ -214,6 +233,17 @@ def _shifts(view, r, template, most):
     curve = a - 2 * b + c
     step = np.where(curve > 0, 0.5 * (a - c) / np.where(curve > 0, curve, 1), 0)
     return angles[rays[rows]], (offsets[best] + step) * SAMPLE
+
+
+def _steepest(view, r):
+    """(angles, shifts px) of the clean rays: where each steps most steeply the way the outline steps, less ``r``."""
+    profiles, angles, side = view
+    rays, polarity = _clean_rays(profiles, side, r)
+    radii = _radii(r)
+    look = np.flatnonzero((radii > STEEPEST[0] * r) & (radii < STEEPEST[1] * r))
+    slope = np.gradient(cv2.GaussianBlur(profiles[rays], (0, 0), sigmaX=1 / SAMPLE, sigmaY=1e-3), axis=1) * polarity
+    j = look[np.argmax(slope[:, look], axis=1)]
+    return angles[rays], radii[j] - r
 
 
 def _offset_fit(angles, shifts):
