@@ -307,14 +307,16 @@ def _best_outline(seen, radii, u, shape, sigmas, candidates):
 def steadied(centres, errors):
     """(centres, shake px): each photograph's centre drawn toward the
     session's median as far as its own measuring error explains its
-    scatter (the camera's shake, estimated as the scatter less the error,
-    is the prior): a steady camera's photographs all get the one, well
-    measured place; a shaken camera's keep their own; a jolt well beyond
-    the shake is kept as measured."""
+    scatter (empirical Bayes: the camera's shake, the scatter less the
+    error and less the scatter's own uncertainty, is the prior): a steady
+    camera's photographs all get the one, well measured place; a shaken
+    camera's keep their own; a jolt ``JOLT`` deviations out is kept as
+    measured (the errors are fits' standard errors, which miss what the
+    rays share: a half or a third of the true error)."""
     median = np.median(centres, axis=0)
     away = centres - median
     scatter = (1.4826 * np.median(np.abs(away), axis=0)) ** 2
     noise = errors[:, None] ** 2
-    shake = np.maximum(scatter - np.median(noise), 0)
+    shake = np.maximum(scatter - np.median(noise) * (1 + 3 / math.sqrt(len(centres))), 0)
     gain = np.where(away**2 > JOLT**2 * (shake + noise), 1.0, shake / np.maximum(shake + noise, 1e-12))
     return median + gain * away, float(math.sqrt(shake.sum()))
