@@ -26,6 +26,7 @@ Coordinates are those of the images given (the working scale); units px.
 from dataclasses import dataclass
 import functools
 import math
+from typing import NamedTuple
 
 import cv2
 import numpy as np
@@ -47,7 +48,7 @@ LAMP_SIDE = math.radians(85)  # no shadow lies beyond the rim within 90 deg of t
 GLASS_F0 = 0.04  # what glass and acrylic, the usual black balls, reflect head-on
 JOLT = 5  # a centre this many of its deviations (shake and error) from the median: the camera moved
 AROUND = 1.8  # radii: the part of each photograph a sphere is followed in (SPAN, the first search, the shake)
-PARTS_BUDGET = 256 * 2**20  # bytes of those parts held at once: beyond, they are followed at a lower resolution
+PARTS_BUDGET = 256 * 2**20  # bytes of those parts (float32) held at once: beyond, followed at a lower resolution
 
 
 @dataclass
@@ -75,11 +76,11 @@ def track_spheres(work, circles, scale, luminance_of):
         luminance = luminance_of(i) if scale < 1 else None
         for (x0, y0, x1, y1, factor), kept in zip(boxes, parts):
             if luminance is None:
-                kept.append(to_linear(image[y0:y1, x0:x1].astype(np.float32), "srgb").astype(np.float16))
+                kept.append(to_linear(image[y0:y1, x0:x1].astype(np.float32), "srgb"))
             else:
-                part = luminance[y0:y1, x0:x1]
+                part = luminance[y0:y1, x0:x1].astype(np.float32)
                 kept.append(cv2.resize(part, None, fx=factor, fy=factor, interpolation=cv2.INTER_AREA)
-                            .astype(np.float16) if factor < 1 else part.astype(np.float16))
+                            if factor < 1 else part)
     tracks = []
     for (cx, cy, r), (x0, y0, _, _, factor), kept in zip(circles, boxes, parts):
         track = track_sphere(kept, rescaled((cx - x0, cy - y0, r), factor))
@@ -94,7 +95,7 @@ def _box(circle, parts):
     among ``parts`` such parts (0: not reduced)."""
     cx, cy, r = circle
     side = 2 * AROUND * r
-    factor = min(1.0, math.sqrt(PARTS_BUDGET / (parts * 2 * side * side))) if parts else 1.0
+    factor = min(1.0, math.sqrt(PARTS_BUDGET / (parts * 4 * side * side))) if parts else 1.0
     x0, y0 = max(0, int(cx - AROUND * r)), max(0, int(cy - AROUND * r))
     return x0, y0, int(cx + AROUND * r) + 2, int(cy + AROUND * r) + 2, factor
 
@@ -104,7 +105,7 @@ def track_sphere(parts, circle):
     ``parts`` around it (linear luminance, one (H, W) array each)."""
     cx, cy, r = circle
     angles = np.linspace(0, 2 * math.pi, int(np.clip(2 * math.pi * r, MIN_RAYS, MAX_RAYS)), endpoint=False)
-    points = [highlight(part.astype(np.float32), circle)[0] for part in parts]
+    points = [highlight(part, circle)[0] for part in parts]
     centres = np.tile(np.array([cx, cy], np.float64), (len(parts), 1))
     errors = np.zeros(len(parts))
     look = functools.partial(_views, parts, points, angles)
@@ -134,22 +135,31 @@ def track_sphere(parts, circle):
 
 
 def _views(parts, points, angles, centres, r):
-    return [_view(part, c, r, point, angles) for part, c, point in zip(parts, centres, points)]
+    rays = (np.cos(angles)[:, None] * _radii(r)).astype(np.float32), (np.sin(angles)[:, None] * _radii(r)).astype(np.float32)
+    return [_view(part, c, r, point, angles, rays) for part, c, point in zip(parts, centres, points)]
 
 
-def _view(part, centre, r, point, angles):
-    """(profiles (rays, M), angles, lamp side (rays,) bool): one photograph's
-    outline profiles along rays from ``centre``, and which rays lie on the
-    lamp's side of the sphere (toward the highlight ``point``; all of them
-    when the lamp is overhead or no highlight shows)."""
-    radii = _radii(r)
-    xs = (centre[0] + np.cos(angles)[:, None] * radii).astype(np.float32)
-    ys = (centre[1] + np.sin(angles)[:, None] * radii).astype(np.float32)
-    profiles = cv2.remap(part.astype(np.float32), xs, ys, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-    if point is None or math.hypot(point[0] - centre[0], point[1] - centre[1]) < 1.0:
-        return profiles, angles, np.ones(len(angles), bool)
-    towards = math.atan2(point[1] - centre[1], point[0] - centre[0])
-    return profiles, angles, np.abs(np.angle(np.exp(1j * (angles - towards)))) <= LAMP_SIDE
+class View(NamedTuple):
+    """One photograph's outline seen from a centre."""
+
+    profiles: np.ndarray  # (rays, M) linear levels along the rays, at ``_radii(r)``
+    angles: np.ndarray  # (rays,) radians
+    clean: np.ndarray  # (rays,) bool: the rays to read (``_clean_rays``)
+    polarity: float  # +1: the sphere darker than what lies beyond it
+
+
+def _view(part, centre, r, point, angles, rays):
+    """The ``View`` of one photograph's part from ``centre`` along ``rays``
+    ((x, y) offsets, (rays, M) px each), the lamp's side toward its highlight
+    ``point`` (all around when the lamp is overhead or no highlight shows)."""
+    dx, dy = rays
+    profiles = cv2.remap(part, dx + np.float32(centre[0]), dy + np.float32(centre[1]), cv2.INTER_LINEAR,
+                         borderMode=cv2.BORDER_REPLICATE)
+    side = np.ones(len(angles), bool)
+    if point is not None and math.hypot(point[0] - centre[0], point[1] - centre[1]) >= 1.0:
+        towards = math.atan2(point[1] - centre[1], point[0] - centre[0])
+        side = np.abs(np.angle(np.exp(1j * (angles - towards)))) <= LAMP_SIDE
+    return View(profiles, angles, *_clean_rays(profiles, side, r))
 
 
 def _radii(r):
@@ -167,10 +177,10 @@ def _midpoint(template, radii, r):
 
 
 def _levels(profiles, r):
-    """(inside, outside) levels of each profile (rows)."""
+    """(inside, outside) mean levels of each profile (rows)."""
     radii = _radii(r)
-    inside = np.median(profiles[..., (radii > INSIDE[0] * r) & (radii < INSIDE[1] * r)], axis=-1)
-    outside = np.median(profiles[..., (radii > OUTSIDE[0] * r) & (radii < OUTSIDE[1] * r)], axis=-1)
+    inside = profiles[..., (radii > INSIDE[0] * r) & (radii < INSIDE[1] * r)].mean(axis=-1)
+    outside = profiles[..., (radii > OUTSIDE[0] * r) & (radii < OUTSIDE[1] * r)].mean(axis=-1)
     return inside, outside
 
 
@@ -185,7 +195,7 @@ def _clean_rays(profiles, side, r):
     contrast = outside - inside
     typical = np.median(contrast[side])
     radii = _radii(r)
-    near = np.median(profiles[:, (radii > NEAR[0] * r) & (radii < NEAR[1] * r)], axis=1)
+    near = profiles[:, (radii > NEAR[0] * r) & (radii < NEAR[1] * r)].mean(axis=1)
     unshaded = ((np.abs(outside - np.median(outside[side])) < 0.15 * abs(typical))
                 & (np.abs(near - outside) < 0.05 * abs(typical)))
     return (side | unshaded) & (contrast * np.sign(typical) > 0.3 * abs(typical)), np.sign(typical)
@@ -195,11 +205,10 @@ def _template(views, r):
     """(M,) the session's mean outline profile, 0 inside and 1 outside: each
     photograph's mean over its clean rays, weighted by its contrast squared."""
     total, weight = 0.0, 0.0
-    for profiles, _, side in views:
-        rays, _ = _clean_rays(profiles, side, r)
-        if not rays.any():
+    for view in views:
+        if not view.clean.any():
             continue
-        mean = profiles[rays].mean(axis=0)
+        mean = view.profiles[view.clean].mean(axis=0)
         inside, outside = _levels(mean, r)
         if outside == inside:
             continue
@@ -212,9 +221,8 @@ def _shifts(view, r, template, most):
     """(angles, shifts px) of the clean rays whose profile matches the
     template shifted by less than ``most`` px (least squares with a gain and
     an offset per ray; sub-sample by a parabola)."""
-    profiles, angles, side = view
-    rays, polarity = _clean_rays(profiles, side, r)
-    rays = np.flatnonzero(rays)
+    profiles, angles, clean, polarity = view
+    rays = np.flatnonzero(clean)
     radii = _radii(r)
     window = np.flatnonzero((radii > MATCH[0] * r) & (radii < MATCH[1] * r))
     most = int(most / SAMPLE)
@@ -237,8 +245,7 @@ def _shifts(view, r, template, most):
 
 def _steepest(view, r):
     """(angles, shifts px) of the clean rays: where each steps most steeply the way the outline steps, less ``r``."""
-    profiles, angles, side = view
-    rays, polarity = _clean_rays(profiles, side, r)
+    profiles, angles, rays, polarity = view
     radii = _radii(r)
     look = np.flatnonzero((radii > STEEPEST[0] * r) & (radii < STEEPEST[1] * r))
     slope = np.gradient(cv2.GaussianBlur(profiles[rays], (0, 0), sigmaX=1 / SAMPLE, sigmaY=1e-3), axis=1) * polarity
