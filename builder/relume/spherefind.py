@@ -22,7 +22,7 @@ import numpy as np
 from .errors import InputError
 from .spheres import circle_fit, highlight_share
 
-BODY_OF = 64  # photographs (evenly spaced) the body image is taken over
+BODY_OF = 32  # photographs (evenly spaced) the body image is taken over
 SHARE = 0.6  # a sphere shows a highlight in at least this share of the photographs
 SPOT_CONTRAST = 0.25  # a highlight stands this much (sRGB) above what surrounds it ...
 SPOT_REACH = 0.035  # ... and is at most this share of the frame's shorter side across (a sphere's: 0.14 r)
@@ -63,7 +63,8 @@ def _fits(circle, spheres, w, h):
 def body_images(work):
     """((H, W), (H, W)) float32: each pixel's level in the brightest tenth (at
     least the second brightest) of up to ``BODY_OF`` photographs, and its median."""
-    picked = np.stack(work[:: max(1, len(work) // BODY_OF)]).astype(np.float32)
+    picked = np.stack([work[i] for i in np.unique(np.linspace(0, len(work) - 1, BODY_OF).round().astype(int))])
+    picked = picked.astype(np.float32)
     bright, middle = len(picked) - max(2, round(0.1 * len(picked))), (len(picked) - 1) // 2
     ranked = np.partition(picked, sorted({middle, bright}), axis=0)
     return ranked[bright], ranked[middle]
