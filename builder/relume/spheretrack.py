@@ -15,12 +15,13 @@ The outline is not where the ball ends: a black glass ball reflects what
 lies beyond its rim more and more toward the rim (Fresnel), so its dark
 body fades into the backdrop over the last few per cent of its radius, and
 the usual edge estimates (midpoint, steepest slope) sit about 1 % of the
-radius inside the true rim, whatever the resolution: lights 0.3-0.7 deg too
-steep. ``limb_radius`` fits the template with the two physical outlines, a
+radius inside the true rim, whatever the resolution: lights half a degree
+too steep on average, one or two at worst. ``limb_radius`` fits the template with the two physical outlines, a
 step blurred by the lens (chrome) or that step with the Fresnel ramp of a
 dielectric ball (black glass, acrylic: 4 % head-on), and keeps the better.
 
-Coordinates are those of the images given (the working scale); units px.
+Units px; ``track_spheres`` works in the photographs' pixels, the rest in
+those of the parts it cuts from them.
 """
 
 from dataclasses import dataclass
@@ -58,7 +59,7 @@ class Track:
     centres: np.ndarray  # (N, 2) px: where each photograph shows it
     errors: np.ndarray  # (N,) px: the standard error of each centre
     radius: float  # px: the true radius (the outline model's)
-    outline: str  # the model that fits the outline: "step" (chrome) or "fresnel rim" (black glass)
+    outline: str  # the model that fits the outline: "step" (chrome), "fresnel rim" (black glass), "none"
     shake: float  # px: the camera's movement between photographs, net of the measuring noise
 
 
@@ -92,7 +93,7 @@ def track_spheres(work, circles, scale, luminance_of):
 def _box(circle, parts):
     """(x0, y0, x1, y1, factor): the part of the photographs a sphere is
     followed in, and the factor it is reduced by to fit ``PARTS_BUDGET``
-    among ``parts`` such parts (0: not reduced)."""
+    among ``parts`` such parts (none: not reduced)."""
     cx, cy, r = circle
     side = 2 * AROUND * r
     factor = min(1.0, math.sqrt(PARTS_BUDGET / (parts * 4 * side * side))) if parts else 1.0
@@ -109,7 +110,10 @@ def track_sphere(parts, circle):
     centres = np.tile(np.array([cx, cy], np.float64), (len(parts), 1))
     errors = np.zeros(len(parts))
     look = functools.partial(_views, parts, points, angles)
-    r = _midpoint(_template(look(centres, r), r), _radii(r), r)  # the matched part of the rays centred on the outline
+    template = _template(look(centres, r), r)
+    if template is None:  # no outline anywhere: the circle stays as given
+        return Track(centres, errors, r, "none", 0.0)
+    r = _midpoint(template, _radii(r), r)  # the matched part of the rays centred on the outline
     for i, view in enumerate(look(centres, r)):  # a start within a pixel or so: each ray's steepest step
         a, shifts = _steepest(view, r)
         if len(shifts) >= 8:
@@ -135,7 +139,8 @@ def track_sphere(parts, circle):
 
 
 def _views(parts, points, angles, centres, r):
-    rays = (np.cos(angles)[:, None] * _radii(r)).astype(np.float32), (np.sin(angles)[:, None] * _radii(r)).astype(np.float32)
+    radii = _radii(r)
+    rays = (np.cos(angles)[:, None] * radii).astype(np.float32), (np.sin(angles)[:, None] * radii).astype(np.float32)
     return [_view(part, c, r, point, angles, rays) for part, c, point in zip(parts, centres, points)]
 
 
@@ -203,7 +208,8 @@ def _clean_rays(profiles, side, r):
 
 def _template(views, r):
     """(M,) the session's mean outline profile, 0 inside and 1 outside: each
-    photograph's mean over its clean rays, weighted by its contrast squared."""
+    photograph's mean over its clean rays, weighted by its contrast squared
+    (None where no photograph shows an outline)."""
     total, weight = 0.0, 0.0
     for view in views:
         if not view.clean.any():
@@ -214,7 +220,7 @@ def _template(views, r):
             continue
         total = total + (mean - inside) / (outside - inside) * (outside - inside) ** 2
         weight += (outside - inside) ** 2
-    return total / weight
+    return total / weight if weight else None
 
 
 def _shifts(view, r, template, most):
