@@ -47,6 +47,7 @@ MATCH = (0.88, 1.12)  # radii matched to the template (SEARCHES[0] inside SPAN o
 LIMB = (0.9, 1.12)  # radii the outline models are fitted over (the ball's horizon ring lies inside 0.72)
 LAMP_SIDE = math.radians(85)  # no shadow lies beyond the rim within 90 deg of the lamp's side
 GLASS_F0 = 0.04  # what glass and acrylic, the usual black balls, reflect head-on
+UNSURE = 5  # a photograph's start this many times the session's typical error is not followed
 JOLT = 5  # a centre this many of its deviations (shake and error) from the median: the camera moved
 AROUND = 1.8  # radii: the part of each photograph a sphere is followed in (SPAN, the first search, the shake)
 PARTS_BUDGET = 256 * 2**20  # bytes of those parts (float32) held at once: beyond, followed at a lower resolution
@@ -114,28 +115,38 @@ def track_sphere(parts, circle):
     if template is None:  # no outline anywhere: the circle stays as given
         return Track(centres, errors, r, "none", 0.0)
     r = _midpoint(template, _radii(r), r)  # the matched part of the rays centred on the outline
-    for i, view in enumerate(look(centres, r)):  # a start within a pixel or so: each ray's steepest step
-        a, shifts = _steepest(view, r)
-        if len(shifts) >= 8:
-            centres[i] += _centre_fit(a, shifts - np.median(shifts))[0]
+    starts = [_steepest(view, r) for view in look(centres, r)]  # to within a pixel or so: each ray's last steep step
+    _move(centres, errors, [(a, shifts - np.median(shifts) if len(shifts) else shifts) for a, shifts in starts],
+          unsure=UNSURE)
     for search in SEARCHES:
-        most = max(MOST_SHIFT, search * r)
         views = look(centres, r)
         template = _template(views, r)
-        fits = [_shifts(view, r, template, most) for view in views]
+        fits = [_shifts(view, r, template, max(MOST_SHIFT, search * r)) for view in views]
         measured = [_offset_fit(a, shifts)[2] for a, shifts in fits if len(shifts) >= 8]
         if not measured:
             break  # no outline to follow: the circle stays as given
         common = float(np.median(measured))
-        for i, (a, shifts) in enumerate(fits):
-            if len(shifts) >= 8:
-                (dx, dy), errors[i] = _centre_fit(a, shifts - common)
-                centres[i] += (dx, dy)
+        _move(centres, errors, [(a, shifts - common) for a, shifts in fits])
         r = _midpoint(template, _radii(r), r) + common
     template = _template(look(centres, r), r)
     radius, outline = limb_radius(template, _radii(r), r)
     steady, shake = steadied(centres, errors)
     return Track(steady, errors, radius, outline, shake)
+
+
+def _move(centres, errors, fits, unsure=np.inf):
+    """Move each photograph's centre as its rays' ``fits`` (angles, shifts)
+    say, and keep the move's standard error; with ``unsure``, not where the
+    rays disagree that many times more than the session's typical ones do
+    (the steepest steps of a faint rim beside a bright reflection inside it)."""
+    moves = [_centre_fit(a, shifts) if len(shifts) >= 8 else None for a, shifts in fits]
+    if all(m is None for m in moves):
+        return
+    typical = np.median([m[1] for m in moves if m is not None])
+    for i, m in enumerate(moves):
+        if m is not None and m[1] <= unsure * typical:
+            centres[i] += m[0]
+            errors[i] = m[1]
 
 
 def _views(parts, points, angles, centres, r):
@@ -250,13 +261,20 @@ def _shifts(view, r, template, most):
 
 
 def _steepest(view, r):
-    """(angles, shifts px) of the clean rays: where each steps most steeply the way the outline steps, less ``r``."""
+    """(angles, shifts px) of the clean rays: where each last steps steeply
+    (by half its steepest step or more) the way the outline steps, less
+    ``r`` (the rim is the outermost step: inside lie the ball's horizon ring
+    and whatever it reflects)."""
     profiles, angles, rays, polarity = view
     radii = _radii(r)
     look = np.flatnonzero((radii > STEEPEST[0] * r) & (radii < STEEPEST[1] * r))
-    slope = np.gradient(cv2.GaussianBlur(profiles[rays], (0, 0), sigmaX=1 / SAMPLE, sigmaY=1e-3), axis=1) * polarity
-    j = look[np.argmax(slope[:, look], axis=1)]
-    return angles[rays], radii[j] - r
+    slope = np.gradient(cv2.GaussianBlur(profiles[rays], (0, 0), sigmaX=1 / SAMPLE, sigmaY=1e-3), axis=1)[:, look]
+    slope *= polarity
+    peak = (slope[:, 1:-1] >= slope[:, :-2]) & (slope[:, 1:-1] >= slope[:, 2:])
+    steep = peak & (slope[:, 1:-1] >= 0.5 * slope.max(axis=1, keepdims=True))
+    last = steep.shape[1] - 1 - np.argmax(steep[:, ::-1], axis=1)
+    found = steep.any(axis=1)
+    return angles[rays][found], radii[look[1:-1][last[found]]] - r
 
 
 def _offset_fit(angles, shifts):
