@@ -137,14 +137,23 @@ def track_sphere(parts, circle):
 def _move(centres, errors, fits, unsure=np.inf):
     """Move each photograph's centre as its rays' ``fits`` (angles, shifts)
     say, and keep the move's standard error; with ``unsure``, not where the
-    rays disagree that many times more than the session's typical ones do
-    (the steepest steps of a faint rim beside a bright reflection inside it)."""
+    rays disagree that many times more than the session's typical ones and
+    the move is ``JOLT`` times further than the session's moves scatter (the
+    steepest steps of a faint rim beside a bright reflection inside it, not
+    a shaken camera)."""
     moves = [_centre_fit(a, shifts) if len(shifts) >= 8 else None for a, shifts in fits]
-    if all(m is None for m in moves):
+    found = [m for m in moves if m is not None]
+    if not found:
         return
-    typical = np.median([m[1] for m in moves if m is not None])
+    typical = np.median([error for _, error in found])
+    shifts = np.array([move for move, _ in found])
+    away = np.hypot(*(shifts - np.median(shifts, axis=0)).T)
+    scatter = max(1.4826 * float(np.median(away)), 0.1)
     for i, m in enumerate(moves):
-        if m is not None and m[1] <= unsure * typical:
+        if m is None:
+            continue
+        wild = m[1] > unsure * typical and math.hypot(*(m[0] - np.median(shifts, axis=0))) > JOLT * scatter
+        if not wild:
             centres[i] += m[0]
             errors[i] = m[1]
 
