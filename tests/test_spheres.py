@@ -112,7 +112,8 @@ def test_a_sphere_of_the_recommended_size_warns_nothing(tmp_path):
     assert result.returncode == 0 and result.stderr == "", result.stderr
     report = json.loads((tmp_path / "stack" / "prepare.json").read_text())
     photos = report["photographs"]
-    angles = capture_errors(str(folder), [np.array(p["light"]) for p in photos], [np.array(p["warp"]) for p in photos])[0]
+    lights, warps = [np.array(p["light"]) for p in photos], [np.array(p["warp"]) for p in photos]
+    angles = capture_errors(str(folder), lights, warps)[0]
     assert angles.mean() < 0.5, angles
 
 

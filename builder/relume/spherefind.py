@@ -25,14 +25,15 @@ from .spheres import circle_fit, highlight_share
 BODY_OF = 32  # photographs (evenly spaced) the body image is taken over
 SHARE = 0.6  # a sphere shows a highlight in at least this share of the photographs
 SPOT_CONTRAST = 0.25  # a highlight stands this much (sRGB) above what surrounds it ...
-SPOT_REACH = 0.035  # ... and is at most this share of the frame's shorter side across (a sphere's: 0.14 r)
+SPOT_REACH = 0.035  # ... and its radius at most this share of the frame's shorter side (a highlight
+# fills at most 2 % of its disc, 0.14 of its radius, and a sphere's radius is at most a quarter of the side)
 RAYS = 256
 
 
 def find_spheres(photos, work):
     """Mirror spheres as (cx, cy, r) px in the images ``work`` (sRGB-encoded
-    luminance), largest share of highlights first; InputError naming the
-    folder ``photos`` where there is none."""
+    luminance), the most compact cloud of highlights first; InputError
+    naming the folder ``photos`` where there is none."""
     body, median = body_images(work)
     spots, owners = highlight_spots(work, median)
     h, w = body.shape

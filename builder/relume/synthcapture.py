@@ -71,7 +71,8 @@ def layout(size, spheres, radius=None):
 
 
 def largest_radius(size):
-    """The largest sphere radius (px) that ``layout`` fits beside a coin of ``size``: two spheres apart, in the frame."""
+    """The largest sphere radius (px) that ``layout`` fits beside a coin of
+    ``size``: two spheres apart and in the frame."""
     return 0.14 * size
 
 
