@@ -178,7 +178,7 @@ def _parser():
     bench.add_argument("--quick", action="store_true", help="a run of a few minutes")
     bench.add_argument("--data", default=None, help="shared data folder (default: ../shared/data)")
     bench.add_argument("--only", choices=("accuracy", "normals", "speed", "memory", "sizes", "reference", "auto", "mask",
-                                                "planes", "prepare", "files", "tiles"),
+                                                "planes", "prepare", "files", "tiles", "serve"),
                        action="append")
     bench.add_argument("--plots", metavar="DIR", help="also draw error against build time and bytes (needs matplotlib)")
     bench.add_argument("--markdown", metavar="FILE", help="also write the tables, with the date and the command, "
