@@ -29,6 +29,7 @@ out.release()`;
 before(async () => {
   work = tempDir('relume-serve-');
   writeFileSync(join(work, 'drawing.svg'), SVG);
+  writeFileSync(join(work, 'gallery.html'), '<!doctype html><img src="drawing.svg" width="64" height="64">');
   writeFileSync(join(work, 'player.html'), '<!doctype html><video src="clip.webm" preload="auto" muted></video>');
   const made = spawnSync(join(ROOT, '.venv/bin/python'), ['-c', VIDEO, join(work, 'clip.webm')], { encoding: 'utf8' });
   if (made.status !== 0) throw new Error(made.stderr);
@@ -52,13 +53,24 @@ async function scriptRan(page, url) {
   return title === 'svg-script-ran' || said.some((t) => t.includes('-ran'));
 }
 
-test('an SVG opened by itself runs no script', async () => {
+test('an SVG opened by itself runs no script, and still shows as an image in a page', async () => {
   const context = await browser.newContext();
   const page = await context.newPage();
   assert.equal(await scriptRan(page, `${server.url}drawing.svg`), false);
   // The control: the same bytes without the server's headers do run it, so the check above can see it.
   await page.route('**/unprotected.svg', (route) => route.fulfill({ contentType: 'image/svg+xml', body: SVG }));
   assert.equal(await scriptRan(page, `${server.url}unprotected.svg`), true);
+  // As the kiosk shows a curator's image: an <img>, drawn (its teal square).
+  await page.goto(`${server.url}gallery.html`);
+  const pixel = await page.evaluate(async () => {
+    const img = document.querySelector('img');
+    await img.decode();
+    const canvas = Object.assign(document.createElement('canvas'), { width: 64, height: 64 });
+    const context2d = canvas.getContext('2d');
+    context2d.drawImage(img, 0, 0, 64, 64);
+    return [...context2d.getImageData(32, 32, 1, 1).data];
+  });
+  assert.deepEqual(pixel, [0, 128, 128, 255]);
   await context.close();
 });
 
