@@ -229,7 +229,7 @@ class Server(ThreadingHTTPServer):
                         self.admit(waiting)
                     else:
                         waiting.unregister(key.fileobj)
-                        self.slots.acquire()
+                        self.slots.acquire()  # all THREADS busy: wait; new connections queue in the backlog
                         self.process_request(key.fileobj, key.data[0])
                 self.close_silent(waiting)
 
