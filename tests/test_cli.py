@@ -231,3 +231,18 @@ def test_a_latin_1_light_file_with_accented_names_builds(tmp_path, stack):
     (stack / "stack.lp").write_bytes(("\n".join(renamed) + "\n").encode("latin-1"))
     result = relume("build", stack / "stack.lp", "--out", tmp_path / "face", "--tile-size", "32")
     assert result.returncode == 0, result.stderr
+
+
+def test_a_message_is_one_bounded_line_and_a_collection_s_problems_are_counted(tmp_path, collection):
+    long_name = tmp_path / ("x" * 200) / ("y" * 200) / "stack.lp"
+    result = relume("build", long_name)
+    assert_refused(result, "no such file or folder")
+    assert len(result.stderr.strip()) <= 400
+    spots = "".join(f'<hotspot id="far-{k}"><circle x="900" y="1" r="1"/><title xml:lang="en">t</title>'
+                    f'<story xml:lang="en"><p>s</p></story></hotspot>\n' for k in range(80))
+    with open(collection, encoding="utf-8") as f:
+        text = f.read().replace('<source stack="stacks/alpha-reverse"/>', '<source stack="stacks/alpha-reverse"/>' + spots)
+    with open(collection, "w", encoding="utf-8") as f:
+        f.write(text)
+    lines = relume("validate", collection).stderr.strip().splitlines()
+    assert len(lines) == 51 and lines[-1] == f"{collection}: ... and 30 more problems", lines[-3:]

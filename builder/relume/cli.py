@@ -9,6 +9,7 @@ from contextlib import contextmanager
 import json
 import math
 import os
+import re
 import signal
 import sys
 import threading
@@ -43,18 +44,33 @@ def main(argv=None):
             _put_back(args)
             return args.run(args) or 0
     except InputError as e:
-        print(f"relume: {e}", file=sys.stderr)
+        _say(f"relume: {e}")
         return 2
     except ContentErrors as e:
-        print(str(e), file=sys.stderr)
+        lines = str(e).splitlines()
+        for line in lines[:MAX_PROBLEMS]:
+            _say(line)
+        if len(lines) > MAX_PROBLEMS:
+            _say(f"{e.path}: ... and {len(lines) - MAX_PROBLEMS} more problems")
         return 2
     except KeyboardInterrupt as e:
-        print("relume: interrupted; nothing was written", file=sys.stderr)
+        _say("relume: interrupted; nothing was written")
         return 143 if isinstance(e, _Terminated) else 130
     except OSError as e:
         where = f"{e.filename}: " if e.filename else ""
-        print(f"relume: {where}{e.strerror or e}", file=sys.stderr)
+        _say(f"relume: {where}{e.strerror or e}")
         return 2
+
+
+MAX_LINE = 400  # characters of one message: a path and what is wrong, never a dump
+MAX_PROBLEMS = 50  # lines of a collection's problems; the rest are counted
+
+
+def _say(message):
+    """One line on stderr, however long or many-lined the message."""
+    line = re.sub(r"\s*[\r\n]+\s*", " ", str(message).strip())
+    half = (MAX_LINE - 5) // 2  # the middle goes: the start names the file, the end says what is wrong
+    print(line if len(line) <= MAX_LINE else f"{line[:half]} ... {line[-half:]}", file=sys.stderr)
 
 
 def _put_back(args):
