@@ -138,6 +138,28 @@ test('on the website a deep link restores light and view, and back and forward w
   await context.close();
 });
 
+test('on the website a back press just after the light moved is not undone by the address update', async () => {
+  // The app writes light and view into the address 250 ms after they change;
+  // a back press landing in that window, before its hashchange, was undone.
+  const { context, page, errors } = await open('?website', '#/coin/beta/obverse');
+  await idle(page);
+  for (const delay of [200, 235, 240, 245, 250, 255, 300]) {
+    await page.evaluate(() => { location.hash = '#/coin/beta/obverse/hotspot/beta-poly'; });
+    await page.waitForFunction(() => !document.querySelector('.story').hidden);
+    await page.evaluate((ms) => {
+      window.relume.viewer.setLight(0.1, 0.2);
+      const start = performance.now();
+      while (performance.now() - start < ms); // the write falls due around the back press
+      history.back();
+    }, delay);
+    await page.waitForTimeout(500);
+    const state = await page.evaluate(() => ({ hash: location.hash, story: !document.querySelector('.story').hidden }));
+    assert.deepEqual([state.story, /hotspot/.test(state.hash)], [false, false], `${delay} ms: ${JSON.stringify(state)}`);
+  }
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('curator text that looks like markup is shown as text and never runs', async () => {
   const { context, page } = await open('?website', '#/coin/alpha/obverse');
   await idle(page);

@@ -7,7 +7,7 @@ import { DOMImplementation, DOMParser } from '@xmldom/xmldom';
 import { pick, readCollection, renderProse } from '../../web/kiosk/content.js';
 import { MIN_TOUCH_PX, placement, regionBox } from '../../web/kiosk/hotspots.js';
 import { IdleWatch } from '../../web/kiosk/idle.js';
-import { formatRoute, parseRoute } from '../../web/kiosk/routes.js';
+import { formatRoute, parseRoute, samePlace } from '../../web/kiosk/routes.js';
 import { Camera } from '../../web/viewer/camera.js';
 
 const xml = (path) => new DOMParser().parseFromString(readFileSync(new URL(path, import.meta.url), 'utf8'), 'text/xml');
@@ -82,6 +82,14 @@ test('routes round-trip, with language, light and view', () => {
   assert.deepEqual(parseRoute(''), { screen: 'home' });
   assert.deepEqual(parseRoute('#/category/silver'), { screen: 'category', category: 'silver' });
   assert.deepEqual(parseRoute('#/coin/x?light=1,2'), { screen: 'coin', coin: 'x', side: 'obverse' });
+});
+
+test('two routes are the same place whatever their language, light and view', () => {
+  const coin = parseRoute('#/coin/a/obverse?lang=fr&light=0,0,1&view=2,1,1,0');
+  assert.ok(samePlace(coin, parseRoute('#/coin/a/obverse')));
+  assert.ok(!samePlace(coin, parseRoute('#/coin/a/reverse')));
+  assert.ok(!samePlace(coin, parseRoute('#/coin/a/obverse/hotspot/h')));
+  assert.ok(!samePlace(parseRoute('#/category/x'), parseRoute('#/category/y')));
 });
 
 test('hotspot buttons follow the view and are never smaller than a finger', () => {

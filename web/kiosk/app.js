@@ -8,7 +8,7 @@ import { Viewer } from '../viewer/index.js';
 import { pick, readCollection, renderProse } from './content.js';
 import { placement } from './hotspots.js';
 import { IdleWatch } from './idle.js';
-import { formatRoute, parseRoute } from './routes.js';
+import { formatRoute, parseRoute, samePlace } from './routes.js';
 import { languageName, say } from './strings.js';
 
 const SHOW_ME_MS = 1200;
@@ -53,7 +53,8 @@ class App {
     this.mode = mode;
     this.lang = model.defaultLanguage;
     this.route = { screen: 'home' };
-    this.openFace = null; // "coin/side" in the viewer
+    this.openFace = null; // "coin/side" in the viewer, or being opened
+    this.shownFace = null; // "coin/side" once it is open
     this.animation = null;
     document.documentElement.classList.add(`mode-${mode}`);
     this.shell();
@@ -122,6 +123,7 @@ class App {
 
   render(route) {
     this.stopAnimation();
+    clearTimeout(this.remember); // a pending write belongs to the screen being left
     this.lang = this.model.languages.includes(route.lang) ? route.lang : this.model.defaultLanguage;
     document.documentElement.lang = this.lang;
     const known = (route.screen !== 'category' || this.category(route.category))
@@ -252,6 +254,7 @@ class App {
     if (this.openFace !== key) {
       const flipping = this.openFace?.startsWith(`${coin.id}/`);
       this.openFace = key;
+      this.shownFace = null;
       this.hotspotButtons([]);
       if (flipping) await this.turn(90);
       try {
@@ -263,6 +266,7 @@ class App {
         if (flipping) await this.turn(0);
       }
       if (this.openFace !== key) return; // another route came meanwhile
+      this.shownFace = key;
     }
     if (route.view) this.viewer.setView(route.view);
     if (route.light) this.viewer.setLight(...route.light);
@@ -398,10 +402,10 @@ class App {
 
   // --- light and view ---
 
-  /** The light and view, on the screens that show the coin (to carry them into a route). */
+  /** The light and view of the coin on screen (to carry them into a route); none while a face opens. */
   lightAndView() {
-    const showing = ['coin', 'hotspot'].includes(this.route.screen) && this.viewer.camera;
-    return showing ? { light: this.viewer.light, view: this.viewer.view } : {};
+    const showing = ['coin', 'hotspot'].includes(this.route.screen) && this.shownFace === this.openFace;
+    return showing && this.viewer.camera ? { light: this.viewer.light, view: this.viewer.view } : {};
   }
 
   /** Keep the URL's light and view current, so that a link reopens this very view. */
@@ -409,6 +413,10 @@ class App {
     if (!['coin', 'hotspot'].includes(this.route.screen) || this.mode !== 'website') return;
     clearTimeout(this.remember);
     this.remember = setTimeout(() => {
+      // The address may already show another screen whose hashchange has not
+      // been handled yet (back, forward, a link): writing this screen's route
+      // over it would undo that navigation.
+      if (!samePlace(parseRoute(location.hash), this.route)) return;
       this.route = { ...this.route, ...this.lightAndView() };
       history.replaceState(null, '', formatRoute({ ...this.route, lang: this.lang === this.model.defaultLanguage ? undefined : this.lang }));
     }, 250);

@@ -45,6 +45,12 @@ export function formatRoute(route) {
   return `#${path}${query ? `?${query}` : ''}`;
 }
 
+/** Whether two routes show the same screen (language, light and view aside). */
+export function samePlace(a, b) {
+  const place = (r) => formatRoute({ ...r, lang: undefined, light: undefined, view: undefined });
+  return place(a) === place(b);
+}
+
 function numbers(text, count) {
   if (!text) return null;
   const values = text.split(',').map(Number);
