@@ -165,12 +165,15 @@ test('a two-finger pinch zooms about the point between the fingers', async () =>
   await context.close();
 });
 
-test('a missing or corrupt tile leaves its ancestor drawn and raises one error', async () => {
+test('a missing or corrupt tile leaves its ancestor drawn, raises one error, and loads once repaired', async () => {
   const broken = join(work, 'broken.face');
   relume('build', join(work, 'coin'), '--out', broken, '--tile-size', TILE);
   const level = JSON.parse(readFileSync(join(broken, 'info.json'))).relume.levels.at(-1).level;
-  unlinkSync(join(broken, 'plane_0_files', String(level), '3_3.jpg')); // 404
-  writeFileSync(join(broken, 'plane_4_files', String(level), '4_4.jpg'), 'not a jpeg'); // garbage
+  const missing = join(broken, 'plane_0_files', String(level), '3_3.jpg');
+  const corrupt = join(broken, 'plane_4_files', String(level), '4_4.jpg');
+  const good = [readFileSync(missing), readFileSync(corrupt)];
+  unlinkSync(missing); // 404
+  writeFileSync(corrupt, 'not a jpeg'); // garbage
   const brokenServer = await serve(broken);
   try {
     const context = await browser.newContext({ viewport: { width: SIZE, height: SIZE } });
@@ -187,16 +190,24 @@ test('a missing or corrupt tile leaves its ancestor drawn and raises one error',
     });
     await page.goto(brokenServer.url);
     await page.waitForFunction(() => window.viewer?.face);
-    const errors = await page.evaluate(async () => { await window.viewer.whenIdle(); return window.relumeErrors; });
+    // Everything else arrives; the two tiles are retried, so the viewer stalls rather than idles.
+    await page.waitForFunction(() => window.viewer.stalled, null, { timeout: 15000 });
+    const errors = await page.evaluate(() => window.relumeErrors);
     assert.equal(errors.length, 2, JSON.stringify(errors));
     // Relume's levels start at 1x1 px, so a level's index is its number.
     assert.deepEqual(errors.map((e) => e.tile).sort(), [`relight:${level}/3_3`, `relight:${level}/4_4`]);
+    assert.equal(await page.isVisible('.relume-notice'), true);
     const { data } = await canvasPixels(page);
     for (const [x, y] of [[3 * TILE + 16, 3 * TILE + 16], [4 * TILE + 16, 4 * TILE + 16]]) {
       const i = 4 * (y * SIZE + x);
       assert.equal(data[i + 3], 255, `hole at ${x}, ${y}`);
       assert.ok(data[i] + data[i + 1] + data[i + 2] > 30, `black at ${x}, ${y}`);
     }
+    writeFileSync(missing, good[0]);
+    writeFileSync(corrupt, good[1]);
+    await page.evaluate(() => window.viewer.whenIdle()); // within a back-off step (8 s), without input
+    assert.equal(await page.isVisible('.relume-notice'), false);
+    assert.equal((await page.evaluate(() => window.relumeErrors)).length, 2);
     await context.close();
   } finally {
     brokenServer.stop();

@@ -5,6 +5,11 @@
 //   viewer.setLight(x, y[, z]); viewer.setView({zoom, center, rotation});
 //   viewer.setMode('specular', {kd, ks, exponent}); await viewer.whenIdle();
 //
+// Tiles that fail are fetched again until they arrive (see loader.js): the
+// coarser level stays drawn meanwhile, `whenIdle()` waits, and after a few
+// seconds without progress the viewer says that part of the image is still
+// loading ('stalled' event) until the view is complete.
+//
 // Data flows one way: input -> camera and light -> scheduler -> loader ->
 // texture cache -> renderer. A frame is drawn only when something changed.
 
@@ -13,7 +18,7 @@ import { Camera } from './camera.js';
 import { openFace, tileUrl } from './face.js';
 import { Input } from './input.js';
 import { imageUniforms, lightFromDisc, relightUniforms, rotateLight } from './light.js';
-import { TileLoader, fetchImages } from './loader.js';
+import { TileLoader } from './loader.js';
 import { texCoords, tileKey } from './pyramid.js';
 import { MODE_LAYERS, Renderer } from './renderer.js';
 import { drawList, plan } from './scheduler.js';
@@ -22,12 +27,20 @@ const SHADERS = new URL('../shaders/', import.meta.url);
 const DEFAULT_LIGHT = [0.4, 0.4, Math.sqrt(1 - 0.32)];
 export const SPECULAR = { kd: 1.0, ks: 0.35, exponent: 30.0 }; // as relume render's default
 const RADIANS = Math.PI / 180;
+// What the viewer says to a visitor; pages pass their own (translated) words.
+export const WORDS = {
+  stillLoading: 'Part of the image is still loading',
+  cannotShow: 'This image cannot be shown right now.',
+  noWebgl: 'This viewer needs WebGL2, which this browser does not provide.',
+};
 
 export class Viewer {
   /**
    * container: the element to fill. options: {light, mode, cacheBytes
-   * (texture budget, default 256 MB), maxInFlight (tile jobs, default 4),
-   * retries (default 3), indicator (default true)}.
+   * (texture budget, default 256 MB), maxInFlight (tile images, default 12),
+   * backoff ({firstMs, capMs}: retries of failed images, default 500 ms
+   * doubling to 8 s), stallMs (no progress for this long is a stall, default
+   * 4000), indicator (default true), words (see WORDS)}.
    */
   constructor(container, options = {}) {
     this.options = options;
@@ -40,11 +53,15 @@ export class Viewer {
     this.objectLight = normalise(options.light ?? DEFAULT_LIGHT);
     this.frameRequested = false;
     this.idleWaiters = [];
+    this.words = { ...WORDS, ...options.words };
+    this.stalled = false;
     this.build();
     this.resize();
     this.input = new Input(container, this.actions());
     this.observer = new ResizeObserver(() => this.resize());
     this.observer.observe(container);
+    this.onOnline = () => this.loader?.nudge({ force: true });
+    addEventListener('online', this.onOnline);
   }
 
   build() {
@@ -60,22 +77,33 @@ export class Viewer {
     }
     this.message = element('div', 'relume-message', this.container);
     this.message.setAttribute('role', 'status');
+    this.notice = element('div', 'relume-notice', this.container);
+    this.notice.setAttribute('role', 'status');
+    this.notice.hidden = true;
   }
 
   /** Open the face whose manifest is at `url`; resolves to the face model. */
+  /**
+   * Open the face whose manifest is at `url`; resolves to the face model. On
+   * failure the container says so in the visitor's words, and the promise
+   * rejects (and 'error' reports) with what went wrong technically.
+   */
   async open(url) {
     try {
       this.renderer ??= new Renderer(this.canvas, await loadShaders());
     } catch (e) {
-      this.showMessage(e.message);
+      this.say(e.noWebgl ? 'noWebgl' : 'cannotShow');
       this.emit('error', { message: e.message });
       throw e;
     }
     const face = await openFace(new URL(url, document.baseURI).href, fetchResource).catch((e) => {
+      this.close();
+      this.say('cannotShow');
       this.emit('error', { message: e.message, url });
       throw e;
     });
     this.close();
+    this.say(null);
     this.face = face;
     this.camera = new Camera(face);
     this.cache = new TextureCache(this.options.cacheBytes ?? 256 * 2 ** 20, (key, tex) => {
@@ -84,8 +112,9 @@ export class Viewer {
     });
     this.wakeOnIdle = null; // any wake-up pending belongs to the previous face's loader
     this.loader = new TileLoader({
-      fetchJob: fetchImages, maxInFlight: this.options.maxInFlight ?? 4, retries: this.options.retries ?? 3,
+      maxInFlight: this.options.maxInFlight, backoff: this.options.backoff, stallMs: this.options.stallMs,
       onLoad: (key, bitmaps) => this.loaded(key, bitmaps), onError: (key, error) => this.failed(key, error),
+      onStall: (stalled) => this.stall(stalled),
     });
     this.resize(); // sizes the camera's viewport, then asks for the tiles
     return face;
@@ -95,10 +124,12 @@ export class Viewer {
     this.cache?.clear();
     this.loader?.want([]);
     this.face = null;
+    this.renderer?.draw({ width: this.canvas.width, height: this.canvas.height, items: [] }); // not the last face
   }
 
   destroy() {
     this.close();
+    removeEventListener('online', this.onOnline);
     this.input.destroy();
     this.observer.disconnect();
     this.container.replaceChildren();
@@ -108,10 +139,12 @@ export class Viewer {
     return [...this.objectLight];
   }
 
-  /** Set the object-space light; z defaults to what makes it unit length. */
+  /** Set the object-space light; z defaults to what makes it unit length. Non-finite values are ignored. */
   setLight(x, y, z) {
+    if (![x, y, z ?? 0].every(Number.isFinite)) return; // a NaN light would draw black for good
     this.objectLight = normalise([x, y, z ?? Math.sqrt(Math.max(0, 1 - x * x - y * y))]);
     this.emit('light', { light: this.light });
+    this.loader?.nudge(); // someone is looking: failed tiles are tried again now
     this.redraw();
   }
 
@@ -138,7 +171,11 @@ export class Viewer {
     this.update();
   }
 
-  /** Resolves once every tile the current view needs is drawn (or has failed). */
+  /**
+   * Resolves once every tile the current view needs is drawn. Failing tiles
+   * are retried, so it waits through an outage; `stalled` (and the 'stalled'
+   * event) tells when nothing has arrived for a while.
+   */
   whenIdle() {
     if (this.isIdle()) return Promise.resolve();
     return new Promise((resolve) => this.idleWaiters.push(resolve));
@@ -150,7 +187,11 @@ export class Viewer {
     return new Promise((resolve) => this.canvas.toBlob(resolve, 'image/png'));
   }
 
-  /** Listen to 'light', 'view', 'idle' or 'error'; returns a function that stops listening. */
+  /**
+   * Listen to 'light', 'view', 'idle', 'error' ({message, url} when a face
+   * cannot open; {tile, message} at a tile's first failure, retried since) or
+   * 'stalled' ({stalled}); returns a function that stops listening.
+   */
   on(event, handler) {
     (this.handlers[event] ??= new Set()).add(handler);
     return () => this.handlers[event].delete(handler);
@@ -205,6 +246,7 @@ export class Viewer {
   viewChanged() {
     this.emit('view', { view: this.view });
     this.update();
+    this.loader?.nudge();
   }
 
   resize() {
@@ -251,7 +293,13 @@ export class Viewer {
 
   failed(key, error) {
     this.emit('error', { tile: key, message: String(error?.message ?? error) });
-    this.redraw();
+  }
+
+  stall(stalled) {
+    this.stalled = stalled;
+    this.notice.hidden = !stalled;
+    this.notice.textContent = stalled ? this.words.stillLoading : '';
+    this.emit('stalled', { stalled });
   }
 
   redraw() {
@@ -307,7 +355,6 @@ export class Viewer {
       }
       return;
     }
-    this.message.textContent = '';
     this.emit('idle', {});
     for (const resolve of this.idleWaiters.splice(0)) resolve();
   }
@@ -319,8 +366,22 @@ export class Viewer {
     this.indicatorDot.style.top = `${50 - 50 * y}%`;
   }
 
+  /** Show `text` over the view (null or '' hides it). */
   showMessage(text) {
-    this.message.textContent = text;
+    this.messageKey = null;
+    this.message.textContent = text ?? '';
+  }
+
+  /** Replace some of the words the viewer says (a page's language changed). */
+  setWords(words) {
+    Object.assign(this.words, words);
+    if (this.messageKey) this.say(this.messageKey);
+    if (this.stalled) this.notice.textContent = this.words.stillLoading;
+  }
+
+  say(key) {
+    this.showMessage(key && this.words[key]);
+    this.messageKey = key;
   }
 }
 
@@ -353,7 +414,11 @@ function addStylesheet() {
 let shaders;
 function loadShaders() {
   shaders ??= Promise.all(['tile.vert', 'relight.frag'].map((name) => fetchResource(new URL(name, SHADERS).href, 'text')))
-    .then(([vertex, fragment]) => ({ vertex, fragment }));
+    .then(([vertex, fragment]) => ({ vertex, fragment }))
+    .catch((e) => {
+      shaders = null; // fetched again at the next open: the server may be back
+      throw e;
+    });
   return shaders;
 }
 

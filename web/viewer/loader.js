@@ -1,44 +1,63 @@
 // The loader: fetches and decodes tile images, a bounded number at a time,
-// cancels what the view no longer wants, retries failures with back-off, and
-// reports each tile that stays broken once.
+// cancels what the view no longer wants, and keeps retrying what fails.
 //
-// A job is {key, urls}: one tile of one layer, whose images all load or fail
-// together. `fetchJob(job, signal)` resolves to what the renderer uploads; the
-// default fetches each URL and decodes it off the main thread.
+// A job is {key, urls}: one tile of one layer. Its images are fetched one by
+// one: an image that arrived is kept while a missing one is fetched again, and
+// the job is handed over (onLoad) once every image is there. A failed image is
+// retried after a capped, jittered exponential back-off for as long as the job
+// is wanted: a kiosk whose server or Wi-Fi drops for a while fills in again by
+// itself. `nudge()` brings the retries forward (the visitor moved the view or
+// the light; the browser came back online).
+//
+// Progress: the loader is idle when every wanted job has loaded; it is
+// stalled when it has been busy for `stallMs` without a single image arriving
+// (onStall(true)), until it is idle again (onStall(false)).
+
+export const BACKOFF = { firstMs: 500, capMs: 8000 };
+export const STALL_MS = 4000;
+export const REQUEST_TIMEOUT_MS = 20000; // a connection that hangs frees its slot
 
 export class TileLoader {
   /**
-   * options: fetchJob(job, signal) -> Promise, onLoad(key, result),
-   * onError(key, error), maxInFlight (jobs), retries, backoffMs, wait(ms, signal).
+   * options: fetchImage(url, signal) -> Promise of what the renderer uploads,
+   * onLoad(key, results), onError(key, error) (once per job, at its first
+   * failure), onStall(stalled), maxInFlight (images), backoff {firstMs, capMs},
+   * stallMs, clock {now, setTimeout, clearTimeout}, random () -> [0, 1).
    */
-  constructor(options) {
-    this.fetchJob = options.fetchJob ?? fetchImages;
+  constructor(options = {}) {
+    this.fetchImage = options.fetchImage ?? fetchImage;
     this.onLoad = options.onLoad;
     this.onError = options.onError;
-    this.maxInFlight = options.maxInFlight ?? 4;
-    this.retries = options.retries ?? 3;
-    this.backoffMs = options.backoffMs ?? 200;
-    this.wait = options.wait ?? wait;
-    this.queue = [];
-    this.inFlight = new Map(); // key -> AbortController
-    this.failed = new Set();
+    this.onStall = options.onStall;
+    this.maxInFlight = options.maxInFlight ?? 12;
+    this.backoff = { ...BACKOFF, ...options.backoff };
+    this.stallMs = options.stallMs ?? STALL_MS;
+    this.clock = options.clock ?? { now: () => performance.now(), setTimeout: (f, ms) => setTimeout(f, ms), clearTimeout: (t) => clearTimeout(t) };
+    this.random = options.random ?? Math.random;
+    this.jobs = new Map(); // key -> state of a wanted job not yet loaded, most urgent first
     this.done = new Set();
+    this.inFlight = new Set(); // AbortControllers of running fetches
     this.idleWaiters = [];
+    this.stalled = false;
+    this.lastProgress = 0;
+    this.retryTimer = null;
+    this.stallTimer = null;
   }
 
   /**
-   * The jobs the view needs now, most urgent first. Queued jobs not listed are
-   * dropped, running ones aborted; finished and failed ones are not fetched again.
+   * The jobs the view needs now, most urgent first. Jobs not listed are
+   * dropped (their fetches aborted); loaded ones are not fetched again.
    */
   want(jobs) {
+    const wasIdle = this.idle;
     const keys = new Set(jobs.map((j) => j.key));
-    for (const [key, controller] of this.inFlight) {
-      if (!keys.has(key)) {
-        controller.abort();
-        this.inFlight.delete(key);
-      }
+    for (const [key, state] of this.jobs) if (!keys.has(key)) this.drop(state);
+    const next = new Map();
+    for (const job of jobs) {
+      if (!this.done.has(job.key) && !next.has(job.key)) next.set(job.key, this.jobs.get(job.key) ?? newState(job));
     }
-    this.queue = jobs.filter((j) => !this.done.has(j.key) && !this.failed.has(j.key) && !this.inFlight.has(j.key));
+    this.jobs = next;
+    if (wasIdle && !this.idle) this.lastProgress = this.clock.now(); // a new busy spell
     this.pump();
   }
 
@@ -47,87 +66,151 @@ export class TileLoader {
     this.done.delete(key);
   }
 
-  get idle() {
-    return this.queue.length === 0 && this.inFlight.size === 0;
+  /**
+   * Retry failed images now rather than at the end of their back-off; unless
+   * `force`, no sooner than the first back-off step after their last failure
+   * (a light dragged at 60 Hz must not become 60 requests a second).
+   */
+  nudge({ force = false } = {}) {
+    for (const state of this.jobs.values()) {
+      state.due = state.due.map((due, i) => (force ? 0 : Math.min(due, state.failedAt[i] + this.backoff.firstMs)));
+    }
+    this.pump();
   }
 
-  /** Resolves when nothing is queued or in flight. */
+  get idle() {
+    return this.jobs.size === 0;
+  }
+
+  /** Resolves when every wanted job has loaded. */
   whenIdle() {
     if (this.idle) return Promise.resolve();
     return new Promise((resolve) => this.idleWaiters.push(resolve));
   }
 
+  /** How many images the wanted jobs still lack. */
+  get missing() {
+    let count = 0;
+    for (const state of this.jobs.values()) count += state.results.filter((r) => r === undefined).length;
+    return count;
+  }
+
+  // --- internals ---
+
   pump() {
-    while (this.inFlight.size < this.maxInFlight && this.queue.length) {
-      const job = this.queue.shift();
-      const controller = new AbortController();
-      this.inFlight.set(job.key, controller);
-      this.run(job, controller);
+    const now = this.clock.now();
+    let nextDue = Infinity;
+    for (const [key, state] of this.jobs) {
+      state.results.forEach((result, i) => {
+        if (result !== undefined || state.controllers[i]) return;
+        if (state.due[i] > now) nextDue = Math.min(nextDue, state.due[i]);
+        else if (this.inFlight.size < this.maxInFlight) this.start(key, state, i);
+      });
     }
+    this.clock.clearTimeout(this.retryTimer);
+    this.retryTimer = nextDue < Infinity ? this.clock.setTimeout(() => this.pump(), nextDue - now) : null;
+    this.watchProgress();
+  }
+
+  start(key, state, i) {
+    const controller = new AbortController();
+    state.controllers[i] = controller;
+    this.inFlight.add(controller);
+    Promise.resolve()
+      .then(() => this.fetchImage(state.urls[i], controller.signal))
+      .then((result) => this.arrived(key, state, i, controller, result), (error) => this.failed(key, state, i, controller, error));
+  }
+
+  arrived(key, state, i, controller, result) {
+    if (!this.settle(state, i, controller)) return release([result]);
+    state.results[i] = result;
+    this.lastProgress = this.clock.now();
+    if (state.results.every((r) => r !== undefined)) {
+      this.jobs.delete(key);
+      this.done.add(key);
+      this.onLoad?.(key, state.results);
+    }
+    return this.pump();
+  }
+
+  failed(key, state, i, controller, error) {
+    if (!this.settle(state, i, controller)) return;
+    state.attempts[i] += 1;
+    state.failedAt[i] = this.clock.now();
+    state.due[i] = state.failedAt[i] + this.delay(state.attempts[i]);
+    if (!state.reported) {
+      state.reported = true;
+      this.onError?.(key, error);
+    }
+    this.pump();
+  }
+
+  /** Marks a fetch finished; false when its job was dropped meanwhile. */
+  settle(state, i, controller) {
+    this.inFlight.delete(controller);
+    if (state.controllers[i] !== controller) return false;
+    state.controllers[i] = null;
+    return true;
+  }
+
+  /** The wait before attempt `attempts + 1`: doubling from firstMs to capMs, then jittered to 50-100 %. */
+  delay(attempts) {
+    const { firstMs, capMs } = this.backoff;
+    return Math.min(capMs, firstMs * 2 ** (attempts - 1)) * (0.5 + 0.5 * this.random());
+  }
+
+  drop(state) {
+    for (const controller of state.controllers) {
+      if (!controller) continue;
+      controller.abort();
+      this.inFlight.delete(controller);
+    }
+    state.controllers.fill(null);
+    release(state.results);
+  }
+
+  watchProgress() {
+    this.clock.clearTimeout(this.stallTimer);
+    this.stallTimer = null;
     if (this.idle) {
+      this.setStalled(false);
       for (const resolve of this.idleWaiters.splice(0)) resolve();
+      return;
     }
+    if (this.stalled) return;
+    const left = this.lastProgress + this.stallMs - this.clock.now();
+    if (left <= 0) this.setStalled(true);
+    else this.stallTimer = this.clock.setTimeout(() => this.watchProgress(), left);
   }
 
-  async run(job, controller) {
-    const { signal } = controller;
-    let error;
-    for (let attempt = 0; attempt <= this.retries; attempt++) {
-      try {
-        if (attempt) await this.wait(this.backoffMs * 2 ** (attempt - 1), signal);
-        const result = await this.fetchJob(job, signal);
-        if (signal.aborted) return release(result);
-        this.finish(job.key, controller);
-        this.done.add(job.key);
-        this.onLoad?.(job.key, result);
-        return undefined;
-      } catch (e) {
-        if (signal.aborted) return undefined;
-        error = e;
-      }
-    }
-    this.finish(job.key, controller);
-    this.failed.add(job.key);
-    this.onError?.(job.key, error);
-    return undefined;
-  }
-
-  finish(key, controller) {
-    if (this.inFlight.get(key) === controller) this.inFlight.delete(key);
-    queueMicrotask(() => this.pump());
+  setStalled(stalled) {
+    if (stalled === this.stalled) return;
+    this.stalled = stalled;
+    this.onStall?.(stalled);
   }
 }
 
-/** Fetch and decode every image of a job: an array of ImageBitmaps. */
-export async function fetchImages(job, signal) {
-  const bitmaps = [];
-  try {
-    for (const blob of await Promise.all(job.urls.map((url) => fetchBlob(url, signal)))) {
-      bitmaps.push(await createImageBitmap(blob, { premultiplyAlpha: 'none', colorSpaceConversion: 'none' }));
-    }
-    return bitmaps;
-  } catch (e) {
-    release(bitmaps);
-    throw e;
-  }
+function newState(job) {
+  const n = job.urls.length;
+  return {
+    urls: job.urls, results: new Array(n).fill(undefined), controllers: new Array(n).fill(null),
+    attempts: new Array(n).fill(0), due: new Array(n).fill(0), failedAt: new Array(n).fill(-Infinity), reported: false,
+  };
 }
 
-async function fetchBlob(url, signal) {
-  const response = await fetch(url, { signal });
+/** Fetch and decode one tile image off the main thread: an ImageBitmap. */
+export async function fetchImage(url, signal) {
+  const timeout = AbortSignal.timeout?.(REQUEST_TIMEOUT_MS);
+  const response = await fetch(url, { signal: timeout && AbortSignal.any ? AbortSignal.any([signal, timeout]) : signal });
   if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-  return response.blob();
+  const blob = await response.blob();
+  try {
+    return await createImageBitmap(blob, { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
+  } catch (e) {
+    throw new Error(`${url}: not an image the browser can decode (${e.message})`);
+  }
 }
 
-function release(result) {
-  if (Array.isArray(result)) for (const b of result) b?.close?.();
-}
-
-function wait(ms, signal) {
-  return new Promise((resolve, reject) => {
-    const timer = setTimeout(resolve, ms);
-    signal?.addEventListener('abort', () => {
-      clearTimeout(timer);
-      reject(new Error('aborted'));
-    });
-  });
+function release(results) {
+  if (Array.isArray(results)) for (const r of results) r?.close?.();
 }

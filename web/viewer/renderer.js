@@ -12,7 +12,7 @@ export class Renderer {
   /** canvas: an HTMLCanvasElement; shaders: {vertex, fragment} GLSL ES 3.00 sources. */
   constructor(canvas, shaders) {
     const gl = canvas.getContext('webgl2', { antialias: false, preserveDrawingBuffer: true, premultipliedAlpha: false });
-    if (!gl) throw new Error('This viewer needs WebGL2, which this browser does not provide.');
+    if (!gl) throw Object.assign(new Error('This viewer needs WebGL2, which this browser does not provide.'), { noWebgl: true });
     this.gl = gl;
     this.program = link(gl, shaders.vertex, shaders.fragment);
     this.uniforms = locations(gl, this.program);
