@@ -54,8 +54,13 @@ export class Camera {
     return { zoom, center, rotation };
   }
 
+  /** Change any of {zoom, center, rotation}; values that are not finite numbers keep the current ones. */
   set(view) {
-    this.view = this.limit({ ...this.view, ...view });
+    const next = { ...this.view };
+    if (Number.isFinite(view.zoom)) next.zoom = view.zoom;
+    if (Number.isFinite(view.rotation)) next.rotation = view.rotation;
+    if (Array.isArray(view.center) && view.center.length === 2 && view.center.every(Number.isFinite)) next.center = [...view.center];
+    this.view = this.limit(next);
     return this.view;
   }
 

@@ -5,7 +5,11 @@
 // overlap, format, levels (coarse first), layers: {name: {images, scale, bias,
 // stored}}} where a plane's value is byte / 255 * scale + bias; `stored` lists
 // the indices of the images that have tiles (the others carry nothing and are
-// constants: scale 0).
+// constants: scale 0). Every field is checked first (checks.js). `revision`,
+// when the manifest has one, versions every tile URL (?v=): a server may cache
+// tiles for good, and a rebuilt face is never served stale.
+
+import { checkOpenlime, checkRelume } from './checks.js';
 
 // OpenLIME's viewer clamps the HSH zenith at pi/2 - 0.15: its faces are shown so.
 export const OPENLIME_THETA_MAX = Math.PI / 2 - 0.15;
@@ -18,13 +22,15 @@ const PTM_STORAGE = [5, 3, 4, 0, 2, 1];
 export async function openFace(url, load) {
   const manifest = url.endsWith('.json') ? url : `${url.replace(/\/?$/, '/')}info.json`;
   const base = manifest.slice(0, manifest.lastIndexOf('/') + 1);
+  const file = manifest.split(/[?#]/)[0].split('/').pop(); // messages name the file, as a curator sees it
   const info = await load(manifest, 'json');
-  if (info.relume) return relumeFace(base, info);
-  const dzi = parseDzi(await load(`${base}plane_0.dzi`, 'text'), `${base}plane_0.dzi`);
-  return openlimeFace(base, info, dzi);
+  if (info?.relume !== undefined) return relumeFace(base, info, file);
+  const dzi = parseDzi(await load(`${base}plane_0.dzi`, 'text'), 'plane_0.dzi');
+  return openlimeFace(base, info, dzi, file);
 }
 
-export function relumeFace(base, info) {
+export function relumeFace(base, info, file = 'info.json') {
+  checkRelume(info, file);
   const r = info.relume;
   const layers = {};
   for (const [name, spec] of Object.entries(r.layers)) {
@@ -36,11 +42,12 @@ export function relumeFace(base, info) {
   return {
     base, width: info.width, height: info.height, format: info.format,
     basis: r.basis, storage: r.storage, colorspace: info.colorspace, thetaMax: r.theta_max,
-    tileSize: r.tile_size, overlap: r.overlap, levels, layers,
+    tileSize: r.tile_size, overlap: r.overlap, levels, layers, revision: r.revision,
   };
 }
 
-export function openlimeFace(base, info, dzi) {
+export function openlimeFace(base, info, dzi, file = 'info.json') {
+  checkOpenlime(info, dzi, file);
   const nplanes = info.nplanes;
   const basis = openlimeBasis(info);
   const { scale: s, bias: b } = info.materials[0];
@@ -82,20 +89,25 @@ function level(number, width, height, tileSize, tiles) {
   return { number, width, height, cols, rows, present };
 }
 
-/** {format, overlap, tileSize, width, height} of a Deep Zoom descriptor. */
+/**
+ * {format, overlap, tileSize, width, height} of a Deep Zoom descriptor:
+ * numbers where the attributes are whole numbers, else their text (for
+ * checkOpenlime to name).
+ */
 export function parseDzi(text, name = 'descriptor') {
   const attr = (key) => {
-    const m = text.match(new RegExp(`${key}="([^"]+)"`));
+    const m = String(text).match(new RegExp(`${key}="([^"]*)"`));
     if (!m) throw new Error(`${name}: Deep Zoom descriptor lacks ${key}`);
     return m[1];
   };
+  const whole = (key) => (/^\d{1,9}$/.test(attr(key)) ? Number(attr(key)) : attr(key));
   return {
-    format: attr('Format'), overlap: Number(attr('Overlap')), tileSize: Number(attr('TileSize')),
-    width: Number(attr('Width')), height: Number(attr('Height')),
+    format: attr('Format'), overlap: whole('Overlap'), tileSize: whole('TileSize'), width: whole('Width'), height: whole('Height'),
   };
 }
 
-/** URL of one tile image. */
+/** URL of one tile image (versioned by the face's revision, when it has one). */
 export function tileUrl(face, image, number, col, row) {
-  return `${face.base}${image}_files/${number}/${col}_${row}.${face.format}`;
+  const url = `${face.base}${image}_files/${number}/${col}_${row}.${face.format}`;
+  return face.revision ? `${url}?v=${face.revision}` : url;
 }

@@ -12,6 +12,7 @@ export function texelSize(face, index) {
  */
 export function chooseLevel(face, devicePixels) {
   const last = face.levels.length - 1;
+  if (Number.isNaN(devicePixels)) return 0; // a broken camera: the coarsest level, never an undefined one
   // Texel size 2^k covers 2^k * devicePixels px; pick k nearest to a 1 px texel.
   const k = Math.round(-Math.log2(Math.max(devicePixels, 1e-9)));
   return Math.max(0, Math.min(last, last - Math.max(0, k)));
@@ -63,6 +64,8 @@ export function visibleTiles(face, index, polygon) {
   const c1 = Math.min(level.cols - 1, Math.floor(Math.max(...xs) / f));
   const r0 = Math.max(0, Math.floor(Math.min(...ys) / f));
   const r1 = Math.min(level.rows - 1, Math.floor(Math.max(...ys) / f));
+  // Non-finite input (a NaN view, a zero tile size) must not become an endless walk.
+  if (![c0, c1, r0, r1].every(Number.isFinite)) return [];
   const out = [];
   for (let row = r0; row <= r1; row++) {
     for (let col = c0; col <= c1; col++) {

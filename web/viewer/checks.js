@@ -1,0 +1,178 @@
+// The manifest's fields, checked before the viewer uses any of them: a face
+// comes from a URL anyone can craft (face.html?face=URL), so a broken or
+// hostile manifest must end in a message naming the field, never in a hung
+// tab (tile_size 0 walked an endless loop), a TypeError or a blank view.
+//
+//   checkRelume(info, 'info.json')                  Relume's manifest
+//   checkOpenlime(info, dzi, 'info.json', 'plane_0.dzi')   Relight/OpenLIME's
+//
+// Each throws Error('FILE: FIELD must be RULE, got VALUE') at the first bad field.
+
+export const MAX_SIDE = 2 ** 20; // px: a face past a million pixels a side is not a coin
+export const FORMATS = ['jpg', 'png', 'webp'];
+export const TERMS = { hsh1: 1, hsh2: 4, hsh3: 9, hsh4: 16, ptm: 6, lptm: 6 };
+const TILE_SIZE = [16, 4096];
+const MAX_OVERLAP = 16;
+const MAX_LEVELS = 32;
+const MAX_IMAGES = 64;
+const MAX_COEFFICIENT = 1e6; // a dequantisation scale or bias past this is garbage
+const NAME = /^[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}$/; // an image's folder name: no slash, no '..'
+const REVISION = /^[0-9a-f]{1,64}$/i;
+
+/** Checks Relume's info.json; returns nothing, throws at the first bad field. */
+export function checkRelume(info, file = 'info.json') {
+  const f = new Fields(file);
+  f.object('the manifest', info);
+  const width = f.whole('width', info.width, 1, MAX_SIDE);
+  const height = f.whole('height', info.height, 1, MAX_SIDE);
+  f.oneOf('format', info.format, FORMATS);
+  const colorspace = f.oneOf('colorspace', info.colorspace, ['rgb', 'lrgb']);
+  const r = f.object('relume', info.relume);
+  const basis = f.oneOf('relume.basis', r.basis, Object.keys(TERMS));
+  const lrgb = basis === 'lptm';
+  if (lrgb !== (colorspace === 'lrgb')) f.fail('colorspace', `${lrgb ? 'lrgb' : 'rgb'} for basis ${basis}`, colorspace);
+  f.permutation('relume.storage', r.storage, TERMS[basis]);
+  f.number('relume.theta_max', r.theta_max, 0.01, Math.PI / 2);
+  const tileSize = f.whole('relume.tile_size', r.tile_size, ...TILE_SIZE);
+  f.whole('relume.overlap', r.overlap, 0, MAX_OVERLAP);
+  if (r.revision !== undefined) f.match('relume.revision', r.revision, REVISION, 'a hex string of 1 to 64 digits');
+  checkLevels(f, r.levels, width, height, tileSize);
+  f.object('relume.layers', r.layers);
+  f.object('relume.layers.relight', r.layers.relight);
+  for (const [name, layer] of Object.entries(r.layers)) checkLayer(f, `relume.layers.${name}`, layer);
+  const images = lrgb ? TERMS[basis] / 3 + 1 : TERMS[basis];
+  f.list('relume.layers.relight.images', r.layers.relight.images, images, images, `images for ${basis}`);
+}
+
+/** Checks Relight/OpenLIME's info.json and the plane_0.dzi read by parseDzi. */
+export function checkOpenlime(info, dzi, file = 'info.json', dziFile = 'plane_0.dzi') {
+  const f = new Fields(file);
+  f.object('the manifest', info);
+  const width = f.whole('width', info.width, 1, MAX_SIDE);
+  const height = f.whole('height', info.height, 1, MAX_SIDE);
+  const type = f.oneOf('type', info.type, ['hsh', 'ptm']);
+  const colorspace = f.oneOf('colorspace', info.colorspace ?? 'rgb', type === 'ptm' ? ['rgb', 'lrgb'] : ['rgb']);
+  const planes = type === 'hsh' ? [3, 12, 27, 48] : [colorspace === 'lrgb' ? 9 : 18];
+  const nplanes = f.oneOf('nplanes', info.nplanes, planes);
+  if (info.format !== undefined) f.oneOf('format', info.format, FORMATS);
+  f.list('materials', info.materials, 1, Infinity, 'materials');
+  const material = f.object('materials[0]', info.materials[0]);
+  for (const key of ['scale', 'bias']) f.numbers(`materials[0].${key}`, material[key], nplanes, Infinity, -MAX_COEFFICIENT, MAX_COEFFICIENT);
+  if (info.lights !== undefined) {
+    const lights = f.numbers('lights', info.lights, 3, 3 * 10000, -2, 2); // unit vectors, give or take rounding
+    if (lights.length % 3) f.fail('lights', 'x, y, z for each light (a multiple of 3 numbers)', lights);
+  }
+  const d = new Fields(dziFile);
+  d.whole('TileSize', dzi.tileSize, ...TILE_SIZE);
+  d.whole('Overlap', dzi.overlap, 0, MAX_OVERLAP);
+  d.oneOf('Width', dzi.width, [width], `${file}'s width`);
+  d.oneOf('Height', dzi.height, [height], `${file}'s height`);
+  d.oneOf('Format', info.format ?? dzi.format, FORMATS);
+}
+
+function checkLevels(f, levels, width, height, tileSize) {
+  f.list('relume.levels', levels, 1, MAX_LEVELS, 'levels');
+  levels.forEach((l, k) => {
+    f.object(`relume.levels[${k}]`, l);
+    f.whole(`relume.levels[${k}].level`, l.level, k ? levels[k - 1].level + 1 : 0, 64);
+  });
+  const finest = levels.at(-1).level;
+  levels.forEach((l, k) => {
+    const at = `relume.levels[${k}]`;
+    const halved = finest - l.level;
+    const w = Math.ceil(width / 2 ** halved);
+    const h = Math.ceil(height / 2 ** halved);
+    f.oneOf(`${at}.width`, l.width, [w], `${w} (the width halved ${halved} times)`);
+    f.oneOf(`${at}.height`, l.height, [h], `${h} (the height halved ${halved} times)`);
+    const cols = Math.ceil(w / tileSize);
+    const rows = Math.ceil(h / tileSize);
+    f.list(`${at}.tiles`, l.tiles, rows, rows, 'rows');
+    l.tiles.forEach((row, j) => {
+      if (typeof row !== 'string' || row.length !== cols || !/^[01]*$/.test(row)) {
+        f.fail(`${at}.tiles[${j}]`, `${cols} characters 0 or 1`, row);
+      }
+    });
+  });
+}
+
+function checkLayer(f, at, layer) {
+  f.object(at, layer);
+  const images = f.list(`${at}.images`, layer.images, 1, MAX_IMAGES, 'images');
+  images.forEach((name, j) => f.match(`${at}.images[${j}]`, name, NAME, 'a plain file name'));
+  for (const key of ['scale', 'bias']) {
+    f.numbers(`${at}.${key}`, layer[key], 3 * images.length, 3 * images.length, -MAX_COEFFICIENT, MAX_COEFFICIENT);
+  }
+  if (layer.constant !== undefined) {
+    f.list(`${at}.constant`, layer.constant, 0, images.length, 'images');
+    layer.constant.forEach((name, j) => f.oneOf(`${at}.constant[${j}]`, name, images, `one of ${at}.images`));
+  }
+}
+
+/** The checks of one file, each naming the field in its message. */
+class Fields {
+  constructor(file) {
+    this.file = file;
+  }
+
+  fail(field, rule, value) {
+    throw new Error(`${this.file}: ${field} must be ${rule}, got ${shown(value)}`);
+  }
+
+  whole(field, value, min, max) {
+    if (!Number.isInteger(value) || value < min || value > max) this.fail(field, `a whole number from ${min} to ${max}`, value);
+    return value;
+  }
+
+  number(field, value, min, max) {
+    if (typeof value !== 'number' || !(value >= min && value <= max)) this.fail(field, `a number from ${min} to ${round(max)}`, value);
+    return value;
+  }
+
+  oneOf(field, value, options, rule = `one of ${options.join(', ')}`) {
+    if (!options.includes(value)) this.fail(field, rule, value);
+    return value;
+  }
+
+  match(field, value, pattern, rule) {
+    if (typeof value !== 'string' || !pattern.test(value)) this.fail(field, rule, value);
+    return value;
+  }
+
+  object(field, value) {
+    if (!value || typeof value !== 'object' || Array.isArray(value)) this.fail(field, 'an object', value);
+    return value;
+  }
+
+  list(field, value, min, max, noun = 'items') {
+    if (!Array.isArray(value) || value.length < min || value.length > max) {
+      const count = min === max ? `${min}` : max === Infinity ? `at least ${min}` : `${min} to ${max}`;
+      this.fail(field, `a list of ${count} ${noun}`, value);
+    }
+    return value;
+  }
+
+  numbers(field, value, min, max, low, high) {
+    this.list(field, value, min, max, 'numbers');
+    value.forEach((v, i) => this.number(`${field}[${i}]`, v, low, high));
+    return value;
+  }
+
+  permutation(field, value, n) {
+    this.list(field, value, n, n, 'term numbers');
+    value.forEach((v, i) => this.whole(`${field}[${i}]`, v, 0, n - 1));
+    if (new Set(value).size !== n) this.fail(field, `each term from 0 to ${n - 1} once`, value);
+  }
+}
+
+/** A value as a message shows it: short, and telling text from numbers. */
+function shown(value) {
+  if (value === undefined) return 'nothing';
+  if (Array.isArray(value)) return `a list of ${value.length}`;
+  if (typeof value === 'string') return JSON.stringify(value.length > 40 ? `${value.slice(0, 40)}…` : value);
+  if (typeof value === 'object' && value) return 'an object';
+  return String(value);
+}
+
+function round(x) {
+  return Number(x.toFixed(4));
+}
