@@ -5,10 +5,12 @@ import { readFileSync } from 'node:fs';
 import { DOMImplementation, DOMParser } from '@xmldom/xmldom';
 
 import { pick, readCollection, renderProse } from '../../web/kiosk/content.js';
-import { MIN_TOUCH_PX, placement, regionBox } from '../../web/kiosk/hotspots.js';
+import { MIN_TOUCH_PX, buttonRect, largestFirst, layerPlace, onScreen, regionBox } from '../../web/kiosk/hotspots.js';
 import { IdleWatch } from '../../web/kiosk/idle.js';
-import { formatRoute, parseRoute, samePlace } from '../../web/kiosk/routes.js';
+import { formatRoute, parseRoute, pathUrl, samePlace } from '../../web/kiosk/routes.js';
+import { showMeAt } from '../../web/kiosk/show-me.js';
 import { Camera } from '../../web/viewer/camera.js';
+import { fakeTimers } from './timers.mjs';
 
 const xml = (path) => new DOMParser().parseFromString(readFileSync(new URL(path, import.meta.url), 'utf8'), 'text/xml');
 const demo = readCollection(xml('../../kiosk-content/demo/collection.xml'));
@@ -95,41 +97,53 @@ test('two routes are the same place whatever their language, light and view', ()
 test('hotspot buttons follow the view and are never smaller than a finger', () => {
   const camera = new Camera({ width: 512, height: 512 });
   camera.setViewport(512, 512);
-  const circle = { kind: 'circle', x: 256, y: 256, r: 80 };
-  assert.deepEqual(placement(circle, camera), { left: 176, top: 176, width: 160, height: 160, rotation: 0 });
   camera.set({ zoom: 2, center: [256, 256], rotation: 30 });
-  const p = placement({ kind: 'rect', x: 300, y: 256, width: 10, height: 4 }, camera);
-  assert.equal(p.width, 20 < MIN_TOUCH_PX ? MIN_TOUCH_PX : 20);
-  assert.equal(p.height, MIN_TOUCH_PX);
-  assert.equal(p.rotation, 30);
-  const [cx, cy] = camera.imageToScreen([305, 258]);
-  assert.ok(Math.abs(p.left + p.width / 2 - cx) < 1e-9 && Math.abs(p.top + p.height / 2 - cy) < 1e-9);
+  const anchor = [200, 180]; // the layer's origin, wherever it was put
+  const { at, rotation } = layerPlace(camera, anchor);
+  const a = (rotation * Math.PI) / 180;
+  const onScreenAt = ([x, y]) => [at[0] + Math.cos(a) * x - Math.sin(a) * y, at[1] + Math.sin(a) * x + Math.cos(a) * y];
+  for (const region of [{ kind: 'rect', x: 300, y: 256, width: 10, height: 4 }, { kind: 'circle', x: 100, y: 400, r: 80 }]) {
+    const box = regionBox(region);
+    const r = buttonRect(box, camera.scale(), anchor);
+    const [cx, cy] = onScreenAt([r.left + r.width / 2, r.top + r.height / 2]);
+    const [ex, ey] = camera.imageToScreen(box.center);
+    assert.ok(Math.hypot(cx - ex, cy - ey) < 1e-9, `${region.kind} at ${cx},${cy}, not ${ex},${ey}`);
+    assert.equal(r.width, Math.max(MIN_TOUCH_PX, box.size[0] * camera.scale()));
+    assert.equal(r.height, Math.max(MIN_TOUCH_PX, box.size[1] * camera.scale()));
+  }
   assert.deepEqual(regionBox({ kind: 'polygon', points: [[0, 0], [10, 0], [10, 30]] }), { center: [5, 15], size: [10, 30] });
 });
 
-/** Timers a test moves by hand. */
-function fakeTimers() {
-  let now = 0;
-  let id = 0;
-  const pending = new Map();
-  const add = (fn, ms, repeat) => { pending.set(++id, { at: now + ms, fn, ms, repeat }); return id; };
-  return {
-    setTimeout: (fn, ms) => add(fn, ms, false), setInterval: (fn, ms) => add(fn, ms, true),
-    clearTimeout: (i) => pending.delete(i), clearInterval: (i) => pending.delete(i),
-    advance(ms) {
-      const end = now + ms;
-      for (;;) {
-        const next = [...pending.entries()].sort((a, b) => a[1].at - b[1].at)[0];
-        if (!next || next[1].at > end) break;
-        const [key, t] = next;
-        now = t.at;
-        if (t.repeat) t.at += t.ms; else pending.delete(key);
-        t.fn();
-      }
-      now = end;
-    },
-  };
-}
+test('a view shows the buttons that meet it, largest first, up to a limit', () => {
+  const boxes = [[10, 10, 4], [50, 50, 30], [90, 90, 8], [500, 500, 100], [12, 88, 8]]
+    .map(([x, y, d]) => ({ center: [x, y], size: [d, d] }));
+  const order = largestFirst(boxes);
+  assert.deepEqual(order, [3, 1, 2, 4, 0]);
+  const view = [[0, 0], [100, 0], [100, 100], [0, 100]];
+  assert.deepEqual(onScreen(boxes, order, view, 1, 10), [1, 2, 4, 0]);
+  assert.deepEqual(onScreen(boxes, order, view, 1, 2), [1, 2]);
+  // A finger-sized button reaches into the view from a centre just outside it.
+  const edge = [{ center: [-10, 50], size: [2, 2] }];
+  assert.deepEqual(onScreen(edge, [0], view, 30, 10), [0]);
+  assert.deepEqual(onScreen(edge, [0], view, 10, 10), []);
+});
+
+test('a content path becomes a URL segment by segment', () => {
+  assert.equal(pathUrl('content/media/a #1 ?50%.svg'), 'content/media/a%20%231%20%3F50%25.svg');
+  assert.equal(pathUrl('faces/münze-obverse/info.json'), 'faces/m%C3%BCnze-obverse/info.json');
+  assert.equal(pathUrl('thumbs/alpha-obverse.png'), 'thumbs/alpha-obverse.png');
+});
+
+test('show me glides from the view to the curator\'s, the shorter way round', () => {
+  const from = { light: [0, 0, 1], view: { zoom: 1, center: [0, 0], rotation: 350 } };
+  const show = { light: [1, 0, 0], zoom: 4, rotation: 10 };
+  assert.deepEqual(showMeAt(from, show, 0), { light: [0, 0, 1], view: from.view });
+  const half = showMeAt(from, show, 0.5);
+  assert.ok(Math.abs(half.view.zoom - 2) < 1e-12 && Math.abs(half.view.rotation - 360) < 1e-12);
+  assert.deepEqual(half.view.center, [0, 0]);
+  const end = showMeAt(from, show, 1);
+  assert.deepEqual([end.light, end.view.zoom, end.view.rotation], [[1, 0, 0], 4, 370]);
+});
 
 test('the idle watch warns, counts down, is cancelled by a touch, and resets at zero', () => {
   const timers = fakeTimers();

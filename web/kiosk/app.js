@@ -6,26 +6,30 @@
 
 import { Viewer } from '../viewer/index.js';
 import { pick, readCollection, renderProse } from './content.js';
-import { placement } from './hotspots.js';
-import { IdleWatch } from './idle.js';
-import { formatRoute, parseRoute, samePlace } from './routes.js';
+import { h } from './dom.js';
+import { KioskMode } from './kiosk-mode.js';
+import { HotspotOverlay } from './overlay.js';
+import { formatRoute, parseRoute, pathUrl, samePlace } from './routes.js';
+import { showMe } from './show-me.js';
 import { languageName, say } from './strings.js';
+import { loadXml } from './xml.js';
 
-const SHOW_ME_MS = 1200;
 // Visitors who ask their system for less motion get the end of each animation at once.
 const reducedMotion = () => matchMedia('(prefers-reduced-motion: reduce)').matches;
 const DEFAULT_LIGHT = [0.4, 0.4, Math.sqrt(1 - 0.32)];
-const ATTRACT_PERIOD_S = 14; // one sweep of the light around the coin
-const ATTRACT_COIN_S = 28; // then the next featured coin
+const REOPEN_MS = [2000, 4000, 8000]; // a face that could not open is tried again, while it is on screen
 
+/** The app in `root`, or null when the collection cannot be read (the page says so; the console says why). */
 export async function start(root, contentUrl = 'content/collection.xml') {
   const params = new URLSearchParams(location.search);
   let model;
   try {
     model = readCollection(await loadXml(contentUrl));
   } catch (e) {
-    root.textContent = `The collection cannot be shown: ${e.message}`;
-    throw e;
+    root.textContent = say(navigator.language.slice(0, 2), 'noCollection');
+    root.classList.add('unavailable');
+    console.error(`Relume: the collection cannot be shown: ${e.message}`);
+    return null;
   }
   const mode = params.has('website') ? 'website' : params.has('kiosk') ? 'kiosk' : model.mode;
   const idle = {
@@ -35,15 +39,6 @@ export async function start(root, contentUrl = 'content/collection.xml') {
   const app = new App(root, model, mode, idle);
   window.relume = app; // for the console and the browser tests
   return app;
-}
-
-async function loadXml(url) {
-  const response = await fetch(url);
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-  const doc = new DOMParser().parseFromString(await response.text(), 'application/xml');
-  const error = doc.querySelector('parsererror');
-  if (error) throw new Error(`${url}: not well-formed XML (${error.textContent.split('\n')[0]})`);
-  return doc;
 }
 
 class App {
@@ -58,11 +53,15 @@ class App {
     this.animation = null;
     document.documentElement.classList.add(`mode-${mode}`);
     this.shell();
-    this.viewer = new Viewer(this.el.viewer, { maxInFlight: 6, light: DEFAULT_LIGHT });
-    this.viewer.on('view', () => { this.placeHotspots(); this.rememberLightAndView(); });
+    this.viewer = new Viewer(this.el.viewer, { light: DEFAULT_LIGHT, words: viewerWords(this.lang) });
+    this.viewer.on('view', () => this.rememberLightAndView());
     this.viewer.on('light', () => this.rememberLightAndView());
-    new ResizeObserver(() => this.placeHotspots()).observe(this.el.viewer);
-    if (mode === 'kiosk') this.kiosk(idle);
+    this.viewer.on('error', (e) => {
+      if (e.tile) console.warn(`Relume: tile ${e.tile} failed, retrying: ${e.message}`);
+      else console.error(`Relume: cannot open ${e.url ?? 'the viewer'}: ${e.message}`);
+    });
+    this.hotspots = new HotspotOverlay(this.viewer, (spot) => this.hotspotButton(spot));
+    if (mode === 'kiosk') this.kiosk = new KioskMode(this, idle);
     addEventListener('hashchange', () => this.render(parseRoute(location.hash)));
     this.render(parseRoute(location.hash));
   }
@@ -124,8 +123,10 @@ class App {
   render(route) {
     this.stopAnimation();
     clearTimeout(this.remember); // a pending write belongs to the screen being left
+    clearTimeout(this.reopen);
     this.lang = this.model.languages.includes(route.lang) ? route.lang : this.model.defaultLanguage;
     document.documentElement.lang = this.lang;
+    this.viewer.setWords(viewerWords(this.lang));
     const known = (route.screen !== 'category' || this.category(route.category))
       && (!route.coin || this.model.coin.get(route.coin))
       && (route.screen !== 'hotspot' || this.model.hotspot.get(route.hotspot));
@@ -235,7 +236,7 @@ class App {
   thumb(coin, side = 'obverse') {
     if (!coin) return null;
     const img = document.createElement('img');
-    img.src = `thumbs/${coin.id}-${side}.png`;
+    img.src = pathUrl(`thumbs/${coin.id}-${side}.png`);
     img.alt = '';
     img.className = 'thumb';
     return img;
@@ -258,19 +259,33 @@ class App {
       this.hotspotButtons([]);
       if (flipping) await this.turn(90);
       try {
-        await this.viewer.open(`faces/${coin.id}-${side}/info.json`);
-      } catch (e) {
-        this.viewer.showMessage(`${this.text(coin.name)}: ${e.message}`);
+        await this.viewer.open(pathUrl(`faces/${coin.id}-${side}/info.json`));
+      } catch {
+        // The viewer says so in the visitor's words (and the console why); try again while on screen.
+        if (this.openFace === key) this.reopenLater(key);
         return;
       } finally {
         if (flipping) await this.turn(0);
       }
       if (this.openFace !== key) return; // another route came meanwhile
       this.shownFace = key;
+      this.reopenAttempts = 0;
     }
     if (route.view) this.viewer.setView(route.view);
     if (route.light) this.viewer.setLight(...route.light);
     this.hotspotButtons(coin.faces[side]?.hotspots ?? []);
+  }
+
+  /** Open the face again after a while (it failed: the server or the network may be back). */
+  reopenLater(key) {
+    const delay = REOPEN_MS[Math.min(this.reopenAttempts ?? 0, REOPEN_MS.length - 1)];
+    this.reopenAttempts = (this.reopenAttempts ?? 0) + 1;
+    clearTimeout(this.reopen);
+    this.reopen = setTimeout(() => {
+      if (this.openFace !== key) return;
+      this.openFace = null;
+      this.render(this.route);
+    }, delay);
   }
 
   turn(degrees) {
@@ -345,7 +360,7 @@ class App {
 
   media(m) {
     const figure = h('figure', '', 'media');
-    const src = `content/${m.src}`;
+    const src = pathUrl(`content/${m.src}`);
     const caption = this.text(m.caption);
     let element;
     if (m.type === 'image') {
@@ -356,7 +371,7 @@ class App {
       element.controls = true;
       if (m.captions) {
         const track = document.createElement('track');
-        Object.assign(track, { kind: 'captions', src: `content/${m.captions}`, srclang: this.lang, default: true });
+        Object.assign(track, { kind: 'captions', src: pathUrl(`content/${m.captions}`), srclang: this.lang, default: true });
         element.appendChild(track);
       }
     }
@@ -375,29 +390,17 @@ class App {
   // --- hotspots on the coin ---
 
   hotspotButtons(spots) {
-    this.spots = spots;
-    this.viewer.overlay.replaceChildren(...spots.map((spot) => {
-      const b = document.createElement('button');
-      b.type = 'button';
-      b.className = `hotspot ${spot.region.kind}`;
-      b.setAttribute('aria-label', this.text(spot.title));
-      b.dataset.hotspot = spot.id;
-      b.onclick = () => this.go({ screen: 'hotspot', coin: spot.coin, side: spot.side, hotspot: spot.id, ...this.lightAndView() });
-      return b;
-    }));
-    this.placeHotspots();
+    this.hotspots.show(spots);
   }
 
-  placeHotspots() {
-    if (!this.spots?.length || !this.viewer.camera) return;
-    const buttons = this.viewer.overlay.children;
-    this.spots.forEach((spot, i) => {
-      const p = placement(spot.region, this.viewer.camera);
-      Object.assign(buttons[i].style, {
-        left: `${p.left}px`, top: `${p.top}px`, width: `${p.width}px`, height: `${p.height}px`,
-        transform: `rotate(${p.rotation}deg)`,
-      });
-    });
+  hotspotButton(spot) {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.className = `hotspot ${spot.region.kind}`;
+    b.setAttribute('aria-label', this.text(spot.title));
+    b.dataset.hotspot = spot.id;
+    b.onclick = () => this.go({ screen: 'hotspot', coin: spot.coin, side: spot.side, hotspot: spot.id, ...this.lightAndView() });
+    return b;
   }
 
   // --- light and view ---
@@ -425,123 +428,18 @@ class App {
   /** Move the light and view to the curator's choice, smoothly. */
   showMe(show) {
     this.stopAnimation();
-    const from = { light: this.viewer.light, view: this.viewer.view };
-    const to = {
-      light: show.light ?? from.light,
-      view: { zoom: show.zoom ?? from.view.zoom, center: show.center ?? from.view.center, rotation: show.rotation ?? from.view.rotation },
-    };
-    const turn = ((((to.view.rotation - from.view.rotation) % 360) + 540) % 360) - 180;
-    const start = performance.now();
-    const step = (now) => {
-      const t = reducedMotion() ? 1 : Math.min(1, (now - start) / SHOW_ME_MS);
-      const e = t < 0.5 ? 2 * t * t : 1 - (-2 * t + 2) ** 2 / 2;
-      const mix = (a, b) => a + (b - a) * e;
-      this.viewer.setView({
-        zoom: from.view.zoom * (to.view.zoom / from.view.zoom) ** e,
-        center: [mix(from.view.center[0], to.view.center[0]), mix(from.view.center[1], to.view.center[1])],
-        rotation: from.view.rotation + turn * e,
-      });
-      this.viewer.setLight(...[0, 1, 2].map((k) => mix(from.light[k], to.light[k])));
-      this.animation = t < 1 ? requestAnimationFrame(step) : null;
-    };
-    this.animation = requestAnimationFrame(step);
+    this.animation = showMe(this.viewer, show, reducedMotion());
   }
 
   stopAnimation() {
-    if (this.animation) cancelAnimationFrame(this.animation);
+    this.animation?.();
     this.animation = null;
-  }
-
-  // --- kiosk mode: no page zoom, selection or menu; idle warning, reset, attract ---
-
-  kiosk(idle) {
-    const stop = (e) => e.preventDefault();
-    document.addEventListener('contextmenu', stop);
-    document.addEventListener('selectstart', stop);
-    document.addEventListener('dragstart', stop);
-    document.addEventListener('wheel', (e) => { if (e.ctrlKey) e.preventDefault(); }, { passive: false });
-    document.addEventListener('keydown', (e) => { if (e.ctrlKey && ['+', '-', '=', '0'].includes(e.key)) e.preventDefault(); });
-    for (const name of ['gesturestart', 'gesturechange']) document.addEventListener(name, stop);
-    const meta = document.querySelector('meta[name=viewport]');
-    meta?.setAttribute('content', 'width=device-width, initial-scale=1, maximum-scale=1, user-scalable=no');
-    this.idle = new IdleWatch({
-      ...idle,
-      onWarn: (left) => this.warn(left),
-      onTick: (left) => this.warn(left),
-      onCancel: () => { this.el.idle.hidden = true; },
-      onReset: () => this.reset(),
-    });
-    for (const name of ['pointerdown', 'keydown', 'wheel']) {
-      document.addEventListener(name, () => this.touched(), { capture: true, passive: true });
-    }
-    this.idle.restart();
-  }
-
-  touched() {
-    if (!this.el.attract.hidden) {
-      this.stopAttract();
-      this.go({ screen: 'home' }, { replace: true });
-      // The touch that wakes the kiosk must not also press what the home screen puts under it.
-      const swallow = (e) => { e.stopPropagation(); e.preventDefault(); };
-      document.addEventListener('click', swallow, { capture: true, once: true });
-      setTimeout(() => document.removeEventListener('click', swallow, { capture: true }), 600);
-    }
-    this.idle.activity();
-  }
-
-  warn(left) {
-    const box = this.el.idle;
-    box.hidden = false;
-    box.replaceChildren(h('h2', say(this.lang, 'idleTitle')), h('p', `${say(this.lang, 'idleBody')} ${left} ${say(this.lang, 'seconds')}`, 'countdown'));
-  }
-
-  /** Back to the start: every state reset, then the attract loop. */
-  reset() {
-    this.el.idle.hidden = true;
-    this.stopAnimation();
-    this.lang = this.model.defaultLanguage;
-    if (this.viewer.camera) this.viewer.setView(this.viewer.camera.home());
-    this.viewer.setLight(...DEFAULT_LIGHT);
-    this.go({ screen: 'home' }, { replace: true });
-    this.attract();
-  }
-
-  attract() {
-    const featured = this.model.featured.filter((id) => this.model.coin.get(id));
-    if (!featured.length) return;
-    const box = this.el.attract;
-    box.hidden = false;
-    box.replaceChildren(h('p', say(this.lang, 'attract'), 'attract-call'));
-    this.root.classList.add('attracting');
-    const begin = performance.now();
-    let shown = -1;
-    const step = (now) => {
-      const s = (now - begin) / 1000;
-      const index = Math.floor(s / ATTRACT_COIN_S) % featured.length;
-      if (index !== shown) {
-        shown = index;
-        this.render({ screen: 'coin', coin: featured[index], side: 'obverse' });
-      }
-      const a = (2 * Math.PI * s) / ATTRACT_PERIOD_S;
-      this.viewer.setLight(0.75 * Math.cos(a), 0.75 * Math.sin(a));
-      this.attracting = requestAnimationFrame(step);
-    };
-    this.attracting = requestAnimationFrame(step);
-  }
-
-  stopAttract() {
-    cancelAnimationFrame(this.attracting);
-    this.attracting = null;
-    this.el.attract.hidden = true;
-    this.root.classList.remove('attracting');
   }
 }
 
-function h(tag, text = '', className = '') {
-  const e = document.createElement(tag);
-  if (text) e.textContent = text;
-  if (className) e.className = className;
-  return e;
+/** What the viewer says to a visitor, in `lang`. */
+function viewerWords(lang) {
+  return { stillLoading: say(lang, 'stillLoading'), cannotShow: say(lang, 'cannotShow'), noWebgl: say(lang, 'noWebgl') };
 }
 
 function format(value, lang) {

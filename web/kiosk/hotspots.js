@@ -1,4 +1,5 @@
-// Hotspot geometry: where a hotspot's button goes on screen for a view.
+// Hotspot geometry: which hotspots a view shows, and where their buttons go.
+// Pure: the overlay (overlay.js) puts the numbers into the page.
 
 export const MIN_TOUCH_PX = 44; // the smallest target a finger can hit reliably
 
@@ -14,16 +15,50 @@ export function regionBox(region) {
   return { center: [(x0 + x1) / 2, (y0 + y1) / 2], size: [x1 - x0, y1 - y0] };
 }
 
+/** The indices of `boxes`, largest area first (ties in the curator's order). */
+export function largestFirst(boxes) {
+  const area = boxes.map((b) => b.size[0] * b.size[1]);
+  return boxes.map((_, i) => i).sort((a, b) => area[b] - area[a] || a - b);
+}
+
 /**
- * {left, top, width, height, rotation} in CSS pixels of a hotspot's button:
- * the region's box on screen (turned with the view), never smaller than a
- * finger. `camera` maps image to screen pixels (viewer.camera).
+ * Which boxes a view shows: those, in `order`, whose button (the box, at least
+ * `minSize` image px a side) meets the bounding box of `polygon` (the viewport
+ * in image px); at most `max` of them.
  */
-export function placement(region, camera) {
-  const { center, size } = regionBox(region);
-  const [x, y] = camera.imageToScreen(center);
-  const scale = camera.scale();
+export function onScreen(boxes, order, polygon, minSize, max) {
+  const xs = polygon.map((p) => p[0]);
+  const ys = polygon.map((p) => p[1]);
+  const [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)];
+  const out = [];
+  for (const i of order) {
+    if (out.length >= max) break;
+    const { center: [cx, cy], size: [w, h] } = boxes[i];
+    const hw = Math.max(w, minSize) / 2;
+    const hh = Math.max(h, minSize) / 2;
+    if (cx + hw > x0 && cx - hw < x1 && cy + hh > y0 && cy - hh < y1) out.push(i);
+  }
+  return out;
+}
+
+/**
+ * {left, top, width, height} in CSS px of a box's button in the overlay's
+ * layer, whose origin is image point `anchor`: the box at `scale` CSS px per
+ * image px, never smaller than a finger.
+ */
+export function buttonRect({ center, size }, scale, anchor) {
   const width = Math.max(MIN_TOUCH_PX, size[0] * scale);
   const height = Math.max(MIN_TOUCH_PX, size[1] * scale);
-  return { left: x - width / 2, top: y - height / 2, width, height, rotation: camera.view.rotation };
+  const x = (center[0] - anchor[0]) * scale;
+  const y = (center[1] - anchor[1]) * scale;
+  return { left: x - width / 2, top: y - height / 2, width, height };
+}
+
+/**
+ * The layer's place for a view (`camera` as viewer.camera): the layer's origin,
+ * image point `anchor`, goes to screen point `at`, and the layer turns by
+ * `rotation` degrees about it. As a CSS transform: translate(at) rotate(rotation).
+ */
+export function layerPlace(camera, anchor) {
+  return { at: camera.imageToScreen(anchor), rotation: camera.view.rotation };
 }

@@ -51,6 +51,15 @@ export function samePlace(a, b) {
   return place(a) === place(b);
 }
 
+/**
+ * A URL for a path from the content (a media file, a face folder named by a
+ * coin's id): each segment encoded, so that '#', '?', '%', spaces and
+ * non-ASCII letters name the file rather than end or garble the URL.
+ */
+export function pathUrl(path) {
+  return path.split('/').map(encodeURIComponent).join('/');
+}
+
 function numbers(text, count) {
   if (!text) return null;
   const values = text.split(',').map(Number);

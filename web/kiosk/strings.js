@@ -10,6 +10,8 @@ const STRINGS = {
     idleTitle: 'Are you still there?', idleBody: 'Touch the screen to keep exploring. Starting over in',
     seconds: 's', attract: 'Touch to explore', demo: 'Demo content: invented coins rendered by relume synth',
     hint: 'Drag to move the light · pinch to zoom · two fingers to turn', noWebgl: 'This screen cannot show relightable images.',
+    stillLoading: 'Part of the image is still loading', cannotShow: "This coin's image cannot be shown right now.",
+    noCollection: 'The collection cannot be shown right now.',
   },
   fr: {
     language: 'Français', home: 'Accueil', back: 'Retour', categories: 'Collections', coins: 'Monnaies',
@@ -19,6 +21,8 @@ const STRINGS = {
     idleTitle: 'Êtes-vous toujours là\u00a0?', idleBody: "Touchez l'écran pour continuer. Retour à l'accueil dans",
     seconds: 's', attract: 'Touchez pour explorer', demo: 'Contenu de démonstration\u00a0: monnaies inventées, rendues par relume synth',
     hint: 'Glissez pour déplacer la lumière · pincez pour zoomer · deux doigts pour tourner', noWebgl: "Cet écran ne peut pas afficher d'images réilluminables.",
+    stillLoading: "Une partie de l'image est encore en cours de chargement", cannotShow: "L'image de cette monnaie ne peut pas être affichée pour le moment.",
+    noCollection: 'La collection ne peut pas être affichée pour le moment.',
   },
   de: {
     language: 'Deutsch', home: 'Start', back: 'Zurück', categories: 'Sammlungen', coins: 'Münzen',
@@ -28,6 +32,8 @@ const STRINGS = {
     idleTitle: 'Sind Sie noch da?', idleBody: 'Berühren Sie den Bildschirm, um weiterzumachen. Neustart in',
     seconds: 's', attract: 'Berühren zum Entdecken', demo: 'Demo-Inhalt: erfundene Münzen, gerendert mit relume synth',
     hint: 'Ziehen bewegt das Licht · Finger spreizen zoomt · zwei Finger drehen', noWebgl: 'Dieser Bildschirm kann keine Bilder mit beweglichem Licht zeigen.',
+    stillLoading: 'Ein Teil des Bildes wird noch geladen', cannotShow: 'Das Bild dieser Münze kann gerade nicht angezeigt werden.',
+    noCollection: 'Die Sammlung kann gerade nicht angezeigt werden.',
   },
 };
 
