@@ -25,6 +25,15 @@ export function relume(...args) {
   return result.stdout;
 }
 
+/** The test collection (tests/conftest.py's make_collection) in `folder`; returns its XML's path. */
+export function makeCollection(folder) {
+  const made = spawnSync(PYTHON, ['-c',
+    'import sys; sys.path.insert(0, "tests"); from conftest import make_collection; print(make_collection(sys.argv[1]))',
+    folder], { cwd: ROOT, encoding: 'utf8' });
+  if (made.status !== 0) throw new Error(made.stderr);
+  return made.stdout.trim();
+}
+
 export function tempDir(prefix = 'relume-browser-') {
   return mkdtempSync(join(tmpdir(), prefix));
 }

@@ -3,11 +3,10 @@
 
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
 import { rmSync } from 'node:fs';
 import { join } from 'node:path';
 
-import { ROOT, launch, relume, serve, tempDir } from './harness.mjs';
+import { launch, makeCollection, relume, serve, tempDir } from './harness.mjs';
 
 let work;
 let browser;
@@ -15,11 +14,7 @@ let server;
 
 before(async () => {
   work = tempDir('relume-kiosk-');
-  const made = spawnSync(join(ROOT, '.venv/bin/python'), ['-c',
-    'import sys; sys.path.insert(0, "tests"); from conftest import make_collection; print(make_collection(sys.argv[1]))',
-    join(work, 'content')], { cwd: ROOT, encoding: 'utf8' });
-  if (made.status !== 0) throw new Error(made.stderr);
-  relume('site', made.stdout.trim(), '--out', join(work, 'site'));
+  relume('site', makeCollection(join(work, 'content')), '--out', join(work, 'site'));
   browser = await launch();
   server = await serve(join(work, 'site'));
 });
@@ -35,9 +30,24 @@ async function open(query = '', hash = '', options = {}) {
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
+  const csp = watchCsp(page);
   await page.goto(`${server.url}${query}${hash}`);
   await page.waitForFunction(() => window.relume);
-  return { context, page, errors };
+  return { context, page, errors, csp };
+}
+
+export const POLICY = "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "
+  + "media-src 'self' blob:; connect-src 'self'; font-src 'self'; object-src 'none'; base-uri 'self'; form-action 'none'";
+
+/** Content-Security-Policy violations in a page, from its events and its console; call `read()` for the list. */
+function watchCsp(page) {
+  const console = [];
+  page.on('console', (m) => { if (/Content.Security.Policy/i.test(m.text())) console.push(m.text()); });
+  page.addInitScript(() => {
+    window.cspViolations = [];
+    document.addEventListener('securitypolicyviolation', (e) => window.cspViolations.push(`${e.violatedDirective}: ${e.blockedURI}`));
+  });
+  return { read: async () => [...console, ...await page.evaluate(() => window.cspViolations)] };
 }
 
 const idle = (page) => page.evaluate(() => window.relume.viewer.whenIdle());
@@ -45,8 +55,9 @@ const idle = (page) => page.evaluate(() => window.relume.viewer.whenIdle());
 const visible = (page, text) => page.getByText(text, { exact: false }).filter({ visible: true }).first()
   .waitFor({ timeout: 5000 }).then(() => true, () => false);
 
-test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> language, by touch', async () => {
-  const { context, page, errors } = await open('?idle=600', '', { hasTouch: true });
+test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> language, by touch, within the CSP', async () => {
+  const { context, page, errors, csp } = await open('?idle=600', '', { hasTouch: true });
+  assert.equal(await page.getAttribute('meta[http-equiv=Content-Security-Policy]', 'content'), POLICY);
   assert.ok(await visible(page, 'Two coins to test the kiosk.'));
   await page.getByRole('button', { name: /Second room/ }).tap();
   assert.ok(await visible(page, 'Beta coin'));
@@ -59,6 +70,7 @@ test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> l
   await spot.tap();
   assert.ok(await visible(page, 'The middle of the coin.'));
   assert.equal(await page.locator('.story img[alt="A drawing."]').count(), 1);
+  await page.waitForFunction(() => document.querySelector('.story img[alt="A drawing."]').naturalWidth > 0);
   await page.getByRole('button', { name: 'Show me' }).tap();
   await page.waitForTimeout(1600);
   const { light, view } = await page.evaluate(() => ({ light: window.relume.viewer.light, view: window.relume.viewer.view }));
@@ -76,6 +88,27 @@ test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> l
   assert.ok(await visible(page, 'Jahr eins'));
   assert.equal(await page.evaluate(() => document.documentElement.lang), 'de');
   assert.deepEqual(errors, []);
+  assert.deepEqual(await csp.read(), []);
+  // The watch sees what the policy blocks: an inline script, an inline style.
+  await page.evaluate(() => {
+    document.head.appendChild(Object.assign(document.createElement('script'), { textContent: 'window.ran = 1' }));
+    document.head.appendChild(Object.assign(document.createElement('style'), { textContent: 'body { color: red }' }));
+  });
+  await page.waitForFunction(() => window.cspViolations.length >= 2);
+  assert.equal(await page.evaluate(() => window.ran), undefined);
+  await context.close();
+});
+
+test('the face page opens a face of the site within the CSP', async () => {
+  const context = await browser.newContext({ viewport: { width: 400, height: 400 } });
+  const page = await context.newPage();
+  const csp = watchCsp(page);
+  await page.goto(`${server.url}face.html?face=faces/alpha-reverse/info.json`);
+  await page.waitForFunction(() => window.viewer?.face);
+  await page.evaluate(() => window.viewer.whenIdle());
+  assert.equal(await page.getAttribute('meta[http-equiv=Content-Security-Policy]', 'content'), POLICY);
+  assert.equal(await page.evaluate(() => getComputedStyle(document.getElementById('viewer')).position), 'fixed'); // face.css applies
+  assert.deepEqual(await csp.read(), []);
   await context.close();
 });
 

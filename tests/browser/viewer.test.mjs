@@ -214,6 +214,48 @@ test('a missing or corrupt tile leaves its ancestor drawn, raises one error, and
   }
 });
 
+test('a manifest with any numeric field broken shows a message within 2 s, names the field, and the page answers', async () => {
+  const info = JSON.parse(readFileSync(join(face, 'info.json')));
+  const fields = {
+    width: (i, v) => { i.width = v; }, height: (i, v) => { i.height = v; },
+    'relume.tile_size': (i, v) => { i.relume.tile_size = v; }, 'relume.overlap': (i, v) => { i.relume.overlap = v; },
+    'relume.theta_max': (i, v) => { i.relume.theta_max = v; },
+    'relume.levels[3].level': (i, v) => { i.relume.levels[3].level = v; },
+    'relume.levels[7].width': (i, v) => { i.relume.levels[7].width = v; },
+    'relume.layers.relight.scale[2]': (i, v) => { i.relume.layers.relight.scale[2] = v; },
+  };
+  const values = { zero: 0, negative: -5, huge: 1e300, text: '32' };
+  const fine = { 'relume.overlap': ['zero'], 'relume.layers.relight.scale[2]': ['zero', 'negative'] }; // no overlap, a constant plane
+  const context = await browser.newContext({ viewport: { width: 200, height: 200 } });
+  const page = await context.newPage();
+  await page.goto(server.url); // the viewer's modules and shaders in the cache: what follows times the manifest
+  await page.waitForFunction(() => window.viewer?.face);
+  const logged = [];
+  page.on('console', (m) => logged.push(m.text()));
+  let cases = 0;
+  for (const [field, set] of Object.entries(fields)) {
+    for (const [kind, value] of Object.entries(values)) {
+      if (fine[field]?.includes(kind)) continue;
+      const broken = structuredClone(info);
+      set(broken, value);
+      const name = `broken-${cases++}.json`;
+      writeFileSync(join(face, name), JSON.stringify(broken));
+      logged.length = 0;
+      const start = Date.now();
+      await page.goto(`${server.url}?face=face/${name}`, { waitUntil: 'commit' });
+      await page.waitForFunction(() => document.querySelector('.relume-message')?.textContent, null, { timeout: 2000 });
+      assert.ok(Date.now() - start < 2000, `${field} ${kind}: ${Date.now() - start} ms`);
+      assert.equal(await page.textContent('.relume-message'), 'This image cannot be shown right now.');
+      const answer = await Promise.race([page.evaluate(() => 1), new Promise((r) => setTimeout(() => r('no answer'), 1000))]);
+      assert.equal(answer, 1, `${field} ${kind}: the page does not answer`);
+      await page.waitForFunction(() => true); // the console message of the failure has been delivered
+      assert.ok(logged.some((t) => t.includes(`${name}: ${field} must be`)), `${field} ${kind}: ${logged.join(' | ')}`);
+    }
+  }
+  assert.equal(cases, Object.keys(fields).length * 4 - 3);
+  await context.close();
+});
+
 test('without WebGL2 the viewer says so on screen', async () => {
   const context = await browser.newContext({ viewport: { width: SIZE, height: SIZE } });
   const page = await context.newPage();

@@ -144,6 +144,23 @@ test('a nudge retries at once, but no sooner than the first step after the last 
   assert.equal(calls.length, 7);
 });
 
+test('once an image that had failed arrives, the others waiting are retried at once', async () => {
+  const timers = fakeTimers();
+  let outage = true;
+  const { calls, fetchImage } = scriptedFetch(timers, () => outage);
+  const loader = new TileLoader({ fetchImage, clock: timers, random: () => 1 });
+  loader.want(jobs('a')); // a fails at 0, 0.5, 1.5, 3.5 s: next at 7.5 s
+  await run(timers, 2000);
+  loader.want(jobs('a', 'b')); // b fails at 2, 2.5, 3.5, 5.5 s: next at 9.5 s
+  await run(timers, 5000);
+  outage = false;
+  await run(timers, 1000);
+  const last = (url) => calls.filter((c) => c.url === url).at(-1).at;
+  assert.ok(last('a/0.jpg') >= 7500 && last('a/0.jpg') <= 7550, `a retried at ${last('a/0.jpg')} ms`); // 50 ms steps
+  assert.ok(last('b/0.jpg') < 8000, `b retried at ${last('b/0.jpg')} ms, not at 9.5 s`);
+  assert.equal(loader.idle, true);
+});
+
 test('no progress for a while is a stall, reported until the view is complete', async () => {
   const timers = fakeTimers();
   let outage = true;

@@ -7,7 +7,7 @@
 // retried after a capped, jittered exponential back-off for as long as the job
 // is wanted: a kiosk whose server or Wi-Fi drops for a while fills in again by
 // itself. `nudge()` brings the retries forward (the visitor moved the view or
-// the light; the browser came back online).
+// the light; the browser came back online; an image that had failed arrived).
 //
 // Progress: the loader is idle when every wanted job has loaded; it is
 // stalled when it has been busy for `stallMs` without a single image arriving
@@ -72,9 +72,7 @@ export class TileLoader {
    * (a light dragged at 60 Hz must not become 60 requests a second).
    */
   nudge({ force = false } = {}) {
-    for (const state of this.jobs.values()) {
-      state.due = state.due.map((due, i) => (force ? 0 : Math.min(due, state.failedAt[i] + this.backoff.firstMs)));
-    }
+    this.bringForward(force);
     this.pump();
   }
 
@@ -96,6 +94,12 @@ export class TileLoader {
   }
 
   // --- internals ---
+
+  bringForward(force) {
+    for (const state of this.jobs.values()) {
+      state.due = state.due.map((due, i) => (force ? 0 : Math.min(due, state.failedAt[i] + this.backoff.firstMs)));
+    }
+  }
 
   pump() {
     const now = this.clock.now();
@@ -125,6 +129,7 @@ export class TileLoader {
     if (!this.settle(state, i, controller)) return release([result]);
     state.results[i] = result;
     this.lastProgress = this.clock.now();
+    if (state.attempts[i]) this.bringForward(false); // it failed before and came now: the server is back, try the others
     if (state.results.every((r) => r !== undefined)) {
       this.jobs.delete(key);
       this.done.add(key);
