@@ -118,10 +118,20 @@ test('a view shows the buttons that meet it, largest first, up to a limit', () =
   const boxes = [[10, 10, 4], [50, 50, 30], [90, 90, 8], [500, 500, 100], [12, 88, 8]]
     .map(([x, y, d]) => ({ center: [x, y], size: [d, d] }));
   const order = largestFirst(boxes);
-  assert.deepEqual(order, [3, 1, 2, 4, 0]);
+  assert.deepEqual([order[0], order[1], order.at(-1)], [3, 1, 0]);
+  assert.deepEqual(new Set(order.slice(2, 4)), new Set([2, 4])); // the same size
   const view = [[0, 0], [100, 0], [100, 100], [0, 100]];
-  assert.deepEqual(onScreen(boxes, order, view, 1, 10), [1, 2, 4, 0]);
-  assert.deepEqual(onScreen(boxes, order, view, 1, 2), [1, 2]);
+  assert.deepEqual(onScreen(boxes, order, view, 1, 10), order.filter((i) => i !== 3));
+  assert.deepEqual(onScreen(boxes, order, view, 1, 2), order.slice(1, 3));
+  // Of many spots alike, those shown spread over the view, and a small pan keeps most of them.
+  const grid = Array.from({ length: 10000 }, (_, i) => ({ center: [(i % 100) + 0.5, Math.floor(i / 100) + 0.5], size: [0.2, 0.2] }));
+  const spread = largestFirst(grid);
+  const shown = onScreen(grid, spread, view, 1, 400);
+  const quadrants = [0, 0, 0, 0];
+  for (const i of shown) quadrants[(grid[i].center[0] < 50 ? 0 : 1) + (grid[i].center[1] < 50 ? 0 : 2)] += 1;
+  assert.ok(quadrants.every((q) => q > 60), `shown per quadrant: ${quadrants}`);
+  const panned = new Set(onScreen(grid, spread, view.map(([x, y]) => [x + 5, y]), 1, 400));
+  assert.ok(shown.filter((i) => panned.has(i)).length > 300, 'a pan of 5 % keeps most buttons');
   // A finger-sized button reaches into the view from a centre just outside it.
   const edge = [{ center: [-10, 50], size: [2, 2] }];
   assert.deepEqual(onScreen(edge, [0], view, 30, 10), [0]);

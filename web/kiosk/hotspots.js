@@ -15,10 +15,16 @@ export function regionBox(region) {
   return { center: [(x0 + x1) / 2, (y0 + y1) / 2], size: [x1 - x0, y1 - y0] };
 }
 
-/** The indices of `boxes`, largest area first (ties in the curator's order). */
+/**
+ * The indices of `boxes`, largest area first; ties in a scrambled but fixed
+ * order, so that when a view holds more than can be shown, those shown are
+ * spread over it (and a small pan changes few of them) rather than being its
+ * first rows.
+ */
 export function largestFirst(boxes) {
   const area = boxes.map((b) => b.size[0] * b.size[1]);
-  return boxes.map((_, i) => i).sort((a, b) => area[b] - area[a] || a - b);
+  const scrambled = (i) => Math.imul(i + 1, 0x9e3779b1) >>> 0; // Fibonacci hashing: a bijection on 32 bits
+  return boxes.map((_, i) => i).sort((a, b) => area[b] - area[a] || scrambled(a) - scrambled(b));
 }
 
 /**

@@ -75,6 +75,7 @@ export class Viewer {
       this.indicator.setAttribute('aria-hidden', 'true');
       this.indicatorDot = element('div', 'relume-light-dot', this.indicator);
     }
+    this.updateIndicator(); // where the light is before any face draws
     this.message = element('div', 'relume-message', this.container);
     this.message.setAttribute('role', 'status');
     this.notice = element('div', 'relume-notice', this.container);
@@ -190,7 +191,8 @@ export class Viewer {
   /**
    * Listen to 'light', 'view', 'idle', 'error' ({message, url} when a face
    * cannot open; {tile, message} at a tile's first failure, retried since) or
-   * 'stalled' ({stalled}); returns a function that stops listening.
+   * 'stalled' ({stalled, missing: tile images still to come}); returns a
+   * function that stops listening.
    */
   on(event, handler) {
     (this.handlers[event] ??= new Set()).add(handler);
@@ -299,7 +301,7 @@ export class Viewer {
     this.stalled = stalled;
     this.notice.hidden = !stalled;
     this.notice.textContent = stalled ? this.words.stillLoading : '';
-    this.emit('stalled', { stalled });
+    this.emit('stalled', { stalled, missing: this.loader.missing });
   }
 
   redraw() {
@@ -361,7 +363,7 @@ export class Viewer {
 
   updateIndicator() {
     if (!this.indicator) return;
-    const [x, y] = rotateLight(this.objectLight, -(this.camera.view.rotation) * RADIANS);
+    const [x, y] = rotateLight(this.objectLight, -(this.camera?.view.rotation ?? 0) * RADIANS);
     this.indicatorDot.style.left = `${50 + 50 * x}%`;
     this.indicatorDot.style.top = `${50 - 50 * y}%`;
   }
