@@ -3,11 +3,12 @@
 //   node tools/bench-kiosk.mjs SITE [COIN]       time and bytes from opening a coin to its
 //                                                first fully drawn view (SITE from `relume site`
 //                                                or `relume demo`), fresh context per run
-//   node tools/bench-kiosk.mjs --hotspots SITE [CHANGES]
+//   node tools/bench-kiosk.mjs --hotspots SITE [CHANGES [COUNT,...]]
 //                                                main-thread ms per view change (each a pan, a
 //                                                zoom and a turn) on faces with 10, 1,000 and
-//                                                50,000 hotspots (CHANGES of them, default 30);
-//                                                makes SITE first when it does not exist
+//                                                50,000 hotspots (or the COUNTs of them; CHANGES
+//                                                changes each, default 30); makes SITE first
+//                                                when it does not exist
 //
 // The second measures the renderer's main thread (Chrome's TaskDuration
 // metric: script, style, layout, paint: what keeps a kiosk from answering a
@@ -26,8 +27,9 @@ const args = process.argv.slice(2);
 const hotspots = args[0] === '--hotspots';
 const [site, coin = 'aurelia'] = hotspots ? args.slice(1) : args;
 const CHANGES = Number(hotspots && args[2]) || 30;
+const COUNTS = hotspots && args[3] ? args[3].split(',').map(Number) : HOTSPOTS;
 if (!site) {
-  console.error('usage: node tools/bench-kiosk.mjs SITE [COIN] | --hotspots SITE [CHANGES]');
+  console.error('usage: node tools/bench-kiosk.mjs SITE [COIN] | --hotspots SITE [CHANGES [COUNT,...]]');
   process.exit(2);
 }
 if (hotspots && !existsSync(site)) makeHotspotSite(site);
@@ -68,9 +70,9 @@ async function openCoin() {
 }
 
 async function viewChanges() {
-  console.log(`node tools/bench-kiosk.mjs --hotspots ${site} ${CHANGES} (${date}), 1920x1080, ${CHANGES} view changes per face\n`);
+  console.log(`node tools/bench-kiosk.mjs --hotspots ${site} ${CHANGES} ${COUNTS.join(',')} (${date}), 1920x1080\n`);
   console.log('| hotspots on the face | buttons on screen | main-thread ms per view change | of which style and layout |\n|---|---|---|---|');
-  for (const count of HOTSPOTS) {
+  for (const count of COUNTS) {
     const context = await browser.newContext({ viewport: { width: 1920, height: 1080 }, deviceScaleFactor: 1 });
     const page = await context.newPage();
     const cdp = await context.newCDPSession(page);
