@@ -228,6 +228,49 @@ test('a pinch that starts on a hotspot moves the coin, and hotspots stay finger-
   await context.close();
 });
 
+test('a face with 2,000 hotspots: at most 400 finger-sized buttons on the coin and in the list, where their regions are', async () => {
+  const { context, page, errors } = await open('?website', '#/coin/beta/obverse');
+  await idle(page);
+  const frames = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await page.evaluate(() => {
+    const app = window.relume;
+    const spots = Array.from({ length: 2000 }, (_, k) => ({
+      id: `many-${k}`, coin: 'beta', side: 'obverse', region: { kind: 'circle', x: 4 + (k % 45) * 2.7, y: 4 + Math.floor(k / 45) * 2.7, r: 1 },
+      title: new Map([['en', `Spot ${k}`]]), story: new Map(), media: [], show: null,
+    }));
+    app.model.coin.get('beta').faces.obverse.hotspots = spots;
+    for (const spot of spots) app.model.hotspot.set(spot.id, spot);
+    app.render(app.route);
+  });
+  await frames();
+  const state = await page.evaluate(() => {
+    const camera = window.relume.viewer.camera;
+    const buttons = [...document.querySelectorAll('.relume-overlay .hotspot')];
+    const index = (b) => Number(b.dataset.hotspot.slice(5));
+    const misplaced = buttons.filter((b) => {
+      const k = index(b);
+      const [x, y] = camera.imageToScreen([4 + (k % 45) * 2.7, 4 + Math.floor(k / 45) * 2.7]);
+      const r = b.getBoundingClientRect();
+      const v = document.querySelector('.coin-viewer').getBoundingClientRect();
+      return Math.hypot(r.x + r.width / 2 - v.x - x, r.y + r.height / 2 - v.y - y) > 1 || r.width < 44 || r.height < 44;
+    });
+    for (const b of buttons) b.seen = true;
+    return {
+      buttons: buttons.length, misplaced: misplaced.length, ordered: buttons.every((b, i) => i === 0 || index(buttons[i - 1]) < index(b)),
+      listed: document.querySelectorAll('.hotspot-list button').length, more: document.querySelector('.more-hotspots')?.textContent,
+    };
+  });
+  assert.deepEqual(state, { buttons: 400, misplaced: 0, ordered: true, listed: 400, more: 'and 1,600 more on the coin: zoom in to find them' });
+  await page.evaluate(() => window.relume.viewer.setView({ center: [66, 64], rotation: 5 }));
+  await frames();
+  const kept = await page.evaluate(() => [...document.querySelectorAll('.relume-overlay .hotspot')].filter((b) => b.seen).length);
+  assert.ok(kept > 300, `${kept} of 400 buttons kept through a small pan`);
+  await page.locator('.relume-overlay .hotspot').first().click();
+  assert.match(await page.evaluate(() => location.hash), /#\/coin\/beta\/obverse\/hotspot\/many-\d+/);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('a story takes the focus, Escape closes it, and reduced motion skips the animation', async () => {
   const { context, page } = await open('?website', '#/coin/alpha/obverse', { reducedMotion: 'reduce' });
   await idle(page);

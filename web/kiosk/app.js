@@ -8,10 +8,10 @@ import { Viewer } from '../viewer/index.js';
 import { pick, readCollection, renderProse } from './content.js';
 import { h } from './dom.js';
 import { KioskMode } from './kiosk-mode.js';
-import { HotspotOverlay } from './overlay.js';
+import { HotspotOverlay, MAX_BUTTONS } from './overlay.js';
 import { formatRoute, parseRoute, pathUrl, samePlace } from './routes.js';
 import { showMe } from './show-me.js';
-import { languageName, say } from './strings.js';
+import { languageName, say, viewerWords } from './strings.js';
 import { loadXml } from './xml.js';
 
 // Visitors who ask their system for less motion get the end of each animation at once.
@@ -319,7 +319,9 @@ class App {
     if (spots.length) {
       d.appendChild(h('h2', say(this.lang, 'hotspots')));
       const list = h('ul', '', 'hotspot-list');
-      for (const spot of spots) {
+      // A list of tens of thousands would cost every frame (the page's layout walks it); past
+      // the buttons a screen holds, the rest are found by zooming in on the coin.
+      for (const spot of spots.slice(0, MAX_BUTTONS)) {
         const b = h('button', this.text(spot.title));
         b.type = 'button';
         b.onclick = () => this.go({ screen: 'hotspot', coin: coin.id, side, hotspot: spot.id });
@@ -328,6 +330,8 @@ class App {
         list.appendChild(li);
       }
       d.appendChild(list);
+      const more = spots.length - MAX_BUTTONS;
+      if (more > 0) d.appendChild(h('p', say(this.lang, 'moreHotspots').replace('{n}', format(more, this.lang)), 'more-hotspots'));
     }
     d.appendChild(h('p', `${say(this.lang, 'credits')}: ${this.text(coin.credits)}`, 'credits'));
   }
@@ -435,11 +439,6 @@ class App {
     this.animation?.();
     this.animation = null;
   }
-}
-
-/** What the viewer says to a visitor, in `lang`. */
-function viewerWords(lang) {
-  return { stillLoading: say(lang, 'stillLoading'), cannotShow: say(lang, 'cannotShow'), noWebgl: say(lang, 'noWebgl') };
 }
 
 function format(value, lang) {

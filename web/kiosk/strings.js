@@ -11,7 +11,7 @@ const STRINGS = {
     seconds: 's', attract: 'Touch to explore', demo: 'Demo content: invented coins rendered by relume synth',
     hint: 'Drag to move the light · pinch to zoom · two fingers to turn', noWebgl: 'This screen cannot show relightable images.',
     stillLoading: 'Part of the image is still loading', cannotShow: "This coin's image cannot be shown right now.",
-    noCollection: 'The collection cannot be shown right now.',
+    noCollection: 'The collection cannot be shown right now.', moreHotspots: 'and {n} more on the coin: zoom in to find them',
   },
   fr: {
     language: 'Français', home: 'Accueil', back: 'Retour', categories: 'Collections', coins: 'Monnaies',
@@ -22,7 +22,7 @@ const STRINGS = {
     seconds: 's', attract: 'Touchez pour explorer', demo: 'Contenu de démonstration\u00a0: monnaies inventées, rendues par relume synth',
     hint: 'Glissez pour déplacer la lumière · pincez pour zoomer · deux doigts pour tourner', noWebgl: "Cet écran ne peut pas afficher d'images réilluminables.",
     stillLoading: "Une partie de l'image est encore en cours de chargement", cannotShow: "L'image de cette monnaie ne peut pas être affichée pour le moment.",
-    noCollection: 'La collection ne peut pas être affichée pour le moment.',
+    noCollection: 'La collection ne peut pas être affichée pour le moment.', moreHotspots: 'et {n} autres sur la monnaie\u00a0: zoomez pour les trouver',
   },
   de: {
     language: 'Deutsch', home: 'Start', back: 'Zurück', categories: 'Sammlungen', coins: 'Münzen',
@@ -33,7 +33,7 @@ const STRINGS = {
     seconds: 's', attract: 'Berühren zum Entdecken', demo: 'Demo-Inhalt: erfundene Münzen, gerendert mit relume synth',
     hint: 'Ziehen bewegt das Licht · Finger spreizen zoomt · zwei Finger drehen', noWebgl: 'Dieser Bildschirm kann keine Bilder mit beweglichem Licht zeigen.',
     stillLoading: 'Ein Teil des Bildes wird noch geladen', cannotShow: 'Das Bild dieser Münze kann gerade nicht angezeigt werden.',
-    noCollection: 'Die Sammlung kann gerade nicht angezeigt werden.',
+    noCollection: 'Die Sammlung kann gerade nicht angezeigt werden.', moreHotspots: 'und {n} weitere auf der Münze: zum Finden hineinzoomen',
   },
 };
 
@@ -45,4 +45,9 @@ export function say(lang, key) {
 /** The language's own name, for the switch. */
 export function languageName(lang) {
   return STRINGS[lang]?.language ?? lang;
+}
+
+/** What the viewer says to a visitor (its `words` option), in `lang`. */
+export function viewerWords(lang) {
+  return { stillLoading: say(lang, 'stillLoading'), cannotShow: say(lang, 'cannotShow'), noWebgl: say(lang, 'noWebgl') };
 }
