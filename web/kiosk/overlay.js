@@ -7,8 +7,7 @@
 // turn only moves that layer (one CSS transform). A zoom re-sizes the buttons
 // on screen, and only those exist: at most MAX_BUTTONS, the largest regions
 // first (a screen holds a few hundred finger-sized targets at most; the
-// others appear as the visitor zooms in, and every hotspot is listed beside
-// the coin). The work is done once per frame.
+// others appear as the visitor zooms in). The work is done once per frame.
 
 import { buttonRect, largestFirst, layerPlace, MIN_TOUCH_PX, onScreen, regionBox } from './hotspots.js';
 
