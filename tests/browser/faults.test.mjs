@@ -107,7 +107,7 @@ test('after a 5 s outage of every tile, the view completes within 10 s of the se
 });
 
 test('with 30 % of tile requests lost at random, the view completes within 30 s', async (t) => {
-  const { context, page, errors } = await pageWithStalls(512, 512);
+  const { context, page, errors } = await pageWithStalls(512, 512); // 2 px per image px: every tile of the finest level
   const attempts = new Map();
   let refused = 0;
   await page.route(TILES, (route) => {
@@ -121,7 +121,6 @@ test('with 30 % of tile requests lost at random, the view completes within 30 s'
   const start = Date.now();
   await page.goto(`${face.url}`);
   await page.waitForFunction(() => window.viewer?.face);
-  await page.evaluate(() => window.viewer.setView({ zoom: 2, center: [128, 128] })); // the finest level: many tiles
   const done = await completion(page, 30000);
   t.diagnostic(`${attempts.size} tile images, ${refused} requests lost (seed ${SEED}); view complete after ${done - start} ms`);
   assert.ok(refused > 0.2 * attempts.size, `only ${refused} of ${attempts.size} lost`);

@@ -30,7 +30,7 @@ async function open(query = '', hash = '', options = {}) {
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  const csp = watchCsp(page);
+  const csp = await watchCsp(page);
   await page.goto(`${server.url}${query}${hash}`);
   await page.waitForFunction(() => window.relume);
   return { context, page, errors, csp };
@@ -40,10 +40,10 @@ export const POLICY = "default-src 'self'; script-src 'self'; style-src 'self'; 
   + "media-src 'self' blob:; connect-src 'self'; font-src 'self'; object-src 'none'; base-uri 'self'; form-action 'none'";
 
 /** Content-Security-Policy violations in a page, from its events and its console; call `read()` for the list. */
-function watchCsp(page) {
+async function watchCsp(page) {
   const console = [];
   page.on('console', (m) => { if (/Content.Security.Policy/i.test(m.text())) console.push(m.text()); });
-  page.addInitScript(() => {
+  await page.addInitScript(() => {
     window.cspViolations = [];
     document.addEventListener('securitypolicyviolation', (e) => window.cspViolations.push(`${e.violatedDirective}: ${e.blockedURI}`));
   });
@@ -102,7 +102,7 @@ test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> l
 test('the face page opens a face of the site within the CSP', async () => {
   const context = await browser.newContext({ viewport: { width: 400, height: 400 } });
   const page = await context.newPage();
-  const csp = watchCsp(page);
+  const csp = await watchCsp(page);
   await page.goto(`${server.url}face.html?face=faces/alpha-reverse/info.json`);
   await page.waitForFunction(() => window.viewer?.face);
   await page.evaluate(() => window.viewer.whenIdle());
