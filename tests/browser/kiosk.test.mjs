@@ -3,11 +3,10 @@
 
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
 import { rmSync } from 'node:fs';
 import { join } from 'node:path';
 
-import { ROOT, launch, relume, serve, tempDir } from './harness.mjs';
+import { launch, makeCollection, relume, serve, tempDir } from './harness.mjs';
 
 let work;
 let browser;
@@ -15,11 +14,7 @@ let server;
 
 before(async () => {
   work = tempDir('relume-kiosk-');
-  const made = spawnSync(join(ROOT, '.venv/bin/python'), ['-c',
-    'import sys; sys.path.insert(0, "tests"); from conftest import make_collection; print(make_collection(sys.argv[1]))',
-    join(work, 'content')], { cwd: ROOT, encoding: 'utf8' });
-  if (made.status !== 0) throw new Error(made.stderr);
-  relume('site', made.stdout.trim(), '--out', join(work, 'site'));
+  relume('site', makeCollection(join(work, 'content')), '--out', join(work, 'site'));
   browser = await launch();
   server = await serve(join(work, 'site'));
 });
@@ -35,9 +30,24 @@ async function open(query = '', hash = '', options = {}) {
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
+  const csp = await watchCsp(page);
   await page.goto(`${server.url}${query}${hash}`);
   await page.waitForFunction(() => window.relume);
-  return { context, page, errors };
+  return { context, page, errors, csp };
+}
+
+export const POLICY = "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "
+  + "media-src 'self' blob:; connect-src 'self'; font-src 'self'; object-src 'none'; base-uri 'self'; form-action 'none'";
+
+/** Content-Security-Policy violations in a page, from its events and its console; call `read()` for the list. */
+async function watchCsp(page) {
+  const console = [];
+  page.on('console', (m) => { if (/Content.Security.Policy/i.test(m.text())) console.push(m.text()); });
+  await page.addInitScript(() => {
+    window.cspViolations = [];
+    document.addEventListener('securitypolicyviolation', (e) => window.cspViolations.push(`${e.violatedDirective}: ${e.blockedURI}`));
+  });
+  return { read: async () => [...console, ...await page.evaluate(() => window.cspViolations)] };
 }
 
 const idle = (page) => page.evaluate(() => window.relume.viewer.whenIdle());
@@ -45,8 +55,9 @@ const idle = (page) => page.evaluate(() => window.relume.viewer.whenIdle());
 const visible = (page, text) => page.getByText(text, { exact: false }).filter({ visible: true }).first()
   .waitFor({ timeout: 5000 }).then(() => true, () => false);
 
-test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> language, by touch', async () => {
-  const { context, page, errors } = await open('?idle=600', '', { hasTouch: true });
+test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> language, by touch, within the CSP', async () => {
+  const { context, page, errors, csp } = await open('?idle=600', '', { hasTouch: true });
+  assert.equal(await page.getAttribute('meta[http-equiv=Content-Security-Policy]', 'content'), POLICY);
   assert.ok(await visible(page, 'Two coins to test the kiosk.'));
   await page.getByRole('button', { name: /Second room/ }).tap();
   assert.ok(await visible(page, 'Beta coin'));
@@ -59,6 +70,7 @@ test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> l
   await spot.tap();
   assert.ok(await visible(page, 'The middle of the coin.'));
   assert.equal(await page.locator('.story img[alt="A drawing."]').count(), 1);
+  await page.waitForFunction(() => document.querySelector('.story img[alt="A drawing."]').naturalWidth > 0);
   await page.getByRole('button', { name: 'Show me' }).tap();
   await page.waitForTimeout(1600);
   const { light, view } = await page.evaluate(() => ({ light: window.relume.viewer.light, view: window.relume.viewer.view }));
@@ -76,6 +88,27 @@ test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> l
   assert.ok(await visible(page, 'Jahr eins'));
   assert.equal(await page.evaluate(() => document.documentElement.lang), 'de');
   assert.deepEqual(errors, []);
+  assert.deepEqual(await csp.read(), []);
+  // The watch sees what the policy blocks: an inline script, an inline style.
+  await page.evaluate(() => {
+    document.head.appendChild(Object.assign(document.createElement('script'), { textContent: 'window.ran = 1' }));
+    document.head.appendChild(Object.assign(document.createElement('style'), { textContent: 'body { color: red }' }));
+  });
+  await page.waitForFunction(() => window.cspViolations.length >= 2);
+  assert.equal(await page.evaluate(() => window.ran), undefined);
+  await context.close();
+});
+
+test('the face page opens a face of the site within the CSP', async () => {
+  const context = await browser.newContext({ viewport: { width: 400, height: 400 } });
+  const page = await context.newPage();
+  const csp = await watchCsp(page);
+  await page.goto(`${server.url}face.html?face=faces/alpha-reverse/info.json`);
+  await page.waitForFunction(() => window.viewer?.face);
+  await page.evaluate(() => window.viewer.whenIdle());
+  assert.equal(await page.getAttribute('meta[http-equiv=Content-Security-Policy]', 'content'), POLICY);
+  assert.equal(await page.evaluate(() => getComputedStyle(document.getElementById('viewer')).position), 'fixed'); // face.css applies
+  assert.deepEqual(await csp.read(), []);
   await context.close();
 });
 
@@ -138,6 +171,28 @@ test('on the website a deep link restores light and view, and back and forward w
   await context.close();
 });
 
+test('on the website a back press just after the light moved is not undone by the address update', async () => {
+  // The app writes light and view into the address 250 ms after they change;
+  // a back press landing in that window, before its hashchange, was undone.
+  const { context, page, errors } = await open('?website', '#/coin/beta/obverse');
+  await idle(page);
+  for (const delay of [200, 235, 240, 245, 250, 255, 300]) {
+    await page.evaluate(() => { location.hash = '#/coin/beta/obverse/hotspot/beta-poly'; });
+    await page.waitForFunction(() => !document.querySelector('.story').hidden);
+    await page.evaluate((ms) => {
+      window.relume.viewer.setLight(0.1, 0.2);
+      const start = performance.now();
+      while (performance.now() - start < ms); // the write falls due around the back press
+      history.back();
+    }, delay);
+    await page.waitForTimeout(500);
+    const state = await page.evaluate(() => ({ hash: location.hash, story: !document.querySelector('.story').hidden }));
+    assert.deepEqual([state.story, /hotspot/.test(state.hash)], [false, false], `${delay} ms: ${JSON.stringify(state)}`);
+  }
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('curator text that looks like markup is shown as text and never runs', async () => {
   const { context, page } = await open('?website', '#/coin/alpha/obverse');
   await idle(page);
@@ -170,6 +225,49 @@ test('a pinch that starts on a hotspot moves the coin, and hotspots stay finger-
     const size = await b2.boundingBox();
     assert.ok(size.width >= 44 && size.height >= 44, JSON.stringify(size));
   }
+  await context.close();
+});
+
+test('a face with 2,000 hotspots: at most 400 finger-sized buttons on the coin and in the list, where their regions are', async () => {
+  const { context, page, errors } = await open('?website', '#/coin/beta/obverse');
+  await idle(page);
+  const frames = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await page.evaluate(() => {
+    const app = window.relume;
+    const spots = Array.from({ length: 2000 }, (_, k) => ({
+      id: `many-${k}`, coin: 'beta', side: 'obverse', region: { kind: 'circle', x: 4 + (k % 45) * 2.7, y: 4 + Math.floor(k / 45) * 2.7, r: 1 },
+      title: new Map([['en', `Spot ${k}`]]), story: new Map(), media: [], show: null,
+    }));
+    app.model.coin.get('beta').faces.obverse.hotspots = spots;
+    for (const spot of spots) app.model.hotspot.set(spot.id, spot);
+    app.render(app.route);
+  });
+  await frames();
+  const state = await page.evaluate(() => {
+    const camera = window.relume.viewer.camera;
+    const buttons = [...document.querySelectorAll('.relume-overlay .hotspot')];
+    const index = (b) => Number(b.dataset.hotspot.slice(5));
+    const misplaced = buttons.filter((b) => {
+      const k = index(b);
+      const [x, y] = camera.imageToScreen([4 + (k % 45) * 2.7, 4 + Math.floor(k / 45) * 2.7]);
+      const r = b.getBoundingClientRect();
+      const v = document.querySelector('.coin-viewer').getBoundingClientRect();
+      return Math.hypot(r.x + r.width / 2 - v.x - x, r.y + r.height / 2 - v.y - y) > 1 || r.width < 44 || r.height < 44;
+    });
+    for (const b of buttons) b.seen = true;
+    return {
+      buttons: buttons.length, misplaced: misplaced.length, ordered: buttons.every((b, i) => i === 0 || index(buttons[i - 1]) < index(b)),
+      listed: document.querySelectorAll('.hotspot-list button').length, more: document.querySelector('.more-hotspots')?.textContent,
+    };
+  });
+  assert.deepEqual(state, { buttons: 400, misplaced: 0, ordered: true, listed: 400, more: 'and 1,600 more on the coin: zoom in to find them' });
+  await page.evaluate(() => window.relume.viewer.setView({ center: [66, 64], rotation: 5 }));
+  await frames();
+  const kept = await page.evaluate(() => [...document.querySelectorAll('.relume-overlay .hotspot')].filter((b) => b.seen).length);
+  assert.ok(kept > 300, `${kept} of 400 buttons kept through a small pan`);
+  await page.locator('.relume-overlay .hotspot').first().click();
+  assert.match(await page.evaluate(() => location.hash), /#\/coin\/beta\/obverse\/hotspot\/many-\d+/);
+  assert.deepEqual(errors, []);
   await context.close();
 });
 

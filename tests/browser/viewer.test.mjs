@@ -165,12 +165,15 @@ test('a two-finger pinch zooms about the point between the fingers', async () =>
   await context.close();
 });
 
-test('a missing or corrupt tile leaves its ancestor drawn and raises one error', async () => {
+test('a missing or corrupt tile leaves its ancestor drawn, raises one error, and loads once repaired', async () => {
   const broken = join(work, 'broken.face');
   relume('build', join(work, 'coin'), '--out', broken, '--tile-size', TILE);
   const level = JSON.parse(readFileSync(join(broken, 'info.json'))).relume.levels.at(-1).level;
-  unlinkSync(join(broken, 'plane_0_files', String(level), '3_3.jpg')); // 404
-  writeFileSync(join(broken, 'plane_4_files', String(level), '4_4.jpg'), 'not a jpeg'); // garbage
+  const missing = join(broken, 'plane_0_files', String(level), '3_3.jpg');
+  const corrupt = join(broken, 'plane_4_files', String(level), '4_4.jpg');
+  const good = [readFileSync(missing), readFileSync(corrupt)];
+  unlinkSync(missing); // 404
+  writeFileSync(corrupt, 'not a jpeg'); // garbage
   const brokenServer = await serve(broken);
   try {
     const context = await browser.newContext({ viewport: { width: SIZE, height: SIZE } });
@@ -187,20 +190,70 @@ test('a missing or corrupt tile leaves its ancestor drawn and raises one error',
     });
     await page.goto(brokenServer.url);
     await page.waitForFunction(() => window.viewer?.face);
-    const errors = await page.evaluate(async () => { await window.viewer.whenIdle(); return window.relumeErrors; });
+    // Everything else arrives; the two tiles are retried, so the viewer stalls rather than idles.
+    await page.waitForFunction(() => window.viewer.stalled, null, { timeout: 15000 });
+    const errors = await page.evaluate(() => window.relumeErrors);
     assert.equal(errors.length, 2, JSON.stringify(errors));
     // Relume's levels start at 1x1 px, so a level's index is its number.
     assert.deepEqual(errors.map((e) => e.tile).sort(), [`relight:${level}/3_3`, `relight:${level}/4_4`]);
+    assert.equal(await page.isVisible('.relume-notice'), true);
     const { data } = await canvasPixels(page);
     for (const [x, y] of [[3 * TILE + 16, 3 * TILE + 16], [4 * TILE + 16, 4 * TILE + 16]]) {
       const i = 4 * (y * SIZE + x);
       assert.equal(data[i + 3], 255, `hole at ${x}, ${y}`);
       assert.ok(data[i] + data[i + 1] + data[i + 2] > 30, `black at ${x}, ${y}`);
     }
+    writeFileSync(missing, good[0]);
+    writeFileSync(corrupt, good[1]);
+    await page.evaluate(() => window.viewer.whenIdle()); // within a back-off step (8 s), without input
+    assert.equal(await page.isVisible('.relume-notice'), false);
+    assert.equal((await page.evaluate(() => window.relumeErrors)).length, 2);
     await context.close();
   } finally {
     brokenServer.stop();
   }
+});
+
+test('a manifest with any numeric field broken shows a message within 2 s, names the field, and the page answers', async () => {
+  const info = JSON.parse(readFileSync(join(face, 'info.json')));
+  const fields = {
+    width: (i, v) => { i.width = v; }, height: (i, v) => { i.height = v; },
+    'relume.tile_size': (i, v) => { i.relume.tile_size = v; }, 'relume.overlap': (i, v) => { i.relume.overlap = v; },
+    'relume.theta_max': (i, v) => { i.relume.theta_max = v; },
+    'relume.levels[3].level': (i, v) => { i.relume.levels[3].level = v; },
+    'relume.levels[7].width': (i, v) => { i.relume.levels[7].width = v; },
+    'relume.layers.relight.scale[2]': (i, v) => { i.relume.layers.relight.scale[2] = v; },
+  };
+  const values = { zero: 0, negative: -5, huge: 1e300, text: '32' };
+  const fine = { 'relume.overlap': ['zero'], 'relume.layers.relight.scale[2]': ['zero', 'negative'] }; // no overlap, a constant plane
+  const context = await browser.newContext({ viewport: { width: 200, height: 200 } });
+  const page = await context.newPage();
+  await page.goto(server.url); // the viewer's modules and shaders in the cache: what follows times the manifest
+  await page.waitForFunction(() => window.viewer?.face);
+  const logged = [];
+  page.on('console', (m) => logged.push(m.text()));
+  let cases = 0;
+  for (const [field, set] of Object.entries(fields)) {
+    for (const [kind, value] of Object.entries(values)) {
+      if (fine[field]?.includes(kind)) continue;
+      const broken = structuredClone(info);
+      set(broken, value);
+      const name = `broken-${cases++}.json`;
+      writeFileSync(join(face, name), JSON.stringify(broken));
+      logged.length = 0;
+      const start = Date.now();
+      await page.goto(`${server.url}?face=face/${name}`, { waitUntil: 'commit' });
+      await page.waitForFunction(() => document.querySelector('.relume-message')?.textContent, null, { timeout: 2000 });
+      assert.ok(Date.now() - start < 2000, `${field} ${kind}: ${Date.now() - start} ms`);
+      assert.equal(await page.textContent('.relume-message'), 'This image cannot be shown right now.');
+      const answer = await Promise.race([page.evaluate(() => 1), new Promise((r) => setTimeout(() => r('no answer'), 1000))]);
+      assert.equal(answer, 1, `${field} ${kind}: the page does not answer`);
+      await page.waitForFunction(() => true); // the console message of the failure has been delivered
+      assert.ok(logged.some((t) => t.includes(`${name}: ${field} must be`)), `${field} ${kind}: ${logged.join(' | ')}`);
+    }
+  }
+  assert.equal(cases, Object.keys(fields).length * 4 - 3);
+  await context.close();
 });
 
 test('without WebGL2 the viewer says so on screen', async () => {

@@ -45,6 +45,21 @@ export function formatRoute(route) {
   return `#${path}${query ? `?${query}` : ''}`;
 }
 
+/** Whether two routes show the same screen (language, light and view aside). */
+export function samePlace(a, b) {
+  const place = (r) => formatRoute({ ...r, lang: undefined, light: undefined, view: undefined });
+  return place(a) === place(b);
+}
+
+/**
+ * A URL for a path from the content (a media file, a face folder named by a
+ * coin's id): each segment encoded, so that '#', '?', '%', spaces and
+ * non-ASCII letters name the file rather than end or garble the URL.
+ */
+export function pathUrl(path) {
+  return path.split('/').map(encodeURIComponent).join('/');
+}
+
 function numbers(text, count) {
   if (!text) return null;
   const values = text.split(',').map(Number);
