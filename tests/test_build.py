@@ -223,3 +223,15 @@ def test_the_backdrop_in_stored_tiles_keeps_its_colour(tmp_path):
     assert backdrop.sum() > 500
     captured = read_image(lp.paths[3])[..., :3]
     assert np.abs(rgba[..., :3][backdrop] / 255 - captured[backdrop]).max() < 3 / 255
+
+
+def test_the_revision_is_a_digest_of_the_tiles(tmp_path, small_stack):
+    first = build(str(small_stack), str(tmp_path / "a"), Options(tile_size=32))["relume"]["revision"]
+    again = build(str(small_stack), str(tmp_path / "b"), Options(tile_size=32))["relume"]["revision"]
+    other = build(str(small_stack), str(tmp_path / "c"), Options(tile_size=32, basis="hsh2"))["relume"]["revision"]
+    assert len(first) == 16 and int(first, 16) >= 0
+    assert first == again != other
+    from relume.tiles import revision
+    tile = next((tmp_path / "a" / "plane_0_files").rglob("*.jpg"))
+    tile.write_bytes(tile.read_bytes() + b"\0")
+    assert revision(str(tmp_path / "a")) != first

@@ -124,8 +124,10 @@ test('only visible, existing tiles are fetched, and none twice', async () => {
   const info = JSON.parse(readFileSync(join(face, 'info.json')));
   const levels = info.relume.levels;
   const finest = levels[levels.length - 1].level;
+  assert.match(info.relume.revision, /^[0-9a-f]{16}$/);
   for (const url of tiles) {
-    const [, image, level, col, row] = url.match(/\/face\/(\w+)_files\/(\d+)\/(\d+)_(\d+)\.\w+$/);
+    // Every tile URL carries the face's revision, so that servers may cache it for good.
+    const [, image, level, col, row] = url.match(new RegExp(`/face/(\\w+)_files/(\\d+)/(\\d+)_(\\d+)\\.\\w+\\?v=${info.relume.revision}$`));
     const record = levels.find((l) => l.level === Number(level));
     assert.equal(record.tiles[Number(row)][Number(col)], '1', `${url} is not a stored tile`);
     assert.ok(existsSync(join(face, `${image}_files`, level, `${col}_${row}.${info.format}`)));

@@ -19,7 +19,7 @@ export const REQUEST_TIMEOUT_MS = 20000; // a connection that hangs frees its sl
 
 export class TileLoader {
   /**
-   * options: fetchImage(url, signal) -> Promise of what the renderer uploads,
+   * options: fetchImage(url, signal, retry) -> Promise of what the renderer uploads,
    * onLoad(key, results), onError(key, error) (once per job, at its first
    * failure), onStall(stalled), maxInFlight (images), backoff {firstMs, capMs},
    * stallMs, clock {now, setTimeout, clearTimeout}, random () -> [0, 1).
@@ -121,7 +121,7 @@ export class TileLoader {
     state.controllers[i] = controller;
     this.inFlight.add(controller);
     Promise.resolve()
-      .then(() => this.fetchImage(state.urls[i], controller.signal))
+      .then(() => this.fetchImage(state.urls[i], controller.signal, state.attempts[i] > 0))
       .then((result) => this.arrived(key, state, i, controller, result), (error) => this.failed(key, state, i, controller, error));
   }
 
@@ -203,10 +203,16 @@ function newState(job) {
   };
 }
 
-/** Fetch and decode one tile image off the main thread: an ImageBitmap. */
-export async function fetchImage(url, signal) {
+/**
+ * Fetch and decode one tile image off the main thread: an ImageBitmap. A
+ * retry skips the HTTP cache: a versioned tile is cached as immutable, and a
+ * copy that failed to decode must not be served again from there.
+ */
+export async function fetchImage(url, signal, retry = false) {
   const timeout = AbortSignal.timeout?.(REQUEST_TIMEOUT_MS);
-  const response = await fetch(url, { signal: timeout && AbortSignal.any ? AbortSignal.any([signal, timeout]) : signal });
+  const response = await fetch(url, {
+    signal: timeout && AbortSignal.any ? AbortSignal.any([signal, timeout]) : signal, cache: retry ? 'reload' : 'default',
+  });
   if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
   const blob = await response.blob();
   try {
