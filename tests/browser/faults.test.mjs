@@ -139,6 +139,8 @@ test('the kiosk through an outage: the notice in the visitor\'s language, a face
   await page.waitForFunction(() => window.relume?.viewer.face);
   await page.waitForFunction(() => document.querySelector('.relume-notice:not([hidden])'), null, { timeout: 10000 });
   assert.equal(await page.textContent('.relume-notice'), 'Ein Teil des Bildes wird noch geladen');
+  // No tile has come: no hotspot rings over an empty stage.
+  assert.equal(await page.isVisible('.relume-overlay [data-hotspot="alpha-centre"]'), false);
   await page.getByRole('button', { name: 'English' }).click();
   assert.equal(await page.textContent('.relume-notice'), 'Part of the image is still loading');
   // The other coin's manifest cannot be fetched either: the visitor reads why the coin is missing.
@@ -154,6 +156,7 @@ test('the kiosk through an outage: the notice in the visitor\'s language, a face
   await page.waitForFunction(() => window.relume.viewer.face?.base.includes('/faces/beta-obverse/'), null, { timeout: 10000 });
   const done = await completion(page, 10000, true);
   t.diagnostic(`the kiosk reopened the face and completed its view ${done - back} ms after the server came back`);
+  assert.equal(await page.isVisible('.relume-overlay [data-hotspot="beta-poly"]'), true);
   assert.equal(await page.textContent('.relume-message'), '');
   assert.ok(logged.some((l) => /^error: Relume: cannot open .*beta-obverse\/info\.json/.test(l)), logged.join('\n'));
   assert.ok(logged.some((l) => /^warning: Relume: tile relight:\S+ failed, retrying: .*HTTP 503/.test(l)), logged.join('\n'));

@@ -126,6 +126,7 @@ export class Viewer {
     this.loader?.want([]);
     this.face = null;
     this.renderer?.draw({ width: this.canvas.width, height: this.canvas.height, items: [] }); // not the last face
+    this.container.classList.add('relume-empty');
   }
 
   destroy() {
@@ -324,6 +325,8 @@ export class Viewer {
       width: this.canvas.width, height: this.canvas.height, clip: this.camera.clipMatrix(),
       mode: this.mode, shading: this.shading(), items,
     });
+    // Hotspots over a stage with no image on it point at nothing: the overlay waits for the first tile.
+    this.container.classList.toggle('relume-empty', items.length === 0);
     this.updateIndicator();
     this.settle();
   }
