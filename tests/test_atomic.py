@@ -143,3 +143,16 @@ def test_an_export_killed_before_its_rename_leaves_nothing_next_time(small_face,
     assert not out.exists() and len(hidden(tmp_path)) == 1
     assert relume("export", small_face, "-o", out).returncode == 0
     assert out.exists() and hidden(tmp_path) == []
+
+
+@pytest.mark.parametrize("exchange", [True, False], ids=["exchange rename", "two renames"])
+def test_builds_of_the_same_face_at_once_leave_one_whole_face(old_face, small_stack, exchange):
+    env = {**os.environ, **({} if exchange else {"RELUME_NO_EXCHANGE": "1"})}
+    builds = [subprocess.Popen([sys.executable, "-m", "relume", "build", small_stack, "--out", old_face,
+                                "--basis", basis, "--tile-size", "32"], stderr=subprocess.PIPE, text=True, env=env)
+              for basis in ("ptm", "hsh3", "lptm")]
+    for child in builds:
+        _, err = child.communicate(timeout=600)
+        assert child.returncode == 0, err
+    assert basis_of(old_face) in ("ptm", "hsh3", "lptm") and hidden(old_face.parent) == []
+    assert relume("render", old_face, "--light", "0.3", "0.2", "0.9", "-o", old_face.parent.parent / "r.png").returncode == 0

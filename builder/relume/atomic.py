@@ -49,7 +49,11 @@ def folder_beside(out):
         with _reported(out, tmp):
             yield tmp
             os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp made it private
-            _swap(tmp, out)
+            with _signals_held():
+                with _locked(parent):  # no other writer recovers between our renames
+                    replaced = _swap(tmp, out)
+                if replaced:
+                    shutil.rmtree(replaced, ignore_errors=True)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
@@ -111,18 +115,16 @@ def _recover(out):
 
 
 def _swap(tmp, out):
-    """Move the finished folder ``tmp`` to ``out``, then drop the old one."""
-    with _signals_held():
-        if not os.path.lexists(out):
-            os.rename(tmp, out)
-            return
-        if _exchange(tmp, out):
-            shutil.rmtree(tmp, ignore_errors=True)  # tmp now holds the old folder
-            return
-        old = tmp[: -len(".new")] + ".old"
-        os.rename(out, old)
+    """Move the finished folder ``tmp`` to ``out``; returns where the old one now is (None if there was none)."""
+    if not os.path.lexists(out):
         os.rename(tmp, out)
-        shutil.rmtree(old, ignore_errors=True)
+        return None
+    if _exchange(tmp, out):
+        return tmp  # tmp now holds the old folder
+    old = tmp[: -len(".new")] + ".old"
+    os.rename(out, old)
+    os.rename(tmp, out)
+    return old
 
 
 def _exchange(a, b):
