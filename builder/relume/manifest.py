@@ -19,7 +19,6 @@ import numpy as np
 
 from .bases import get_basis, BASES
 from .errors import InputError
-from .pyramid import level_size
 
 DEQUANTISE = "value = byte / 255 * scale + bias"
 # OpenLIME's viewer clamps HSH zenith at pi/2 - 0.15; a face it wrote is shown
@@ -196,16 +195,21 @@ def _read_dzi(path):
             "size": int(found["TileSize"].group(1))}
 
 
+def openlime_levels(width, height, tile_size):
+    """[(width, height)] of a Relight/OpenLIME pyramid's levels, coarse first:
+    they start at the level that fits one tile (not at 1x1 px) and halve,
+    rounding up, from full size. web/viewer/face.js uses the same rule."""
+    finest = max(0, math.ceil(math.log2(max(width, height) / tile_size)))
+    return [[math.ceil(width / 2 ** (finest - n)), math.ceil(height / 2 ** (finest - n))] for n in range(finest + 1)]
+
+
 def _levels_on_disk(folder, image, width, height, size, fmt):
-    """Levels of a pyramid as its folders say; the last folder is full size."""
+    """Levels of a Relight/OpenLIME pyramid, which tiles of each its folders hold."""
     base = os.path.join(folder, image + "_files")
-    numbers = sorted(int(d) for d in os.listdir(base) if d.isdigit()) if os.path.isdir(base) else []
-    if not numbers:
+    if not os.path.isdir(base):
         raise InputError(base, "pyramid has no levels")
     levels = []
-    full = numbers[-1]
-    for n in numbers:
-        w, h = level_size(width, height, n, full + 1)
+    for n, (w, h) in enumerate(openlime_levels(width, height, size)):
         cols, rows = math.ceil(w / size), math.ceil(h / size)
         present = np.array([[os.path.exists(os.path.join(base, str(n), f"{c}_{r}.{fmt}")) for c in range(cols)]
                             for r in range(rows)], bool)
