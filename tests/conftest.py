@@ -9,9 +9,12 @@ DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data"))
 
 
 def shared(*parts):
-    """A path under ../shared/data, skipping the test where it is absent."""
+    """A path under ../shared/data, skipping the test where it is absent;
+    under CI (``CI`` set) a missing path fails the test: a skip there would hide a regression."""
     path = os.path.join(DATA, *parts)
     if not os.path.exists(path):
+        if os.environ.get("CI"):
+            pytest.fail(f"shared test data not present: {path} (CI is set, so this fails rather than skips)")
         pytest.skip(f"shared test data not present: {path}")
     return path
 

@@ -83,17 +83,20 @@ def test_a_live_build_s_folder_is_left_alone(old_face, small_stack):
     assert not live.exists()
 
 
-def test_sigterm_is_an_interrupt(old_face, small_stack):
+@pytest.mark.parametrize("sent", [signal.SIGINT, signal.SIGTERM], ids=["Ctrl-C", "SIGTERM"])
+def test_an_interrupted_build_keeps_the_old_face_and_leaves_nothing(old_face, small_stack, sent):
+    # a shell's background job ignores SIGINT, and a Python started so never raises KeyboardInterrupt
     child = subprocess.Popen([sys.executable, "-m", "relume", "build", small_stack, "--out", old_face,
-                              "--basis", "ptm", "--tile-size", "32"], stderr=subprocess.PIPE, text=True)
+                              "--basis", "ptm", "--tile-size", "32"], stderr=subprocess.PIPE, text=True,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 60
     while not hidden(old_face.parent) and time.monotonic() < deadline and child.poll() is None:
         time.sleep(0.01)
-    child.send_signal(signal.SIGTERM)
+    child.send_signal(sent)
     _, err = child.communicate(timeout=60)
     if child.returncode == 0:
-        pytest.fail("the build finished before SIGTERM reached it")
-    assert child.returncode == 128 + signal.SIGTERM
+        pytest.fail("the build finished before the signal reached it")
+    assert child.returncode == 128 + sent
     assert err.strip().splitlines() == ["relume: interrupted; nothing was written"]
     assert hidden(old_face.parent) == [] and basis_of(old_face) == "hsh2"
 

@@ -9,7 +9,7 @@ import pytest
 from relume.autobasis import BUILD_MARGIN_DB, CANDIDATES, loo_psnr
 from relume.bases import get_basis
 from relume.fit import solver
-from relume.synth import light_directions
+from relume.lights import light_directions
 
 from conftest import relume
 
@@ -67,10 +67,11 @@ def test_an_unreachable_target_warns_once_and_uses_the_best_basis(small_stack, t
 
 
 def test_auto_lowers_the_jpeg_quality_while_the_target_holds(small_stack, tmp_path):
-    fixed = relume("build", small_stack, "--out", tmp_path / "fixed.face", "--basis", "hsh2")
     auto = relume("build", small_stack, "--out", tmp_path / "auto.face", "--basis", "auto", "--target-psnr", 20)
-    assert fixed.returncode == 0 and auto.returncode == 0, fixed.stderr + auto.stderr
+    assert auto.returncode == 0, auto.stderr
     r = manifest(tmp_path / "auto.face")["relume"]
+    fixed = relume("build", small_stack, "--out", tmp_path / "fixed.face", "--basis", r["basis"])
+    assert fixed.returncode == 0, fixed.stderr
     choice = r["basis_choice"]
     assert r["tile_quality"] == choice["jpeg_quality"] < 98
     assert choice["predicted_psnr"] >= 20 + BUILD_MARGIN_DB
@@ -79,8 +80,8 @@ def test_auto_lowers_the_jpeg_quality_while_the_target_holds(small_stack, tmp_pa
     def size(face):
         return sum(f.stat().st_size for f in face.rglob("*.jpg"))
 
-    if r["basis"] == "hsh2":
-        assert size(tmp_path / "auto.face") < size(tmp_path / "fixed.face")
+    # the same basis at the quality auto chose: its tiles are smaller
+    assert size(tmp_path / "auto.face") < size(tmp_path / "fixed.face")
 
 
 def test_coarser_jpeg_costs_more_plane_error(tmp_path):

@@ -5,7 +5,8 @@ import os
 import numpy as np
 import pytest
 
-from relume.bases import BASES, THETA_MAX, get_basis, hsh_angles, reference_vectors
+from relume.bases import BASES, THETA_MAX, get_basis, hsh_angles
+from relume.vectors import vectors
 
 VECTORS = os.path.join(os.path.dirname(__file__), "vectors", "bases.json")
 
@@ -79,12 +80,17 @@ def test_ptm_storage_order_is_what_openlime_evaluates():
     np.testing.assert_allclose(w[list(get_basis("ptm").storage)], [1, lu, lv, lu * lu, lu * lv, lv * lv])
 
 
-def test_committed_vectors_are_current():
-    """The JS and shader tests read this file (python -m relume.bases tests/vectors/bases.json)."""
-    with open(VECTORS) as f:
+@pytest.mark.parametrize("name", sorted(vectors()))
+def test_committed_vectors_are_current(name):
+    """The JS and shader tests read these files (python -m relume.vectors tests/vectors)."""
+    with open(os.path.join(os.path.dirname(VECTORS), name)) as f:
         committed = json.load(f)
-    assert committed == json.loads(json.dumps(reference_vectors()))
-    assert set(committed["bases"]) == set(BASES)
+    assert committed == json.loads(json.dumps(vectors()[name]))
+
+
+def test_vectors_cover_every_basis():
+    with open(VECTORS) as f:
+        assert set(json.load(f)["bases"]) == set(BASES)
 
 
 def test_unknown_basis_is_named():

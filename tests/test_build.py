@@ -77,7 +77,7 @@ def test_every_level_renders_at_its_size(small_face):
 
 
 def test_tile_borders_repeat_their_neighbours(small_face):
-    from relume.tiles import read_tile
+    from relume.imageio import read_tile
     left = read_tile(str(small_face / "plane_0_files" / "7" / "0_1.png"))
     right = read_tile(str(small_face / "plane_0_files" / "7" / "1_1.png"))
     assert left.shape[1] == 33 and right.shape[1] == 34
@@ -231,7 +231,7 @@ def test_the_revision_is_a_digest_of_the_tiles(tmp_path, small_stack):
     other = build(str(small_stack), str(tmp_path / "c"), Options(tile_size=32, basis="hsh2"))["relume"]["revision"]
     assert len(first) == 16 and int(first, 16) >= 0
     assert first == again != other
-    from relume.tiles import revision
+    from relume.deepzoom import revision
     tile = next((tmp_path / "a" / "plane_0_files").rglob("*.jpg"))
     tile.write_bytes(tile.read_bytes() + b"\0")
     assert revision(str(tmp_path / "a")) != first

@@ -192,22 +192,6 @@ def test_capture_tool_paths_with_spaces_build(tmp_path, stack):
     assert result.returncode == 0, result.stderr
 
 
-def test_an_interrupted_build_leaves_nothing_behind(tmp_path, stack, monkeypatch):
-    import relume.build as build_module
-    from relume.build import Options, build
-    build(str(stack), str(tmp_path / "face"), Options(basis="hsh2", tile_size=32))
-
-    def interrupt(*args, **kwargs):
-        raise KeyboardInterrupt
-
-    monkeypatch.setattr(build_module, "_write_levels", interrupt)
-    with pytest.raises(KeyboardInterrupt):
-        build(str(stack), str(tmp_path / "face"), Options(basis="ptm", tile_size=32))
-    assert sorted(os.listdir(tmp_path)) == ["face", "stack"]
-    from relume.manifest import read_face
-    assert read_face(str(tmp_path / "face")).basis.name == "hsh2"
-
-
 def test_demo_builds_the_demo_collection_into_a_site(tmp_path):
     result = relume("demo", "--out", tmp_path / "demo", "--no-serve")
     assert result.returncode == 0, result.stderr

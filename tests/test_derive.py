@@ -4,7 +4,8 @@ import pytest
 from relume.derive import band_surface, colour_albedo, light_table, luminance_bytes, surface, trim_counts
 from relume.encoding import from_linear
 from relume.fit import LUMA
-from relume.synth import light_directions, make_coin, render_coin
+from relume.lights import light_directions
+from relume.synth import make_coin, render_coin
 
 
 def angular_error(a, b, mask):

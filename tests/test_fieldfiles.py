@@ -15,7 +15,7 @@ import pytest
 
 from conftest import assert_refused, relume
 from relume.bases import get_basis
-from relume.coefficients import open_coefficients
+from relume.formats import open_coefficients
 from relume.render import relight, render_coefficients
 from relume.stack import read_image
 

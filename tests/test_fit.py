@@ -5,7 +5,7 @@ from hypothesis import given, settings, strategies as st
 from relume.bases import get_basis
 from relume.fit import CONDITION_LIMIT, LUMA, fit_band, solver
 from relume.render import relight
-from relume.synth import light_directions
+from relume.lights import light_directions
 
 
 def images_from(planes, basis, lights):

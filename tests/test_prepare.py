@@ -180,11 +180,19 @@ def test_prepare_refuses_to_replace_a_folder_that_is_not_a_stack(captures, tmp_p
     assert (tmp_path / "stack" / "notes.txt").read_text() == "mine"
 
 
+def test_synth_with_spheres_takes_its_defaults_from_the_capture_options(tmp_path):
+    assert relume("synth", tmp_path / "photos", "--spheres", "1", "--lights", "1").returncode == 0
+    image = cv2.imread(str(tmp_path / "photos" / f"photo001.{CaptureOptions.format}"))
+    width, height = layout(CaptureOptions.size, 1)[0]
+    assert image.shape[:2] == (height, width)
+
+
 def test_synth_writes_a_capture_session_with_its_truth(tmp_path):
     result = relume("synth", tmp_path / "photos", "--spheres", "2", "--size", "96", "--lights", "4", "--shake", "1")
     assert result.returncode == 0, result.stderr
     names = sorted(os.listdir(tmp_path / "photos"))
-    assert names == ["photo001.png", "photo002.png", "photo003.png", "photo004.png", "truth"]
+    ext = CaptureOptions.format  # the command line's default is the options' own
+    assert names == [f"photo00{k}.{ext}" for k in range(1, 5)] + ["truth"]
     truth = json.loads((tmp_path / "photos" / "truth" / "capture.json").read_text())
     assert len(truth["spheres"]) == 2 and truth["shake"]["dx dy degrees"][0] == [0.0, 0.0, 0.0]
     assert any(any(s) for s in truth["shake"]["dx dy degrees"][1:])

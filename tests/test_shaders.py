@@ -9,7 +9,8 @@ import pytest
 from relume.build import Options, build
 from relume.manifest import read_face
 from relume.render import MODES, SPECULAR, render, shader_uniforms
-from relume.tiles import read_tile, tile_box, tile_path
+from relume.deepzoom import tile_box, tile_path
+from relume.imageio import read_tile
 
 from conftest import ROOT, shared
 

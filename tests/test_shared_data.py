@@ -6,12 +6,21 @@ import os
 import numpy as np
 import pytest
 
-from conftest import relume, shared
+from conftest import assert_refused, relume, shared
 from relume.bases import get_basis
 from relume.bench import accuracy_row
 from relume.manifest import read_face
 from relume.render import render
-from relume.tiles import read_tile
+from relume.imageio import read_tile
+
+
+def test_missing_shared_data_skips_here_and_fails_under_ci(monkeypatch):
+    monkeypatch.delenv("CI", raising=False)
+    with pytest.raises(pytest.skip.Exception):
+        shared("no-such-stack")
+    monkeypatch.setenv("CI", "1")
+    with pytest.raises(pytest.fail.Exception, match="no-such-stack"):
+        shared("no-such-stack")
 
 
 def test_openlime_face_opens_with_its_own_levels_and_dequantisation():
@@ -91,3 +100,13 @@ def test_neuralrti_icon_builds_and_leave_one_out_is_close(tmp_path):
     score = psnr(np.clip(relight(planes, get_basis("hsh3"), full.lights[held]), 0, 1), truth)
     assert score > 25
     assert relume("build", stack, "--out", tmp_path / "face").returncode == 0
+
+
+@pytest.mark.parametrize("mode", ["normals", "specular", "albedo"])
+def test_a_mode_the_openlime_face_has_no_layer_for_is_refused_in_one_line(tmp_path, mode):
+    face = shared("openlime-hsh-sample")
+    out = tmp_path / "x.png"
+    result = relume("render", face, "--light", 0, 0, 1, "-o", out, "--mode", mode)
+    layer = "normals" if mode == "specular" else mode
+    assert_refused(result, face, f"no {layer} layer", f"--mode {mode}")
+    assert not out.exists()

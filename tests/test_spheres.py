@@ -133,7 +133,8 @@ def test_synth_renders_the_dome_setup(tmp_path):
     truth = json.loads((tmp_path / "photos" / "truth" / "capture.json").read_text())
     (cx, cy, r), = truth["spheres"]
     assert truth["sphere_style"] == "black" and r == 20
-    image = cv2.imread(str(tmp_path / "photos" / "photo001.png"), cv2.IMREAD_GRAYSCALE).astype(float)
+    image = cv2.imread(str(tmp_path / "photos" / f"photo001.{CaptureOptions.format}"), cv2.IMREAD_GRAYSCALE)
+    image = image.astype(float)
     yy, xx = np.mgrid[: image.shape[0], : image.shape[1]]
     distance = np.hypot(xx - cx, yy - cy)
     body, backdrop = image[distance < 0.6 * r], image[(distance > 1.2 * r) & (distance < 1.6 * r)]

@@ -13,7 +13,8 @@ from relume.bases import get_basis
 from relume.lights import write_lp
 from relume.manifest import read_face
 from relume.render import read_level, relight, render_float
-from relume.synth import light_directions, write_image
+from relume.lights import light_directions
+from relume.synth import write_frame
 
 from conftest import assert_refused, relume
 
@@ -25,7 +26,7 @@ def write_stack(folder, images, lights, ext="png", bits=8):
     os.makedirs(folder, exist_ok=True)
     names = [f"image {i:03d}.{ext}" for i in range(len(images))]
     for name, image in zip(names, images):
-        write_image(os.path.join(folder, name), image, bits)
+        write_frame(os.path.join(folder, name), image, bits)
     write_lp(os.path.join(folder, "stack.lp"), names, lights)
     return folder
 

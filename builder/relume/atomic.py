@@ -22,8 +22,7 @@ import shutil
 import signal
 import tempfile
 
-from .errors import InputError
-from .imagebytes import image_bytes
+from .errors import OutputError, ReportedError
 
 _AT_FDCWD = -100
 _RENAME_EXCHANGE = 2
@@ -221,15 +220,15 @@ def _reported(out, tmp=None):
     path), never the hidden copy; errors of reading pass through."""
     try:
         yield
-    except InputError as e:
+    except ReportedError as e:
         if tmp and tmp in e.path:
-            raise InputError(e.path.replace(tmp, out), e.message, e.line) from None
+            raise type(e)(e.path.replace(tmp, out), e.message, e.line) from None
         raise
     except OSError as e:
         if tmp and not _about_output(e, tmp):
             raise
         reason = e.strerror or str(e).replace(tmp or out, out)
-        raise InputError(out, f"cannot write ({reason})") from None
+        raise OutputError(out, f"cannot write ({reason})") from None
 
 
 def _about_output(error, tmp):
@@ -243,11 +242,3 @@ def write_file(path, chunks):
         for chunk in chunks:
             f.write(chunk)
 
-
-def write_image(path, pixels):
-    """Write (H, W, C) uint8 or uint16 pixels as the image file ``path`` names (by its suffix)."""
-    try:
-        data = image_bytes(pixels, os.path.splitext(path)[1])
-    except ValueError as e:
-        raise InputError(path, str(e))
-    write_file(path, [data])

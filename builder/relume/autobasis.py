@@ -14,8 +14,9 @@ import numpy as np
 
 from .bases import get_basis
 from .fit import LUMA, colour_ratio, solver
+from .imageio import decoded_type
 from .mask import auto_mask
-from .stack import bands, native_type
+from .stack import bands
 
 # Fewest stored images (bytes) first.
 CANDIDATES = ("hsh1", "lptm", "hsh2", "ptm", "hsh3", "hsh4")
@@ -44,7 +45,7 @@ def choose_basis(stack, target_db, mask=None, candidates=CANDIDATES):
 def sample_stack(stack):
     """(N, h, w, C) float64 samples in [0, 1] on a regular grid of about SAMPLE pixels, and its stride."""
     stride = max(1, math.ceil(math.sqrt(stack.width * stack.height / SAMPLE)))
-    peak = native_type(stack)[2]
+    peak = decoded_type(stack.bits)[1]
     rows = [band[:, (-y0) % stride :: stride, ::stride] / peak for y0, _, band in bands(stack)]
     return np.concatenate(rows, axis=1).astype(np.float64), stride
 

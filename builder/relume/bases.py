@@ -3,7 +3,8 @@
 A basis turns light directions into one weight per term; a face stores, per
 pixel, one coefficient per term (and per colour channel, or a luminance term
 set plus a colour for LRGB). The viewer, ``relume render`` and the shader
-parity tests all take their weights from here (see ``test_vectors``).
+parity tests all take their weights from here (``reference_vectors``, written
+by ``relume.vectors`` into tests/vectors and checked by tests/test_bases.py).
 
 Conventions (shared/design.md): lights are unit vectors, x right, y up, z
 toward the camera. HSH uses theta = acos(lz) clamped to THETA_MAX and
@@ -148,12 +149,3 @@ def reference_vectors():
         },
     }
 
-
-if __name__ == "__main__":
-    # python -m relume.bases tests/vectors/bases.json
-    import json
-    import sys
-
-    with open(sys.argv[1], "w") as f:
-        json.dump(reference_vectors(), f, indent=1)
-        f.write("\n")

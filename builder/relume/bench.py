@@ -36,7 +36,8 @@ from .fit import fit_band, solver
 from .lights import read_lp
 from .manifest import disk_bytes, read_face
 from .render import relight, render_float
-from .stack import bands, native_type, open_stack, read_image
+from .imageio import decoded_type, read_image
+from .stack import bands, open_stack
 from .quantise import image_steps
 from .synth import SynthOptions, synth
 
@@ -73,7 +74,7 @@ def float_fit(stack, basis):
     """Coefficient planes fitted in float64 from the whole stack: (H, W, P)."""
     solve = solver(basis.weights(stack.lights), basis.name)
     solve.matrix = solve.matrix.astype(np.float64)
-    peak = native_type(stack)[2]
+    peak = decoded_type(stack.bits)[1]
     rows = []
     for _, _, band in bands(stack):
         rows.append(fit_band(band, peak, basis, solve)[0])
@@ -118,7 +119,7 @@ def accuracy_row(stack_dir, test_dir, basis_name, fmt, work):
 def fit_seconds(stack, basis):
     """Seconds of the build's fit (solve and ``fit_band``) over bands already decoded."""
     decoded = [band for _, _, band in bands(stack)]
-    peak = native_type(stack)[2]
+    peak = decoded_type(stack.bits)[1]
     start = time.perf_counter()
     solve = solver(basis.weights(stack.lights), basis.name)
     for band in decoded:
@@ -229,7 +230,7 @@ def normals(data, quick, work):
 
 def derived_normals(stack):
     """(H, W, 3) normals of a stack, as ``relume build`` derives them."""
-    peak = native_type(stack)[2]
+    peak = decoded_type(stack.bits)[1]
     return np.concatenate([band_surface(band, peak, stack.encoding, stack.lights)[0] for _, _, band in bands(stack)])
 
 
@@ -346,7 +347,7 @@ def rbf_weights(lights, light, sigma=None):
 
 
 def stack_images(stack):
-    peak = native_type(stack)[2]
+    peak = decoded_type(stack.bits)[1]
     return np.concatenate([band / peak for _, _, band in bands(stack)], axis=1).astype(np.float32)
 
 
@@ -516,7 +517,7 @@ def preparing(quick, work):
 
 def field_files(quick, work):
     """Faces written as .rti and .ptm and read back: round-trip PSNR and bytes."""
-    from .coefficients import open_coefficients
+    from .formats import open_coefficients
     from .export import export
     from .render import render, render_coefficients
 

@@ -17,22 +17,21 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from . import __version__
 from .atomic import folder_beside
 from .autobasis import BUILD_MARGIN_DB, choose_basis
 from .bases import get_basis
-from .coefficients import is_fitted, open_coefficients
 from .errors import InputError
 from .fit import LUMA, solver
-from .manifest import DEQUANTISE, MANIFEST, encode_tiles, openlime_material, write_manifest
+from .formats import is_fitted, open_coefficients
+from .manifest import MANIFEST, face_manifest, write_manifest
 from .mask import auto_mask, file_mask
 from .progress import bar, warn
 from .pyramid import Planes, build_levels, mask_levels
 from .quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
 from .sources import FittedSource, StackSource
 from .stack import open_stack
-from .tiles import (FORMATS, JPEG_QUALITY, OVERLAP, TILE_SIZE, dzi_xml, grid, present, read_tile, revision,
-                    tile_box, tile_path, write_tile)
+from .deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, revision, tile_box, tile_path
+from .imageio import JPEG_QUALITY, read_tile, write_tile
 
 DEFAULT_BASIS = "hsh3"
 SAMPLES = 2**14  # pixels sampled to choose the quantisation ranges
@@ -278,8 +277,7 @@ def _write_levels(folder, levels, masks, layers, scale, bias, options):
             for row in range(have.shape[0]):
                 _write_row(pool, folder, number, level, row, have[row], images, scale, bias, options)
                 progress.update(1)
-            records.append({"level": number, "width": level.width, "height": level.height,
-                            "tiles": encode_tiles(have)})
+            records.append({"level": number, "width": level.width, "height": level.height, "present": have})
     return records
 
 
@@ -350,38 +348,24 @@ def jpeg_plane_rms(tiles, scale, bias, quality, work):
 def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, options, choice):
     basis = source.basis
     nrelight = 3 * basis.images
-    relume_layers = {
-        name: {"images": layer["images"], "scale": [float(v) for v in scale[layer["planes"]]],
-               "bias": [float(v) for v in bias[layer["planes"]]]}
-        for name, layer in layers.items()
-    }
-    relume_layers["normals"]["encoding"] = "unit normal xyz (x right, y up, z toward the camera)"
-    relume_layers["albedo"]["encoding"] = f"rgb reflectance, {source.encoding} like the stack"
-    relume_layers["relight"]["rule"] = basis.name
-    if layers["relight"]["constant"]:
-        relume_layers["relight"]["constant"] = layers["relight"]["constant"]
+    planes = {name: {"images": layer["images"], "scale": scale[layer["planes"]], "bias": bias[layer["planes"]],
+                     "constant": layer["constant"]} for name, layer in layers.items()}
+    planes["normals"]["encoding"] = "unit normal xyz (x right, y up, z toward the camera)"
+    planes["albedo"]["encoding"] = f"rgb reflectance, {source.encoding} like the stack"
     fit, stack = source.records()
-    return {
-        "width": source.width, "height": source.height, "format": options.format,
-        "type": basis.family, "colorspace": basis.colorspace, "nplanes": nrelight,
-        "lights": [round(float(v), 6) for v in source.lights.ravel()],
-        "materials": [openlime_material(scale[:nrelight], bias[:nrelight])],
-        "relume": {
-            "version": 1, "builder": f"relume {__version__}",
-            "basis": basis.name, "terms": basis.terms, "storage": list(basis.storage),
-            "theta_max": source.theta_max, "dequantise": DEQUANTISE,
-            "tile_size": options.tile_size, "overlap": OVERLAP, "layout": "deepzoom, level 0 is 1x1 px",
-            "tile_quality": options.jpeg_quality if options.format == "jpg" else "lossless",
-            "levels": levels, "layers": relume_layers,
-            "mask": {"source": "auto" if given_mask is None else os.path.basename(str(options.mask)),
-                     "coverage": round(float(mask.mean()), 4)},
-            "basis_choice": choice or {"requested": basis.name},
-            "fit": fit,
-            "quantisation": {"rms": [float(v) for v in rms],
-                             "relit_psnr_estimate": _relit_psnr(basis, source.lights, rms[:nrelight])},
-            "stack": stack,
-        },
+    measured = {
+        "mask": {"source": "auto" if given_mask is None else os.path.basename(str(options.mask)),
+                 "coverage": round(float(mask.mean()), 4)},
+        "basis_choice": choice or {"requested": basis.name},
+        "fit": fit,
+        "quantisation": {"rms": [float(v) for v in rms],
+                         "relit_psnr_estimate": _relit_psnr(basis, source.lights, rms[:nrelight])},
+        "stack": stack,
     }
+    tiles = {"format": options.format, "size": options.tile_size, "overlap": OVERLAP,
+             "quality": options.jpeg_quality if options.format == "jpg" else "lossless"}
+    return face_manifest(basis, source.width, source.height, source.lights, source.theta_max, planes, levels, tiles,
+                         measured)
 
 
 def _relit_psnr(basis, lights, rms):

@@ -6,6 +6,7 @@ naming the file and what is wrong; 1 only for a bug.
 
 import argparse
 from contextlib import contextmanager
+import dataclasses
 import os
 import re
 import signal
@@ -15,8 +16,8 @@ import threading
 import numpy as np
 
 from .content import ContentErrors
-from .errors import InputError
-from .render import MODES, SPECULAR
+from .errors import InputError, ReportedError
+from .modes import MODES
 
 
 class _Parser(argparse.ArgumentParser):
@@ -41,7 +42,7 @@ def main(argv=None):
         with _quiet_libraries():
             _put_back(args)
             return args.run(args) or 0
-    except InputError as e:
+    except ReportedError as e:
         _say(f"relume: {e}")
         return 2
     except ContentErrors as e:
@@ -105,11 +106,15 @@ def _quiet_libraries():
 
 def _parser():
     from .bases import BASES
+    from .build import Options
+    from .deepzoom import FORMATS
     from .encoding import ENCODINGS
+    from .lights import LIGHT_SETS
+    from .prepare import PrepareOptions
+    from .ptmfile import JPEG_QUALITY
     from .stack import NON_FINITE
-    from .synth import LIGHT_SETS
-    from .synthcapture import SPHERE_STYLES
-    from .tiles import FORMATS
+    from .synth import SynthOptions
+    from .synthcapture import SPHERE_STYLES, CaptureOptions
 
     p = _Parser(prog="relume", description="Relightable images of coins (RTI).")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -121,16 +126,17 @@ def _parser():
     b.add_argument("--basis", choices=["auto", *BASES],
                    help="a basis (default hsh3; fitted input keeps its own), or 'auto': the smallest that "
                         "meets --target-psnr at leave-one-out lights")
-    b.add_argument("--target-psnr", type=float, default=40.0, metavar="DB",
-                   help="for --basis auto (default 40 dB)")
-    b.add_argument("--format", default="auto", choices=("auto",) + FORMATS,
-                   help="tile image format (auto: jpg, or lossless webp for hsh4)")
-    b.add_argument("--mask", default="auto", help="'auto', 'none', or a mask image (non-zero = object)")
-    b.add_argument("--tile-size", type=int, default=256)
-    b.add_argument("--encoding", default="auto", choices=ENCODINGS,
-                   help="how the images encode light (auto: from their metadata; for the normals)")
-    b.add_argument("--non-finite", default="error", choices=NON_FINITE,
-                   help="NaN or infinite pixels of float images: stop with an error, or set them to 0 and say so")
+    b.add_argument("--target-psnr", type=float, metavar="DB",
+                   help=f"for --basis auto (default {Options.target_psnr:g} dB)")
+    b.add_argument("--format", choices=("auto",) + FORMATS,
+                   help=f"tile image format (default {Options.format}: jpg, or lossless webp for hsh4)")
+    b.add_argument("--mask", help="'auto' (default), 'none', or a mask image (non-zero = object)")
+    b.add_argument("--tile-size", type=int, help=f"tile size in px (default {Options.tile_size})")
+    b.add_argument("--encoding", choices=ENCODINGS,
+                   help=f"how the images encode light (default {Options.encoding}: from their metadata; for the normals)")
+    b.add_argument("--non-finite", choices=NON_FINITE,
+                   help=f"NaN or infinite pixels of float images: stop with an error (default {Options.non_finite}), "
+                        "or set them to 0 and say so")
     b.set_defaults(run=_build)
 
     r = sub.add_parser("render", help="relight a face from its tiles (or a .rti or .ptm file)")
@@ -139,15 +145,16 @@ def _parser():
     r.add_argument("-o", "--output", required=True, help="PNG to write")
     r.add_argument("--level", type=int, help="Deep Zoom level (default: full resolution)")
     r.add_argument("--mode", default="relight", choices=MODES)
-    r.add_argument("--specular", nargs=3, type=float, metavar=("KD", "KS", "EXPONENT"), default=SPECULAR,
-                   help="the specular mode's diffuse and specular weights and exponent")
+    r.add_argument("--specular", nargs=3, type=float, metavar=("KD", "KS", "EXPONENT"),
+                   help="the specular mode's diffuse and specular weights and exponent (default "
+                        + " ".join(f"{v:g}" for v in MODES["specular"].params.values()) + ")")
     r.set_defaults(run=_render)
 
     e = sub.add_parser("export", help="write a face (or a fitted file) as .rti or .ptm, for RTIViewer")
     e.add_argument("face", help="a face folder, or a .rti or .ptm file")
     e.add_argument("-o", "--output", required=True, help="FILE.rti (HSH faces) or FILE.ptm (ptm, lptm faces)")
     e.add_argument("--jpeg", action="store_true", help="JPEG-compressed .ptm planes (PTM_FORMAT_JPEG_RGB/LRGB)")
-    e.add_argument("--quality", type=int, default=90, help="JPEG quality with --jpeg (default 90)")
+    e.add_argument("--quality", type=int, default=JPEG_QUALITY, help=f"JPEG quality with --jpeg (default {JPEG_QUALITY})")
     e.set_defaults(run=_export)
 
     i = sub.add_parser("info", help="what a face (or a .rti or .ptm file) holds")
@@ -157,22 +164,23 @@ def _parser():
 
     s = sub.add_parser("synth", help="write a synthetic coin stack with ground truth")
     s.add_argument("out")
-    s.add_argument("--size", type=int, default=512)
-    s.add_argument("--lights", type=int, default=49)
-    s.add_argument("--light-set", default="dome", choices=LIGHT_SETS)
-    s.add_argument("--test-lights", type=int, default=12)
-    s.add_argument("--bits", type=int, default=8, choices=(8, 16))
-    s.add_argument("--format", default="png", choices=("png", "jpg", "tif", "exr"))
+    s.add_argument("--size", type=int, help=f"px (default {SynthOptions.size}; {CaptureOptions.size} with --spheres)")
+    s.add_argument("--lights", type=int, help=f"default {SynthOptions.lights}; {CaptureOptions.lights} with --spheres")
+    s.add_argument("--light-set", choices=LIGHT_SETS, help=f"default {SynthOptions.light_set}")
+    s.add_argument("--test-lights", type=int, help=f"default {SynthOptions.test_lights}")
+    s.add_argument("--bits", type=int, choices=(8, 16), help=f"default {SynthOptions.bits}")
+    s.add_argument("--format", choices=("png", "jpg", "tif", "exr"),
+                   help=f"default {SynthOptions.format}; {CaptureOptions.format} with --spheres")
     s.add_argument("--no-shadows", action="store_true")
-    s.add_argument("--seed", type=int, default=1)
+    s.add_argument("--seed", type=int, help=f"default {SynthOptions.seed}")
     s.add_argument("--spheres", type=int, default=0, choices=(0, 1, 2),
                    help="photographs of a capture session instead: the coin beside 1 or 2 mirror spheres "
                         "and a white target, no light file (input for relume prepare)")
-    s.add_argument("--shake", type=float, default=0.0, metavar="PX", help="with --spheres: camera shake (px)")
-    s.add_argument("--intensity-jitter", type=float, default=0.0, metavar="F",
+    s.add_argument("--shake", type=float, metavar="PX", help="with --spheres: camera shake (px)")
+    s.add_argument("--intensity-jitter", type=float, metavar="F",
                    help="with --spheres: each lamp's relative brightness varies by F")
     s.add_argument("--no-white-target", action="store_true", help="with --spheres: no white target in the frame")
-    s.add_argument("--sphere-style", default="chrome", choices=SPHERE_STYLES,
+    s.add_argument("--sphere-style", choices=SPHERE_STYLES,
                    help="with --spheres: chrome balls that reflect a lit room (default), or black glass balls on "
                         "black velvet under a dark dome, the usual dome setup (a faint dark disc that casts a "
                         "shadow, one small saturated highlight)")
@@ -188,12 +196,12 @@ def _parser():
     pr.add_argument("--grey", nargs=4, type=int, metavar=("X", "Y", "W", "H"), help="a neutral patch: white balance")
     pr.add_argument("--white", nargs=4, type=int, metavar=("X", "Y", "W", "H"),
                     help="a matte white target: per-image light intensity")
-    pr.add_argument("--normalise", default="auto", choices=("auto", "white", "sphere", "none"),
-                    help="intensity normalisation (auto: white when --white is given)")
+    pr.add_argument("--normalise", choices=("auto", "white", "sphere", "none"),
+                    help=f"intensity normalisation (default {PrepareOptions.normalise}: white when --white is given)")
     pr.add_argument("--crop", nargs=4, type=int, metavar=("X", "Y", "W", "H"), help="the part to keep")
     pr.add_argument("--mask", help="an image the photographs' size, non-zero on the object: written cropped as "
                                    "STACK/mask.png, for relume build --mask")
-    pr.add_argument("--align", default="spheres", choices=("spheres", "ecc", "none"),
+    pr.add_argument("--align", choices=("spheres", "ecc", "none"),
                     help="how to register the photographs: on the spheres' outlines (default), ECC on the "
                          "whole frame's gradients, or not at all (the camera did not move)")
     pr.add_argument("--focal-px", type=float,
@@ -233,24 +241,30 @@ def _parser():
     return p
 
 
+def options_from(cls, args, **given):
+    """An options dataclass from the command line: each field the user gave
+    (same name, not None), the dataclass's default for the others, so that
+    the defaults live in one place."""
+    names = {f.name for f in dataclasses.fields(cls)}
+    values = {k: v for k, v in vars(args).items() if k in names and v is not None}
+    return cls(**{**values, **given})
+
+
 def _build(args):
     from .build import Options, build
 
     out = args.out or default_face(args.stack)
-    if args.tile_size < 16 or args.tile_size & (args.tile_size - 1):
-        raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {args.tile_size}")
-    info = build(args.stack, out, Options(args.basis, args.format, args.mask, args.tile_size,
-                                          encoding=args.encoding, target_psnr=args.target_psnr,
-                                          non_finite=args.non_finite))
+    options = options_from(Options, args)
+    if options.tile_size < 16 or options.tile_size & (options.tile_size - 1):
+        raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {options.tile_size}")
+    info = build(args.stack, out, options)
     print(f"{out}: {_summary_line(info)}")
 
 
 def default_face(stack):
     """Where a face goes without --out: beside the stack's folder (or the
     fitted file), as NAME.face."""
-    from .coefficients import FILE_SUFFIXES
-
-    if stack.lower().endswith(FILE_SUFFIXES):
+    if os.path.isfile(stack) and not stack.lower().endswith(".lp"):
         return os.path.splitext(os.path.abspath(stack))[0] + ".face"
     folder = stack if os.path.isdir(stack) else os.path.dirname(os.path.abspath(stack))
     return os.path.abspath(folder).rstrip(os.sep) + ".face"
@@ -263,26 +277,27 @@ def _summary_line(info):
 
 
 def _render(args):
-    from .faceplanes import is_untiled
-    from .atomic import write_image
+    from .formats import is_tiled
+    from .imageio import write_image
 
     light = np.array(args.light, np.float64)
     if not np.all(np.isfinite(light)) or np.linalg.norm(light) < 1e-9:
         raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
     light = light / np.linalg.norm(light)
-    if is_untiled(args.face):
+    if not is_tiled(args.face):
         rgba = _render_file(args, light)
     else:
         from .manifest import read_face
         from .render import render
 
-        rgba = render(read_face(args.face), light, args.level, args.mode, args.specular)
+        params = dict(zip(MODES["specular"].params, args.specular)) if args.specular and args.mode == "specular" else None
+        rgba = render(read_face(args.face), light, args.level, args.mode, params)
     write_image(args.output, rgba)
     print(f"{args.output}: {rgba.shape[1]}x{rgba.shape[0]}")
 
 
 def _render_file(args, light):
-    from .coefficients import open_coefficients
+    from .formats import open_coefficients
     from .render import render_coefficients
 
     if args.level is not None:
@@ -312,46 +327,38 @@ def _synth(args):
 
     if args.spheres:
         return _synth_capture(args)
-    if args.format == "jpg" and args.bits != 8:
+    options = options_from(SynthOptions, args, shadows=not args.no_shadows)
+    if options.format == "jpg" and options.bits != 8:
         raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
-    if args.size < 16 or args.lights < 1:
+    if options.size < 16 or options.lights < 1:
         raise InputError(args.out, "--size must be at least 16 and --lights at least 1")
-    options = SynthOptions(size=args.size, lights=args.lights, light_set=args.light_set,
-                           test_lights=args.test_lights, bits=args.bits, format=args.format,
-                           shadows=not args.no_shadows, seed=args.seed)
     synth(args.out, options, progress=lambda items, total: bar(items, total, "render"))
-    print(f"{args.out}: {args.lights} images of {args.size}x{args.size} ({args.light_set}), "
-          f"{args.test_lights} held-out in Test/, ground truth in truth/")
+    print(f"{args.out}: {options.lights} images of {options.size}x{options.size} ({options.light_set}), "
+          f"{options.test_lights} held-out in Test/, ground truth in truth/")
 
 
 def _synth_capture(args):
     from .progress import bar
     from .synthcapture import CaptureOptions, largest_radius, synth_capture
 
-    if args.format == "jpg" and args.bits != 8:
+    options = options_from(CaptureOptions, args, white_target=not args.no_white_target)
+    if options.format == "jpg" and options.bits != 8:
         raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
-    if args.size < 64 or args.lights < 1:
+    if options.size < 64 or options.lights < 1:
         raise InputError(args.out, "--size must be at least 64 and --lights at least 1 with --spheres")
-    if args.sphere_radius is not None and not 4 <= args.sphere_radius <= largest_radius(args.size):
-        raise InputError(args.out, f"--sphere-radius must be between 4 and {largest_radius(args.size):g} px "
-                                   f"with --size {args.size}")
-    options = CaptureOptions(size=args.size, lights=args.lights, light_set=args.light_set, spheres=args.spheres,
-                             sphere_style=args.sphere_style, sphere_radius=args.sphere_radius,
-                             shake=args.shake, intensity_jitter=args.intensity_jitter,
-                             white_target=not args.no_white_target, bits=args.bits,
-                             format=args.format, seed=args.seed)
+    if options.sphere_radius is not None and not 4 <= options.sphere_radius <= largest_radius(options.size):
+        raise InputError(args.out, f"--sphere-radius must be between 4 and {largest_radius(options.size):g} px "
+                                   f"with --size {options.size}")
     synth_capture(args.out, options, progress=lambda items, total: bar(items, total, "render"))
-    target = "" if args.no_white_target else " and a white target"
-    print(f"{args.out}: {args.lights} photographs with {args.spheres} {args.sphere_style} mirror sphere(s){target}; "
-          "true lights, shakes and intensities in truth/")
+    target = " and a white target" if options.white_target else ""
+    print(f"{args.out}: {options.lights} photographs with {options.spheres} {options.sphere_style} mirror "
+          f"sphere(s){target}; true lights, shakes and intensities in truth/")
 
 
 def _prepare(args):
     from .prepare import PrepareOptions, prepare, table
 
-    options = PrepareOptions(spheres=tuple(tuple(s) for s in args.sphere or ()), grey=args.grey, white=args.white,
-                             normalise=args.normalise, crop=args.crop, mask=args.mask, align=args.align,
-                             focal_px=args.focal_px)
+    options = options_from(PrepareOptions, args, spheres=tuple(tuple(s) for s in args.sphere or ()))
     records, summary = prepare(args.photos, args.out, options)
     for line in table(records):
         print(line)

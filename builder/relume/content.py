@@ -15,10 +15,10 @@ import re
 from lxml import etree
 
 from .bases import BASES
-from .coefficients import is_fitted
 from .errors import InputError
+from .formats import is_fitted, open_input
+from .paths import SCHEMA
 
-SCHEMA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "kiosk-content", "collection.xsd")
 XML_LANG = "{http://www.w3.org/XML/1998/namespace}lang"
 # Elements whose children are text per language, and those children's names.
 TEXTS = {
@@ -308,8 +308,6 @@ def _face_source(coin, face, folder, problem):
 
 def _face_size(source, face, problem):
     """(width, height) of a face's images, or None (with a problem) if unreadable."""
-    from .coefficients import open_coefficients
-    from .stack import open_stack
 
     element = face.find("source")
     try:
@@ -317,7 +315,7 @@ def _face_size(source, face, problem):
             with open(os.path.join(source.face, "info.json"), encoding="utf-8") as f:
                 info = json.load(f)
             return int(info["width"]), int(info["height"])
-        found = open_coefficients(source.fitted) if source.fitted else open_stack(source.stack)
+        found = open_input(source.fitted or source.stack)
         return found.width, found.height
     except InputError as e:
         problem(element, f"{e}")

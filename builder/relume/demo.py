@@ -8,10 +8,10 @@ and, through ``relume site``, the faces built from them.
 import os
 import shutil
 
+from .paths import DEMO
 from .site import build_site
 from .synth import SynthOptions, synth
 
-DEMO = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "kiosk-content", "demo")
 # Each face of the demo: its legend and the seed of its relief.
 STACKS = {
     "aurelia-obverse": ("RELVME - AVRELIA - AVG", 11), "aurelia-reverse": ("CONCORDIA - RELVME", 12),

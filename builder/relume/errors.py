@@ -1,12 +1,13 @@
-"""The one exception that means "the user's input is wrong" (exit status 2)."""
+"""The exceptions that mean "not a bug" (exit status 2): the user's input is
+wrong (``InputError``), or an output cannot be written (``OutputError``).
+
+The command line prints ``str(error)`` as one line on stderr and exits with
+status 2; no traceback, nothing half-written.
+"""
 
 
-class InputError(Exception):
-    """Bad input: the message names the file (and line) and what is wrong.
-
-    The command line prints ``str(error)`` as one line on stderr and exits
-    with status 2; no traceback, nothing written.
-    """
+class ReportedError(Exception):
+    """A failure the user can act on: the message names the file (and line) and what is wrong."""
 
     def __init__(self, path, message, line=None):
         self.path = str(path)
@@ -14,3 +15,12 @@ class InputError(Exception):
         self.message = message
         where = self.path if line is None else f"{self.path}:{line}"
         super().__init__(f"{where}: {message}")
+
+
+class InputError(ReportedError):
+    """Bad input: a missing or corrupt file, a wrong value, a bad option."""
+
+
+class OutputError(ReportedError):
+    """An output that cannot be written (a full or read-only disk, a suffix
+    no writer takes): the message names the output as the user gave it."""

@@ -3,8 +3,8 @@
 
 import os
 
-from .coefficients import open_coefficients
-from .errors import InputError
+from .errors import InputError, OutputError
+from .formats import open_coefficients
 from .ptmfile import JPEG_QUALITY, write_ptm
 from .rtifile import write_rti
 
@@ -16,9 +16,9 @@ def export(source, output, jpeg=False, quality=JPEG_QUALITY):
     the format. Returns a one-line summary."""
     suffix = os.path.splitext(output)[1].lower()
     if suffix not in SUFFIXES:
-        raise InputError(output, "the suffix picks the format: name a .rti or a .ptm file")
+        raise OutputError(output, "the suffix picks the format: name a .rti or a .ptm file")
     if jpeg and suffix != ".ptm":
-        raise InputError(output, "--jpeg compresses .ptm planes; a .rti file has no compressed variant")
+        raise OutputError(output, "--jpeg compresses .ptm planes; a .rti file has no compressed variant")
     if not 1 <= quality <= 100:
         raise InputError(output, f"--quality must be 1-100, not {quality}")
     coefficients = open_coefficients(source)

@@ -4,14 +4,13 @@ basis, levels, tiles, bytes, and the error its quantisation implies."""
 import json
 import math
 
-from .coefficients import open_coefficients
-from .faceplanes import is_untiled
+from .formats import is_tiled, open_coefficients
 from .manifest import disk_bytes, read_face
 
 
 def show(path, as_json=False):
     """Print what the face folder, or fitted file, at ``path`` holds (as JSON when asked)."""
-    if is_untiled(path):
+    if not is_tiled(path):
         return _file_info(path, as_json)
     face = read_face(path)
     if as_json:

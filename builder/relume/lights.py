@@ -112,3 +112,26 @@ def write_lp(path, names, directions):
         f.write(f"{len(names)}\n")
         for name, (x, y, z) in zip(names, directions):
             f.write(f"{name} {x:.6f} {y:.6f} {z:.6f}\n")
+
+
+LIGHT_SETS = ("dome", "ring", "free")
+
+
+def light_directions(count, light_set="dome", seed=1, min_elevation=12.0, elevation=30.0):
+    """(count, 3) unit light directions of a light set."""
+    if light_set == "ring":
+        az = np.linspace(0, 2 * math.pi, count, endpoint=False)
+        el = np.full(count, math.radians(elevation))
+    elif light_set == "free":
+        rng = np.random.default_rng(seed)
+        az = rng.uniform(0, 2 * math.pi, count)
+        el = np.arcsin(rng.uniform(math.sin(math.radians(min_elevation)), 0.98, count))
+    elif light_set == "dome":
+        # A Fibonacci spiral over the dome, uniform in solid angle.
+        k = np.arange(count) + 0.5
+        zmin = math.sin(math.radians(min_elevation))
+        el = np.arcsin(1 - k / count * (1 - zmin))
+        az = np.mod(k * math.pi * (3 - math.sqrt(5)) + seed, 2 * math.pi)
+    else:
+        raise ValueError(f"unknown light set {light_set!r} (known: {', '.join(LIGHT_SETS)})")
+    return np.stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)], axis=1)

@@ -13,11 +13,12 @@ from dataclasses import dataclass, field
 import json
 import math
 import os
-import re
 
 import numpy as np
 
-from .bases import get_basis, BASES
+from . import __version__
+from .bases import BASES, get_basis
+from .deepzoom import read_dzi, tile_path
 from .errors import InputError
 
 DEQUANTISE = "value = byte / 255 * scale + bias"
@@ -29,11 +30,15 @@ MANIFEST = "info.json"
 
 @dataclass
 class Layer:
-    """A named set of RGB tile pyramids and the dequantisation of their planes.
+    """A named set of RGB tile pyramids, the dequantisation of their planes,
+    and the rule that turns them into values.
 
     images: pyramid names (``plane_0`` ...), three planes each.
     scale, bias: (3 * len(images),) float64, value = byte / 255 * scale + bias.
     constant: images not stored: their planes are constants (scale 0).
+    basis: the weight rule of a relightable layer (its planes are weighted
+        by the light, ``render.shade``), or None for a layer whose values
+        are its planes (normals, albedo).
     """
 
     name: str
@@ -41,6 +46,7 @@ class Layer:
     scale: np.ndarray
     bias: np.ndarray
     constant: list = field(default_factory=list)
+    basis: object = None
 
 
 @dataclass
@@ -100,6 +106,47 @@ def disk_bytes(path):
     return sum(os.path.getsize(os.path.join(root, f)) for root, _, files in os.walk(path) for f in files)
 
 
+def face_manifest(basis, width, height, lights, theta_max, layers, levels, tiles, measured):
+    """The info.json of a Relume face, as a dict.
+
+    layers: {name: {images, scale, bias (per plane), constant (images not
+        stored), encoding (words, optional)}}; the relight layer's rule is ``basis``.
+    levels: [{level, width, height, present: (rows, cols) bool}], coarse first.
+    tiles: {format, size, overlap, quality}.
+    measured: what the build recorded (mask, basis_choice, fit, quantisation, stack).
+    """
+    relight = layers["relight"]
+    nplanes = 3 * basis.images
+    out_layers = {}
+    for name, layer in layers.items():
+        spec = {"images": list(layer["images"]), "scale": [float(v) for v in layer["scale"]],
+                "bias": [float(v) for v in layer["bias"]]}
+        if layer.get("encoding"):
+            spec["encoding"] = layer["encoding"]
+        if name == "relight":
+            spec["rule"] = basis.name
+        if layer.get("constant"):
+            spec["constant"] = list(layer["constant"])
+        out_layers[name] = spec
+    return {
+        "width": width, "height": height, "format": tiles["format"],
+        "type": basis.family, "colorspace": basis.colorspace, "nplanes": nplanes,
+        "lights": [round(float(v), 6) for v in np.asarray(lights).ravel()],
+        "materials": [openlime_material(relight["scale"], relight["bias"])],
+        "relume": {
+            "version": 1, "builder": f"relume {__version__}",
+            "basis": basis.name, "terms": basis.terms, "storage": list(basis.storage),
+            "theta_max": theta_max, "dequantise": DEQUANTISE,
+            "tile_size": tiles["size"], "overlap": tiles["overlap"], "layout": "deepzoom, level 0 is 1x1 px",
+            "tile_quality": tiles["quality"],
+            "levels": [{"level": l["level"], "width": l["width"], "height": l["height"],
+                        "tiles": encode_tiles(l["present"])} for l in levels],
+            "layers": out_layers,
+            **measured,
+        },
+    }
+
+
 def write_manifest(folder, info):
     with open(os.path.join(folder, MANIFEST), "w", encoding="utf-8") as f:
         json.dump(info, f, indent=1)
@@ -141,7 +188,7 @@ def _relume_face(folder, info):
     r = info["relume"]
     layers = {
         name: Layer(name, list(spec["images"]), np.array(spec["scale"], np.float64), np.array(spec["bias"], np.float64),
-                    list(spec.get("constant", [])))
+                    list(spec.get("constant", [])), get_basis(spec["rule"]) if "rule" in spec else None)
         for name, spec in r["layers"].items()
     }
     levels = [Level(l["level"], l["width"], l["height"], decode_tiles(l["tiles"])) for l in r["levels"]]
@@ -151,11 +198,25 @@ def _relume_face(folder, info):
 
 def _openlime_face(folder, info):
     basis, layer = openlime_layer(info)
-    dzi = _read_dzi(os.path.join(folder, layer.images[0] + ".dzi"))
+    dzi = read_dzi(os.path.join(folder, layer.images[0] + ".dzi"))
     fmt = info.get("format", dzi["format"])
     levels = _levels_on_disk(folder, layer.images[0], info["width"], info["height"], dzi["size"], fmt)
     return Face(folder, info["width"], info["height"], basis, OPENLIME_THETA_MAX, dzi["size"], dzi["overlap"],
                 fmt, levels, {"relight": layer}, info)
+
+
+def face_lights(info):
+    """(N, 3) unit capture lights a manifest records (``lights``), or None
+    when it records none or ones that are not unit vectors above the object."""
+    try:
+        values = np.asarray(info.get("lights") or [], np.float64)
+    except (TypeError, ValueError):
+        return None
+    if values.size == 0 or values.size % 3:
+        return None
+    lights = values.reshape(-1, 3)
+    norms = np.linalg.norm(lights, axis=1)
+    return lights / norms[:, None] if np.all(norms > 0) and np.all(lights[:, 2] > 0) else None
 
 
 def openlime_layer(info):
@@ -170,7 +231,7 @@ def openlime_layer(info):
     if len(s) != nplanes or len(b) != nplanes:
         raise ValueError(f"materials hold {len(s)} scales and {len(b)} biases for {nplanes} planes")
     images = [f"plane_{j}" for j in range(math.ceil(nplanes / 3))]
-    return basis, Layer("relight", images, s, -b * s)
+    return basis, Layer("relight", images, s, -b * s, basis=basis)
 
 
 def _openlime_basis(info):
@@ -180,19 +241,6 @@ def _openlime_basis(info):
     if kind == "ptm":
         return BASES["lptm" if colorspace == "lrgb" else "ptm"]
     raise ValueError(f"type {kind!r} with colorspace {colorspace!r} is not supported yet")
-
-
-def _read_dzi(path):
-    try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except OSError as e:
-        raise InputError(path, f"cannot read Deep Zoom descriptor ({e.strerror})")
-    found = {k: re.search(rf'{k}="([^"]+)"', text) for k in ("Format", "Overlap", "TileSize")}
-    if not all(found.values()):
-        raise InputError(path, "Deep Zoom descriptor lacks Format, Overlap or TileSize")
-    return {"format": found["Format"].group(1), "overlap": int(found["Overlap"].group(1)),
-            "size": int(found["TileSize"].group(1))}
 
 
 def openlime_levels(width, height, tile_size):
@@ -211,7 +259,7 @@ def _levels_on_disk(folder, image, width, height, size, fmt):
     levels = []
     for n, (w, h) in enumerate(openlime_levels(width, height, size)):
         cols, rows = math.ceil(w / size), math.ceil(h / size)
-        present = np.array([[os.path.exists(os.path.join(base, str(n), f"{c}_{r}.{fmt}")) for c in range(cols)]
+        present = np.array([[os.path.exists(tile_path(folder, image, n, c, r, fmt)) for c in range(cols)]
                             for r in range(rows)], bool)
         levels.append(Level(n, w, h, present))
     return levels

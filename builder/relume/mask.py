@@ -12,7 +12,7 @@ import cv2
 import numpy as np
 
 from .errors import InputError
-from .stack import read_image
+from .imageio import read_image
 
 MIN_SEPARATION = 0.75  # Otsu between-class / total variance for a clean split
 MAX_CONTRAST = 0.4  # darker class mean / brighter class mean: a backdrop differs, a shading gradient does not

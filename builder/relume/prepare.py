@@ -19,19 +19,18 @@ import os
 
 import cv2
 import numpy as np
-import OpenImageIO as oiio
 
 from .align import ALIGNERS, common_box, warped
-from .atomic import folder_beside, write_image
+from .atomic import folder_beside
 from .encoding import detect, from_linear, to_linear
 from .errors import InputError
 from .fit import LUMA
+from .imageio import decoded_type, image_info, read_image, reads_raw, write_image
 from .lights import write_lp
 from .progress import bar, warn
 from .spherefind import find_spheres
 from .spheres import diffuse_slope, highlight, light_from_highlight, rescaled
 from .spheretrack import track_spheres
-from .stack import oiio_error
 
 PHOTO_SUFFIXES = (".jpg", ".jpeg", ".png", ".tif", ".tiff", ".exr")
 RAW_SUFFIXES = (".cr2", ".cr3", ".nef", ".arw", ".dng", ".orf", ".rw2", ".raf", ".pef", ".srw")
@@ -104,7 +103,7 @@ def prepare(photos, out, options=PrepareOptions()):
     for i, record in enumerate(records):
         record.spheres = [(*t.centres[i], t.radius) for t in tracks]
     ALIGNERS[options.align](work, records, scale)
-    focal = _focal(options.focal_px, first["spec"], width)
+    focal = _focal(options.focal_px, first["info"].metadata, width)
     box = common_box(records, width, height, options.crop)
     mode = options.normalise if options.normalise != "auto" else ("white" if options.white else "none")
     with folder_beside(out) as tmp:
@@ -137,7 +136,7 @@ def photo_paths(folder):
     if not names:
         raise InputError(folder, f"holds no photographs ({', '.join(PHOTO_SUFFIXES + RAW_SUFFIXES[:3])}, ...)")
     raw = [n for n in names if n.lower().endswith(RAW_SUFFIXES)]
-    if raw and "raw" not in oiio.get_string_attribute("format_list").split(","):
+    if raw and not reads_raw():
         raise InputError(os.path.join(folder, raw[0]), RAW_MISSING)
     return [os.path.join(folder, n) for n in names]
 
@@ -160,55 +159,31 @@ def _mask(path, width, height):
     """(H, W) bool of a mask image, or None."""
     if path is None:
         return None
-    from .stack import read_image
-
     pixels = read_image(path)
     if pixels.shape[:2] != (height, width):
         raise InputError(path, f"mask is {pixels.shape[1]}x{pixels.shape[0]}, the photographs {width}x{height}")
     return pixels.max(axis=2) > 0
 
 
-def _input(path):
-    """An open ImageInput (camera RAW read linear and demosaiced); InputError if it does not open."""
-    config = oiio.ImageSpec()
-    config.attribute("raw:ColorSpace", "linear")
-    inp = oiio.ImageInput.open(path, config)
-    if inp is None:
-        raise InputError(path, f"cannot decode image ({oiio_error(path=path)})")
-    return inp
-
-
 def _open(path):
-    inp = _input(path)
-    spec = inp.spec()
-    inp.close()
-    return {"width": spec.width, "height": spec.height, "spec": spec}
+    info = image_info(path, raw_linear=True)
+    return {"width": info.width, "height": info.height, "info": info}
 
 
 def _read_linear(path, width, height):
-    """(H, W, 3) float32 linear RGB of a photograph."""
-    inp = _input(path)
-    spec = inp.spec()
-    native = INTEGER_TYPES.get(str(spec.format))
-    try:
-        if (spec.width, spec.height) != (width, height):
-            raise InputError(path, f"image is {spec.width}x{spec.height}, the first photograph {width}x{height}")
-        pixels = inp.read_image(0, 0, 0, min(3, spec.nchannels), native[0] if native else oiio.FLOAT)
-        if pixels is None or inp.has_error:
-            raise InputError(path, "cannot decode image (corrupt data)")
-    finally:
-        inp.close()
-    pixels = pixels.reshape(height, width, -1)
+    """(H, W, 3) float32 linear RGB of a photograph (camera RAW read linear and demosaiced)."""
+    info = image_info(path, raw_linear=True)
+    if (info.width, info.height) != (width, height):
+        raise InputError(path, f"image is {info.width}x{info.height}, the first photograph {width}x{height}")
+    pixels = read_image(path, 3, None, raw_linear=True)
     if pixels.shape[2] < 3:
         pixels = np.repeat(pixels[..., :1], 3, axis=2)
+    dtype, peak = decoded_type(info.bits)
     raw = path.lower().endswith(RAW_SUFFIXES)
-    encoding = "linear" if raw else detect(spec.getattribute("oiio:ColorSpace"), native is None)
-    if native:  # integers: one table look-up per sample
-        return np.take(_linear_table(native[1], encoding), pixels)
+    encoding = "linear" if raw else detect(info.colorspace, dtype == np.float32)
+    if dtype != np.float32:  # integers: one table look-up per sample
+        return np.take(_linear_table(int(peak), encoding), pixels)
     return to_linear(np.nan_to_num(pixels, nan=0.0, posinf=0.0, neginf=0.0), encoding)
-
-
-INTEGER_TYPES = {"uint8": (oiio.UINT8, 255), "uint16": (oiio.UINT16, 65535)}
 
 
 @functools.lru_cache(maxsize=4)
@@ -238,15 +213,15 @@ def _work_image(linear, scale):
     return from_linear(y, "srgb").astype(np.float16)  # 2 bytes a pixel: hundreds of photographs fit
 
 
-def _focal(option, spec, width):
+def _focal(option, metadata, width):
     """Focal length in px: given, from EXIF (35 mm equivalent, or focal
     length and focal-plane resolution), or None (orthographic)."""
     if option is not None:
         return option or None
-    f35 = spec.getattribute("Exif:FocalLengthIn35mmFilm")
+    f35 = metadata.get("Exif:FocalLengthIn35mmFilm")
     if f35:
         return float(f35) / 36.0 * width
-    f, res, unit = (spec.getattribute(k) for k in ("Exif:FocalLength", "Exif:FocalPlaneXResolution",
+    f, res, unit = (metadata.get(k) for k in ("Exif:FocalLength", "Exif:FocalPlaneXResolution",
                                                   "Exif:FocalPlaneResolutionUnit"))
     if f and res and unit in (2, 3):
         return float(f) * float(res) / (25.4 if unit == 2 else 10.0)

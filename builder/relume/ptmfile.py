@@ -24,13 +24,20 @@ import numpy as np
 
 from .atomic import write_file
 from .bases import get_basis
-from .coefficients import Coefficients, Header, absolute_colour, byte_ranges, check_size, mapped, read_head
+from .coefficients import Coefficients, absolute_colour, byte_ranges
 from .errors import InputError
+from .fileheader import Header, check_size, mapped, read_head
 
 FORMATS = {"PTM_FORMAT_RGB": ("ptm", False), "PTM_FORMAT_LRGB": ("lptm", False),
            "PTM_FORMAT_JPEG_RGB": ("ptm", True), "PTM_FORMAT_JPEG_LRGB": ("lptm", True)}
 VERSIONS = ("PTM_1.2", "PTM_1.1")
 JPEG_QUALITY = 90
+NAME = "a .ptm file"
+FITTED, TILED = True, False  # coefficients, at one resolution
+
+
+def claims(path):
+    return path.lower().endswith(".ptm")
 
 
 def read_ptm(path):
@@ -57,6 +64,9 @@ def read_ptm(path):
     else:
         blocks = _raw_blocks(path, h.data_offset(), width, height, lrgb, size)
     return _coefficients(path, name, get_basis(basis_name), width, height, blocks, scale, bias)
+
+
+read = read_ptm
 
 
 def _raw_blocks(path, offset, width, height, lrgb, size):

@@ -9,6 +9,8 @@ gets whichever candidate measures best.
 
 import numpy as np
 
+from .lights import light_directions
+
 # Candidate ranges as (low, high) percentiles; (0, 100) is min/max.
 CANDIDATES = ((0.0, 100.0), (0.01, 99.99), (0.1, 99.9), (0.5, 99.5), (1.0, 99.0))
 
@@ -62,8 +64,6 @@ def image_steps(basis, scale, theta_max, lights=None):
     to 5 degrees): its planes' ranges times the largest weight the basis
     gives them."""
     if lights is None:
-        from .synth import light_directions
-
         lights = light_directions(200, "dome", min_elevation=5)
     weights = np.abs(basis.weights(lights, theta_max)[:, list(basis.storage)]).max(axis=0)
     if basis.colorspace == "lrgb":

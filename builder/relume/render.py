@@ -11,15 +11,11 @@ level back from its tiles, shades it, clamps and rounds it to 8 bit.
 
 import numpy as np
 
-from .bases import THETA_MAX
+from .bases import BASES, THETA_MAX, vector_lights
+from .deepzoom import tile_box, tile_path
 from .errors import InputError
-from .tiles import read_tile, tile_box, tile_path
-
-MODES = ("relight", "normals", "specular", "albedo")
-# Blinn-Phong on the normal layer added to the relit colour: kd, ks, exponent.
-SPECULAR = (1.0, 0.35, 30.0)
-_LAYERS = {"relight": ("relight",), "normals": ("normals",), "specular": ("relight", "normals"),
-           "albedo": ("albedo",)}
+from .imageio import read_tile
+from .modes import get_mode, mode_params
 
 
 def plane_weights(basis, light, theta_max=THETA_MAX):
@@ -76,39 +72,45 @@ def read_level(face, layer_name, number=None):
     return out, covered
 
 
-def render_float(face, light, number=None, mode="relight", specular=SPECULAR):
+def render_float(face, light, number=None, mode="relight", params=None):
     """(H, W, 3) float32 of a face at one level before the 8-bit output, and
-    the (H, W) bool map of pixels under a stored tile."""
-    if mode not in MODES:
-        raise ValueError(f"unknown mode {mode!r} (known: {', '.join(MODES)})")
-    texels, covered = {}, None
-    for name in _LAYERS[mode]:
+    the (H, W) bool map of pixels under a stored tile.
+
+    mode: a name of ``modes.MODES``; params: its parameters (defaults for
+    those not given). Each layer the mode names is read and evaluated by its
+    own rule, then the mode combines them.
+    """
+    mode = get_mode(mode)
+    params = mode_params(mode, params)
+    values, covered = [], None
+    for name in mode.layers:
+        if name not in face.layers:
+            raise InputError(face.path, f"face has no {name} layer, which --mode {mode.name} needs "
+                                        f"(it has: {', '.join(face.layers)}); relume build it into a Relume face")
         data, covered = read_level(face, name, number)
-        texels[name] = data.astype(np.float32) / np.float32(255)
-    if "normals" in texels:
-        normals = dequantised(texels["normals"], face.layers["normals"])
-    if mode == "normals":
-        return normals * np.float32(0.5) + np.float32(0.5), covered
-    if mode == "albedo":
-        return dequantised(texels["albedo"], face.layers["albedo"]), covered
-    layer = face.layers["relight"]
-    rgb = shade(texels["relight"], layer.scale, layer.bias, face.basis, light, face.theta_max)
-    if mode == "specular":
-        rgb = blinn_phong(rgb, normals, light, specular)
-    return rgb, covered
+        values.append(layer_values(face.layers[name], data.astype(np.float32) / np.float32(255), light, face.theta_max))
+    return mode.combine(values, light, params), covered
 
 
-def render(face, light, number=None, mode="relight", specular=SPECULAR):
+def render(face, light, number=None, mode="relight", params=None):
     """(H, W, 4) uint8 RGBA of a face at one level, as the shader draws it.
 
     Pixels under no stored tile are transparent black.
     """
-    rgb, covered = render_float(face, light, number, mode, specular)
+    rgb, covered = render_float(face, light, number, mode, params)
     rgba = np.zeros(rgb.shape[:2] + (4,), np.uint8)
     rgba[..., :3] = np.rint(np.clip(rgb, 0, 1) * 255)
     rgba[..., 3] = covered * 255
     rgba[~covered] = 0
     return rgba
+
+
+def layer_values(layer, texels, light, theta_max):
+    """(H, W, 3) float32 values of a layer from its texels (H, W, P) in [0, 1]:
+    relit at ``light`` when the layer has a weight rule (a basis), dequantised otherwise."""
+    if layer.basis is not None:
+        return shade(texels, layer.scale, layer.bias, layer.basis, light, theta_max)
+    return dequantised(texels, layer)
 
 
 def render_coefficients(coefficients, light):
@@ -149,21 +151,8 @@ def shade(texels, scale, bias, basis, light, theta_max):
     return out
 
 
-def blinn_phong(rgb, normals, light, specular=SPECULAR):
-    """kd * rgb plus a white Blinn-Phong lobe ks * (n.h)^exponent, the viewer
-    at +z; normals (H, W, 3) need not be unit length."""
-    kd, ks, exponent = (np.float32(v) for v in specular)
-    half = np.asarray(light, np.float32) + np.float32([0, 0, 1])
-    half /= np.linalg.norm(half)
-    length = np.maximum(np.linalg.norm(normals, axis=-1), np.float32(1e-6))
-    lobe = np.maximum(normals @ half / length, 0) ** exponent
-    return kd * rgb + ks * lobe[..., None]
-
-
 def reference_uniforms():
     """Lights -> relight uniforms for every basis on a made-up layer, for the JS tests."""
-    from .bases import BASES, vector_lights
-
     out = {"theta_max": THETA_MAX, "lights": vector_lights().round(12).tolist(), "bases": {}}
     for name, basis in BASES.items():
         planes = 3 * basis.images
@@ -178,12 +167,3 @@ def reference_uniforms():
         }
     return out
 
-
-if __name__ == "__main__":
-    # python -m relume.render tests/vectors/uniforms.json
-    import json
-    import sys
-
-    with open(sys.argv[1], "w") as f:
-        json.dump(reference_uniforms(), f)
-        f.write("\n")

@@ -9,15 +9,32 @@ blue terms, one byte each; value = byte / 255 * scale + bias, on a 0-1 scale.
 """
 
 import itertools
+import math
 
 import numpy as np
 
 from .atomic import write_file
-from .coefficients import Coefficients, Header, basis_for_terms, byte_ranges, check_size, mapped, read_head
+from .bases import get_basis
+from .coefficients import Coefficients, byte_ranges
 from .errors import InputError
+from .fileheader import Header, check_size, mapped, read_head
 
 HSH_TYPE = 3
 BASIS_TYPE = 2  # what RTIBuilder writes for HSH; readers ignore it
+NAME = "a .rti file (HSH)"
+FITTED, TILED = True, False  # coefficients, at one resolution
+
+
+def claims(path):
+    return path.lower().endswith(".rti")
+
+
+def basis_for_terms(path, terms):
+    """The HSH basis with ``terms`` terms (1, 4, 9 or 16)."""
+    order = math.isqrt(terms)
+    if order * order != terms or not 1 <= order <= 4:
+        raise InputError(path, f"{terms} HSH terms per colour; Relume reads 1, 4, 9 or 16 (orders 1-4)")
+    return get_basis(f"hsh{order}")
 
 
 def read_rti(path):
@@ -51,6 +68,9 @@ def read_rti(path):
 
     scale, bias = (np.repeat(r.astype(np.float64), 3) for r in (ranges[:terms], ranges[terms:]))
     return Coefficients(path, f".rti HSH, {terms} terms", basis, width, height, read_bytes, scale, bias)
+
+
+read = read_rti
 
 
 def write_rti(path, coefficients):

@@ -28,8 +28,8 @@ from urllib.parse import parse_qs, quote, unquote, urlsplit
 
 from .errors import InputError
 from .manifest import MANIFEST
+from .paths import WEB
 
-WEB = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "web"))
 TYPES = {
     ".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8", ".mjs": "text/javascript",
     ".css": "text/css; charset=utf-8", ".json": "application/json", ".dzi": "application/xml",

@@ -17,13 +17,14 @@ import sys
 import numpy as np
 
 from . import __version__
-from .atomic import folder_beside, write_image
+from .atomic import folder_beside
 from .build import Options, build
 from .content import read_collection
+from .imageio import write_image
 from .manifest import read_face
+from .paths import WEB
 from .progress import bar
 from .render import render
-from .serve import WEB
 from .stack import stack_files
 
 STAMP = "source.json"  # in each built face: a digest of what it was built from (no path is published)

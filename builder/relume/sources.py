@@ -18,10 +18,11 @@ from .bases import THETA_MAX
 from .coefficients import BAND_ROWS
 from .derive import band_surface, colour_albedo
 from .fit import LUMA, fit_band
+from .imageio import decoded_type
+from .lights import light_directions
 from .render import plane_weights
 from .scratch import Scratch
-from .stack import band_rows, bands, native_type
-from .synth import light_directions
+from .stack import band_rows, bands
 
 VIRTUAL_LIGHTS = 49  # the dome that fitted input is relit at for its normals
 
@@ -36,7 +37,7 @@ class StackSource:
         self.width, self.height, self.lights = stack.width, stack.height, stack.lights
         self.encoding, self.theta_max = stack.encoding, THETA_MAX
         self.rows = rows or band_rows(stack)
-        self.peak = native_type(stack)[2]
+        self.peak = decoded_type(stack.bits)[1]
         self.scratch = Scratch()  # the calling thread's
 
     @property

@@ -12,18 +12,13 @@ from dataclasses import dataclass, field
 import os
 
 import numpy as np
-import OpenImageIO as oiio
-
 from .encoding import detect
 from .errors import InputError
+from .imageio import RowReader, decoded_type, image_info, read_image
 from .lights import read_lp
 from .progress import warn
 
 BAND_BYTES = 48 * 2**20  # one band of the whole stack as float32: small enough to stay near the cache
-
-# Decoding threads inside OpenImageIO fight the reader thread for two cores.
-oiio.attribute("threads", 1)
-
 
 @dataclass(frozen=True)
 class Stack:
@@ -48,6 +43,17 @@ class Stack:
     @property
     def count(self):
         return len(self.paths)
+
+
+NAME = "a stack (a .lp light file, or a folder holding one)"
+FITTED, TILED = False, False  # images to fit
+
+
+def claims(path):
+    """Whether ``path`` is a stack: a .lp file, or a folder holding one."""
+    if os.path.isdir(path):
+        return any(name.lower().endswith(".lp") for name in os.listdir(path))
+    return path.lower().endswith(".lp")
 
 
 def find_lp(stack):
@@ -77,6 +83,10 @@ def stack_files(stack):
 NON_FINITE = ("error", "zero")
 
 
+def read(path):
+    return open_stack(path)
+
+
 def open_stack(stack, encoding="auto", non_finite="error"):
     """Find, parse and check a stack without decoding its pixels.
 
@@ -86,17 +96,17 @@ def open_stack(stack, encoding="auto", non_finite="error"):
     per image).
     """
     lp, paths = stack_files(stack)
-    specs = [_spec(p) for p in paths]
+    specs = [image_info(p) for p in paths]
     first = specs[0]
     for path, spec in zip(paths[1:], specs[1:]):
         if (spec.width, spec.height) != (first.width, first.height):
             raise InputError(path, f"image is {spec.width}x{spec.height}, but {os.path.basename(paths[0])} is {first.width}x{first.height}")
-        if spec.nchannels != first.nchannels:
-            raise InputError(path, f"image has {spec.nchannels} channels, but {os.path.basename(paths[0])} has {first.nchannels}")
-    channels = 3 if first.nchannels >= 3 else 1
+        if spec.channels != first.channels:
+            raise InputError(path, f"image has {spec.channels} channels, but {os.path.basename(paths[0])} has {first.channels}")
+    channels = 3 if first.channels >= 3 else 1
     if encoding == "auto":
-        encoding = detect(first.getattribute("oiio:ColorSpace"), str(first.format) not in INTEGER_PEAKS)
-    return Stack(lp.path, tuple(paths), lp.directions, first.width, first.height, channels, str(first.format),
+        encoding = detect(first.colorspace, decoded_type(first.bits)[0] == np.float32)
+    return Stack(lp.path, tuple(paths), lp.directions, first.width, first.height, channels, first.bits,
                  encoding, non_finite)
 
 
@@ -117,65 +127,30 @@ def _resolve(lp, folder, listing, name, line):
     raise InputError(lp.path, f"image {name!r} not found in {folder}", line)
 
 
-def _spec(path):
-    inp = oiio.ImageInput.open(path)
-    if inp is None:
-        raise InputError(path, f"cannot decode image ({oiio_error(path=path)})")
-    spec = inp.spec()
-    inp.close()
-    if spec.width <= 0 or spec.height <= 0:
-        raise InputError(path, "image has no pixels")
-    return spec
-
-
-def oiio_error(text=None, path=None):
-    """The last line of an OpenImageIO error, without the file name it repeats."""
-    lines = (oiio.geterror() if text is None else text).strip().splitlines()
-    line = lines[-1] if lines else "unknown format"
-    if path:
-        line = line.replace(f' ("{path}")', "").replace(f'"{path}" ', "").replace(path, "the file")
-    return line
-
-
 def band_rows(stack, budget=BAND_BYTES):
     """Rows per band so that one band of the whole stack fits the budget."""
     row = stack.count * stack.width * stack.channels * 4
     return int(max(1, min(stack.height, budget // row)))
 
 
-# Pixel formats decoded as integers, with their full scale; all others as float.
-INTEGER_PEAKS = {"uint8": 255.0, "uint16": 65535.0}
-
-
-def native_type(stack):
-    """(numpy dtype, OpenImageIO type, peak) in which the stack is decoded:
-    8- and 16-bit images stay integers (divided by ``peak`` only when the fit
-    converts them), anything else is decoded as float."""
-    if stack.bits == "uint8":
-        return np.uint8, oiio.UINT8, INTEGER_PEAKS["uint8"]
-    if stack.bits == "uint16":
-        return np.uint16, oiio.UINT16, INTEGER_PEAKS["uint16"]
-    return np.float32, oiio.FLOAT, 1.0
-
-
 def bands(stack, rows=None):
     """Yield ``(y0, y1, band)`` over the stack, top to bottom.
 
     band: (N, y1 - y0, width, channels) in the stack's native type (see
-    ``native_type``); float samples that are not finite stop the build or
+    ``imageio.decoded_type``); float samples that are not finite stop the build or
     are set to 0 (``stack.non_finite``). A reader thread decodes the next
     band while the caller works on this one.
     """
     rows = rows or band_rows(stack)
-    dtype, oiio_type, _ = native_type(stack)
+    dtype = decoded_type(stack.bits)[0]
     spans = [(y0, min(stack.height, y0 + rows)) for y0 in range(0, stack.height, rows)]
-    inputs = [oiio.ImageInput.open(p) for p in stack.paths]
+    inputs = [RowReader(p) for p in stack.paths]
 
     def read(span):
         y0, y1 = span
         band = np.empty((stack.count, y1 - y0, stack.width, stack.channels), dtype)
-        for i, (inp, path) in enumerate(zip(inputs, stack.paths)):
-            band[i] = _finite_rows(stack, path, _read_rows(inp, path, y0, y1, stack.channels, oiio_type))
+        for i, inp in enumerate(inputs):
+            band[i] = _finite_rows(stack, inp.path, inp.rows(y0, y1, stack.channels, dtype))
         return band
 
     try:
@@ -188,18 +163,7 @@ def bands(stack, rows=None):
                 yield y0, y1, band
     finally:
         for inp in inputs:
-            if inp is not None:
-                inp.close()
-
-
-def _read_rows(inp, path, y0, y1, channels, oiio_type):
-    if inp is None:
-        raise InputError(path, f"cannot decode image ({oiio_error(path=path)})")
-    pixels = inp.read_scanlines(0, 0, y0, y1, 0, 0, channels, oiio_type)
-    if pixels is None or pixels.size == 0 or inp.has_error:
-        message = oiio_error(inp.geterror(), path) if inp.has_error else "corrupt data"
-        raise InputError(path, f"cannot decode image rows {y0}-{y1} ({message})")
-    return pixels.reshape(y1 - y0, -1, channels)
+            inp.close()
 
 
 def _finite_rows(stack, path, pixels):
@@ -219,20 +183,3 @@ def _non_finite_pixels(path):
     """How many pixels of the image have a sample that is NaN or infinite, in words ("3 pixels are")."""
     count = int(np.count_nonzero(~np.isfinite(read_image(path)).all(axis=-1)))
     return f"{count:,} pixel is" if count == 1 else f"{count:,} pixels are"
-
-
-def read_image(path):
-    """One whole image as (H, W, C) float32 (for ground truth and tests)."""
-    inp = oiio.ImageInput.open(path)
-    if inp is None:
-        raise InputError(path, f"cannot decode image ({oiio_error(path=path)})")
-    spec = inp.spec()
-    try:
-        pixels = inp.read_image(0, 0, 0, spec.nchannels, oiio.FLOAT)
-        failed = pixels is None or inp.has_error
-        message = oiio_error(inp.geterror(), path) if inp.has_error else "corrupt data"
-    finally:
-        inp.close()
-    if failed:
-        raise InputError(path, f"cannot decode image ({message})")
-    return pixels.reshape(spec.height, spec.width, -1)

@@ -14,12 +14,11 @@ import os
 
 import cv2
 import numpy as np
-import OpenImageIO as oiio
 
 from .encoding import from_linear
-from .lights import write_lp
+from .imageio import write_image
+from .lights import LIGHT_SETS, light_directions, write_lp
 
-LIGHT_SETS = ("dome", "ring", "free")
 
 
 @dataclass(frozen=True)
@@ -34,26 +33,6 @@ class SynthOptions:
     noise: float = 0.002
     legend: str = "RELVME - MONETA - AVG"
     seed: int = 1
-
-
-def light_directions(count, light_set="dome", seed=1, min_elevation=12.0, elevation=30.0):
-    """(count, 3) unit light directions of a light set."""
-    if light_set == "ring":
-        az = np.linspace(0, 2 * math.pi, count, endpoint=False)
-        el = np.full(count, math.radians(elevation))
-    elif light_set == "free":
-        rng = np.random.default_rng(seed)
-        az = rng.uniform(0, 2 * math.pi, count)
-        el = np.arcsin(rng.uniform(math.sin(math.radians(min_elevation)), 0.98, count))
-    elif light_set == "dome":
-        # A Fibonacci spiral over the dome, uniform in solid angle.
-        k = np.arange(count) + 0.5
-        zmin = math.sin(math.radians(min_elevation))
-        el = np.arcsin(1 - k / count * (1 - zmin))
-        az = np.mod(k * math.pi * (3 - math.sqrt(5)) + seed, 2 * math.pi)
-    else:
-        raise ValueError(f"unknown light set {light_set!r} (known: {', '.join(LIGHT_SETS)})")
-    return np.stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)], axis=1)
 
 
 @dataclass
@@ -159,27 +138,19 @@ def _shadow(height, light, steps=24):
     return cv2.GaussianBlur(lit, (0, 0), 0.7)
 
 
-def write_image(path, pixels, bits, encode=False):
-    """Write (H, W, C) float pixels as 8- or 16-bit (or float for .exr).
+def write_frame(path, pixels, bits, encode=False):
+    """Write (H, W, C) float pixels as an 8- or 16-bit image (float for .exr).
 
     encode: sRGB-encode linear pixels first, as a camera does for integer
-    files (EXR stays linear)."""
-    if encode and not path.endswith(".exr"):
-        pixels = from_linear(pixels, "srgb")
+    files (EXR stays linear). JPEG at quality 95 with halved chroma, as cameras write it."""
     if path.endswith(".exr"):
-        fmt, data = oiio.FLOAT, np.ascontiguousarray(pixels, np.float32)
-    else:
-        peak = 255 if bits == 8 else 65535
-        fmt = oiio.UINT8 if bits == 8 else oiio.UINT16
-        data = np.rint(np.clip(pixels, 0, 1) * peak).astype(np.uint8 if bits == 8 else np.uint16)
-    spec = oiio.ImageSpec(data.shape[1], data.shape[0], data.shape[2] if data.ndim == 3 else 1, fmt)
-    if path.endswith((".jpg", ".jpeg")):
-        spec.attribute("Compression", "jpeg:95")
-    out = oiio.ImageOutput.create(path)
-    if out is None or not out.open(path, spec):
-        raise OSError(f"{path}: cannot write ({oiio.geterror().strip()})")
-    out.write_image(data)
-    out.close()
+        write_image(path, pixels)
+        return
+    if encode:
+        pixels = from_linear(pixels, "srgb")
+    peak = 255 if bits == 8 else 65535
+    data = np.rint(np.clip(pixels, 0, 1) * peak).astype(np.uint8 if bits == 8 else np.uint16)
+    write_image(path, data, quality=95, full_chroma=False)
 
 
 def synth(out, options=SynthOptions(), progress=lambda it, total: it):
@@ -198,11 +169,11 @@ def synth(out, options=SynthOptions(), progress=lambda it, total: it):
             image = render_coin(coin, light, options.shadows)
             if options.noise:
                 image = image + rng.normal(0, options.noise, image.shape).astype(np.float32)
-            write_image(os.path.join(folder, name), image, options.bits, encode=True)
+            write_frame(os.path.join(folder, name), image, options.bits, encode=True)
         write_lp(os.path.join(folder, lp), names, dirs)
     truth = os.path.join(out, "truth")
-    write_image(os.path.join(truth, "normals.exr"), coin.normals, 32)
-    write_image(os.path.join(truth, "normals.png"), coin.normals * 0.5 + 0.5, 8)
-    write_image(os.path.join(truth, "albedo.png"), coin.albedo, 8, encode=True)
-    write_image(os.path.join(truth, "mask.png"), coin.mask[..., None].astype(np.float32), 8)
+    write_frame(os.path.join(truth, "normals.exr"), coin.normals, 32)
+    write_frame(os.path.join(truth, "normals.png"), coin.normals * 0.5 + 0.5, 8)
+    write_frame(os.path.join(truth, "albedo.png"), coin.albedo, 8, encode=True)
+    write_frame(os.path.join(truth, "mask.png"), coin.mask[..., None].astype(np.float32), 8)
     return out

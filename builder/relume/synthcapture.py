@@ -22,7 +22,8 @@ import cv2
 import numpy as np
 
 from .lights import read_lp, write_lp
-from .synth import light_directions, make_coin, render_coin, write_image
+from .lights import light_directions
+from .synth import make_coin, render_coin, write_frame
 
 SPHERE_STYLES = ("chrome", "black")
 LAMP_SIGMA = math.radians(2.5)  # chrome: angular spread of the lamp's reflection
@@ -264,7 +265,7 @@ def synth_capture(out, options=CaptureOptions(), progress=lambda it, total: it):
         frame = shaken(frame, *shake) if any(shake) else frame
         frame = frame + _noise(frame, options, rng)
         names.append(f"photo{i + 1:03d}.{options.format}")
-        write_image(os.path.join(out, names[-1]), frame, options.bits, encode=True)
+        write_frame(os.path.join(out, names[-1]), frame, options.bits, encode=True)
         shakes.append(shake)
         gains.append(gain)
     truth = os.path.join(out, "truth")

@@ -1,4 +1,5 @@
-"""Deep Zoom tiles: geometry, which tiles exist, and reading/writing them.
+"""Deep Zoom, written and read: tile geometry, tile paths, which tiles
+exist, and the ``.dzi`` descriptor.
 
 Layout per image: ``NAME.dzi`` and ``NAME_files/LEVEL/COL_ROW.EXT``, level 0
 being 1x1 pixel (the Deep Zoom standard). Each tile carries ``overlap``
@@ -9,12 +10,11 @@ seam reads the same texels as it would inside one texture.
 import hashlib
 import math
 import os
+import re
 
 import numpy as np
-import OpenImageIO as oiio
 
 from .errors import InputError
-from .imagebytes import JPEG_QUALITY, image_bytes
 
 TILE_SIZE = 256
 OVERLAP = 1
@@ -67,32 +67,6 @@ def tile_path(face, image, level, col, row, fmt):
     return os.path.join(face, f"{image}_files", str(level), f"{col}_{row}.{fmt}")
 
 
-def write_tile(path, pixels, fmt, quality=JPEG_QUALITY):
-    """Write (h, w, 3) uint8 pixels as one tile (``quality``: JPEG's, 1-100)."""
-    data = image_bytes(pixels, fmt, quality)
-    with open(path, "wb") as f:
-        f.write(data)
-
-
-def read_tile(path):
-    """(h, w, 3) uint8 pixels of one tile; InputError if missing or corrupt."""
-    if not os.path.exists(path):
-        raise InputError(path, "tile is missing")
-    inp = oiio.ImageInput.open(path)
-    if inp is None:
-        oiio.geterror()
-        raise InputError(path, "cannot decode tile")
-    spec = inp.spec()
-    try:
-        pixels = inp.read_image(0, 0, 0, 3, oiio.UINT8)
-        failed = pixels is None or inp.has_error
-    finally:
-        inp.close()
-    if failed:
-        raise InputError(path, "cannot decode tile (corrupt data)")
-    return pixels.reshape(spec.height, spec.width, -1)[..., :3]
-
-
 def dzi_xml(width, height, fmt, size=TILE_SIZE, overlap=OVERLAP):
     return (
         '<?xml version="1.0" encoding="UTF-8"?>\n'
@@ -101,3 +75,17 @@ def dzi_xml(width, height, fmt, size=TILE_SIZE, overlap=OVERLAP):
         f'  <Size Width="{width}" Height="{height}"/>\n'
         "</Image>\n"
     )
+
+
+def read_dzi(path):
+    """{format, overlap, size} of a ``.dzi`` descriptor; InputError naming it if unreadable or incomplete."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except OSError as e:
+        raise InputError(path, f"cannot read Deep Zoom descriptor ({e.strerror})")
+    found = {k: re.search(rf'{k}="([^"]+)"', text) for k in ("Format", "Overlap", "TileSize")}
+    if not all(found.values()):
+        raise InputError(path, "Deep Zoom descriptor lacks Format, Overlap or TileSize")
+    return {"format": found["Format"].group(1), "overlap": int(found["Overlap"].group(1)),
+            "size": int(found["TileSize"].group(1))}
