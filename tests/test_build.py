@@ -4,7 +4,8 @@ import os
 import numpy as np
 import pytest
 
-from relume.bench import float_fit, held_out, psnr
+from relume.bench.common import float_fit, held_out
+from relume.bench.metrics import psnr
 from relume.bases import get_basis
 from relume.build import Options, build
 from relume.manifest import read_face

@@ -8,7 +8,7 @@ import pytest
 
 from conftest import relume, shared
 from relume.bases import get_basis
-from relume.bench import accuracy_row
+from relume.bench.accuracy import accuracy_row
 from relume.manifest import read_face
 from relume.render import render
 from relume.tiles import read_tile
@@ -72,7 +72,8 @@ def test_synthetic_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, bits, 
 
 def test_neuralrti_icon_builds_and_leave_one_out_is_close(tmp_path):
     """Fit without one image, relight at its light, compare with the photograph."""
-    from relume.bench import float_fit, psnr
+    from relume.bench.common import float_fit
+    from relume.bench.metrics import psnr
     from relume.lights import write_lp
     from relume.render import relight
     from relume.stack import open_stack, read_image

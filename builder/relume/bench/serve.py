@@ -1,4 +1,4 @@
-"""``relume bench --only serve``: requests/s and latency of ``relume serve``
+"""``serve``: requests/s and latency of ``relume serve``
 on a small site under 32 concurrent clients (a new connection per request,
 keep-alive, and with 300 silent connections open), optionally against
 another checkout's server for a ratio. Measurements, not tests.
@@ -15,21 +15,23 @@ import sys
 import threading
 import time
 
-from .bench import synth_case, table
-from .build import Options, build
+from ..build import Options, build
+from .common import Section, synth_case, table
 
 
-def serving(quick, work):
+def serving(ctx):
     """Requests/s and latency of ``relume serve`` on a small site under 32 concurrent clients: a new
     connection per request, keep-alive, and a new connection per request while 300 connections that
     send nothing are open. With RELUME_BENCH_SERVE_BASELINE (a folder holding another ``relume``
     package, e.g. an older checkout's builder/), that one is measured too, interleaved, for a ratio."""
+    quick, work = ctx.quick, ctx.work
     site = os.path.join(work, "site")
     stack = synth_case(work, "serve", size=512, lights=16, test_lights=0, format="jpg")[0][1]
     build(stack, os.path.join(site, "faces", "coin"), Options(tile_size=128, format="jpg"))
     paths = sorted("/" + os.path.relpath(os.path.join(d, f), site) + ("?v=bench" if f.endswith(".jpg") else "")
                    for d, _, files in os.walk(site) for f in files)
-    servers = {"this": os.path.dirname(os.path.dirname(os.path.abspath(__file__)))}  # this package's folder
+    here = os.path.dirname(os.path.abspath(__file__))  # builder/relume/bench
+    servers = {"this": os.path.dirname(os.path.dirname(here))}  # the folder holding this relume package
     if os.environ.get("RELUME_BENCH_SERVE_BASELINE"):
         servers["baseline"] = os.environ["RELUME_BENCH_SERVE_BASELINE"]
     loads = (("32 clients, a connection per request", False, 0), ("32 clients, keep-alive", True, 0),
@@ -133,3 +135,6 @@ def closed_by_peer(connection):
         return False
     except OSError:  # reset
         return True
+
+
+SERVE = Section("serve", serving, "requests/s and latency of relume serve under load, optionally against a baseline")

@@ -1,8 +1,8 @@
-"""``relume bench --only prepare``: the lights and alignment of ``relume
-prepare`` against the truth of ``relume synth --spheres`` sessions, and its
-time: chrome spheres (steady or shaken, one or two), the dome setup's black
-spheres (a dome and a hand-held session, the spheres found and given), and
-the light error against the sphere's size. Measurements, not tests.
+"""``prepare``: the lights and alignment of ``relume prepare`` against the
+truth of ``relume synth --spheres`` sessions, and its time: chrome spheres
+(steady or shaken, one or two), the dome setup's black spheres (a dome and a
+hand-held session, the spheres found and given), and the light error against
+the sphere's size. Measurements, not tests.
 """
 
 import json
@@ -12,14 +12,15 @@ import time
 
 import numpy as np
 
-from .bench import table
-from .errors import InputError
-from .prepare import PrepareOptions, prepare
-from .synthcapture import CaptureOptions, capture_errors, synth_capture
+from ..errors import InputError
+from ..prepare import PrepareOptions, prepare
+from ..synthcapture import CaptureOptions, capture_errors, synth_capture
+from .common import Section, table
 
 
-def preparing(quick, work):
-    """The three tables, as Markdown."""
+def preparing(ctx):
+    """Lights and alignment of ``relume prepare`` against synthetic truth, and its time: the three tables."""
+    quick, work = ctx.quick, ctx.work
     return "\n\n".join([chrome_sessions(quick, work), black_sessions(quick, work), sphere_sizes(quick, work)])
 
 
@@ -115,3 +116,6 @@ def sphere_sizes(quick, work):
             + table(("sphere px across", "frame px", "dome: light error deg (mean / worst)", "dome: left out",
                      "hand-held: light error deg (mean / worst)", "hand-held: left out", "ms per photograph (dome)"),
                     rows))
+
+
+PREPARE = Section("prepare", preparing, "lights and alignment of relume prepare against synthetic truth, and its time")
