@@ -223,9 +223,8 @@ def _parser():
     bench = sub.add_parser("bench", help="accuracy, speed and memory of the builder")
     bench.add_argument("--quick", action="store_true", help="a run of a few minutes")
     bench.add_argument("--data", default=None, help="shared data folder (default: ../shared/data)")
-    bench.add_argument("--only", choices=("accuracy", "normals", "speed", "memory", "sizes", "reference", "auto", "mask",
-                                                "planes", "prepare", "files", "tiles", "serve"),
-                       action="append")
+    bench.add_argument("--only", choices=_BenchSections(), action="append", metavar="SECTION",
+                       help="run only this section (repeatable): %(choices)s")
     bench.add_argument("--plots", metavar="DIR", help="also draw error against build time and bytes (needs matplotlib)")
     bench.add_argument("--markdown", metavar="FILE", help="also write the tables, with the date and the command, "
                                                         "to FILE")
@@ -394,6 +393,24 @@ def _serve(args):
         print(f"serving {os.path.abspath(args.path)} at {url} (Ctrl-C to stop)", flush=True)
 
     serve(args.path, args.port, ready)
+
+
+class _BenchSections:
+    """``relume bench --only``'s choices: the names in the bench registry, imported only when argparse checks or
+    lists them (the package is heavy, and no other command needs it; hence the metavar, which spares argparse
+    listing them as it adds the option)."""
+
+    def __contains__(self, name):
+        return name in self._names()
+
+    def __iter__(self):
+        return iter(self._names())
+
+    @staticmethod
+    def _names():
+        from .bench import NAMES
+
+        return NAMES
 
 
 def _bench(args):
