@@ -5,6 +5,7 @@ package (or installing it elsewhere) changes one line."""
 import os
 
 ROOT = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+BUILDER = os.path.join(ROOT, "builder")  # the folder holding the package
 WEB = os.path.join(ROOT, "web")
 CONTENT = os.path.join(ROOT, "kiosk-content")
 SCHEMA = os.path.join(CONTENT, "collection.xsd")
