@@ -251,13 +251,14 @@ def options_from(cls, args, **given):
 
 def _build(args):
     from .build import Options, build
+    from .info import summary_line
 
     out = args.out or default_face(args.stack)
     options = options_from(Options, args)
     if options.tile_size < 16 or options.tile_size & (options.tile_size - 1):
         raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {options.tile_size}")
     info = build(args.stack, out, options)
-    print(f"{out}: {_summary_line(info)}")
+    print(f"{out}: {summary_line(info)}")
 
 
 def default_face(stack):
@@ -267,12 +268,6 @@ def default_face(stack):
         return os.path.splitext(os.path.abspath(stack))[0] + ".face"
     folder = stack if os.path.isdir(stack) else os.path.dirname(os.path.abspath(stack))
     return os.path.abspath(folder).rstrip(os.sep) + ".face"
-
-
-def _summary_line(info):
-    r = info["relume"]
-    return (f"{info['width']}x{info['height']} {r['basis']}, {len(r['levels'])} levels, "
-            f"mask {100 * r['mask']['coverage']:.0f}%, 8-bit step ~{r['quantisation']['relit_psnr_estimate']} dB")
 
 
 def _render(args):

@@ -162,6 +162,11 @@ def image_bytes(pixels, ext, quality=JPEG_QUALITY, full_chroma=True):
     return data.tobytes()
 
 
+def decoded_grey(data):
+    """(H, W) uint8 of a greyscale image held in memory (a JPEG stream in a .ptm file), or None if it does not decode."""
+    return cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_GRAYSCALE)
+
+
 def write_image(path, pixels, quality=JPEG_QUALITY, full_chroma=True):
     """Write pixels as the image file ``path`` names by its suffix, atomically:
     (H, W, C) uint8 or uint16 for JPEG, PNG, WebP and TIFF; float32 for

@@ -70,3 +70,10 @@ def face_summary(face):
         "relit_psnr_estimate": r.get("quantisation", {}).get("relit_psnr_estimate"),
         "warnings": r.get("fit", {}).get("warnings", []),
     }
+
+
+def summary_line(info):
+    """One line on a face just built: size, basis, levels, mask, the 8-bit step's error."""
+    r = info["relume"]
+    return (f"{info['width']}x{info['height']} {r['basis']}, {len(r['levels'])} levels, "
+            f"mask {100 * r['mask']['coverage']:.0f}%, 8-bit step ~{r['quantisation']['relit_psnr_estimate']} dB")

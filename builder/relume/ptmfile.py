@@ -19,7 +19,6 @@ coefficient is (byte - bias) * scale on a 0-255 scale. Rows run bottom to top.
   Motion compensation is not supported (no tool in use writes it).
 """
 
-import cv2
 import numpy as np
 
 from .atomic import write_file
@@ -27,6 +26,7 @@ from .bases import get_basis
 from .coefficients import Coefficients, absolute_colour, byte_ranges
 from .errors import InputError
 from .fileheader import Header, check_size, mapped, read_head
+from .imageio import decoded_grey, image_bytes
 
 FORMATS = {"PTM_FORMAT_RGB": ("ptm", False), "PTM_FORMAT_LRGB": ("lptm", False),
            "PTM_FORMAT_JPEG_RGB": ("ptm", True), "PTM_FORMAT_JPEG_LRGB": ("lptm", True)}
@@ -122,7 +122,7 @@ def _decode_streams(path, offset, f, width, height, size):
 
 
 def _decode_jpeg(path, stream, plane, width, height):
-    data = cv2.imdecode(np.frombuffer(stream, np.uint8), cv2.IMREAD_GRAYSCALE)
+    data = decoded_grey(stream)
     if data is None:
         raise InputError(path, f"JPEG stream of plane {plane} does not decode")
     if data.shape != (height, width):
@@ -198,7 +198,7 @@ def write_ptm(path, coefficients, compressed=False, quality=JPEG_QUALITY):
     if not compressed:
         write_file(path, [header.encode("ascii")] + [b.tobytes() for b in blocks])
         return
-    streams = [_encode_jpeg(np.ascontiguousarray(block[..., k]), quality)
+    streams = [image_bytes(np.ascontiguousarray(block[..., k]), "jpg", quality)
                for block in blocks for k in range(block.shape[-1])]
     n = len(streams)
     header += "\n".join([str(quality), *[" ".join(["0"] * n)] * 3, " ".join(map(str, range(n))),
@@ -222,10 +222,3 @@ def _ranges(basis, lo, hi):
         bias[i] = np.ceil(-a / scale[i])
         step[idx], offset[idx] = 255 / scale[i], bias[i]
     return scale, bias, step.astype(np.float32), offset.astype(np.float32)
-
-
-def _encode_jpeg(plane, quality):
-    ok, data = cv2.imencode(".jpg", plane, [cv2.IMWRITE_JPEG_QUALITY, int(quality)])
-    if not ok:
-        raise OSError("cannot encode a PTM plane as JPEG")
-    return data.tobytes()
