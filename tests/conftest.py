@@ -39,7 +39,7 @@ def assert_refused(result, *words, tmp_path=None, before=None):
 @pytest.fixture(scope="session")
 def small_stack(tmp_path_factory):
     """A 96x96 synthetic coin, 25 dome lights, PNG, with ground truth."""
-    from relume.synth import SynthOptions, synth
+    from relume.synth.stack import SynthOptions, synth
 
     folder = tmp_path_factory.mktemp("stack") / "coin"
     synth(str(folder), SynthOptions(size=96, lights=25, test_lights=6, shadows=False))
@@ -48,7 +48,7 @@ def small_stack(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def small_face(small_stack, tmp_path_factory):
-    from relume.build import Options, build
+    from relume.make.build import Options, build
 
     out = tmp_path_factory.mktemp("face") / "coin.face"
     build(str(small_stack), str(out), Options(tile_size=32, format="png"))
@@ -63,7 +63,7 @@ def make_collection(folder):
     """The test collection (tests/fixtures/collection) with its 128 px stacks; returns its XML."""
     import shutil
 
-    from relume.synth import SynthOptions, synth
+    from relume.synth.stack import SynthOptions, synth
 
     shutil.copytree(FIXTURE_COLLECTION, folder, dirs_exist_ok=True)
     for name, seed in COLLECTION_STACKS.items():

@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from relume.autobasis import BUILD_MARGIN_DB, CANDIDATES, loo_psnr
-from relume.bases import get_basis
-from relume.fit import solver
-from relume.lights import light_directions
+from relume.fit.autobasis import BUILD_MARGIN_DB, CANDIDATES, loo_psnr
+from relume.core.bases import get_basis
+from relume.fit.solve import solver
+from relume.core.lights import light_directions
 
 from conftest import relume
 
@@ -85,7 +85,7 @@ def test_auto_lowers_the_jpeg_quality_while_the_target_holds(small_stack, tmp_pa
 
 
 def test_coarser_jpeg_costs_more_plane_error(tmp_path):
-    from relume.build import jpeg_plane_rms
+    from relume.make.build import jpeg_plane_rms
 
     rng = np.random.default_rng(2)
     yy, xx = np.mgrid[0:64, 0:64] / 64

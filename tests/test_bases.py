@@ -5,8 +5,8 @@ import os
 import numpy as np
 import pytest
 
-from relume.bases import BASES, THETA_MAX, get_basis, hsh_angles
-from relume.vectors import vectors
+from relume.core.bases import BASES, THETA_MAX, get_basis, hsh_angles
+from relume.face.vectors import vectors
 
 VECTORS = os.path.join(os.path.dirname(__file__), "vectors", "bases.json")
 
@@ -82,7 +82,7 @@ def test_ptm_storage_order_is_what_openlime_evaluates():
 
 @pytest.mark.parametrize("name", sorted(vectors()))
 def test_committed_vectors_are_current(name):
-    """The JS and shader tests read these files (python -m relume.vectors tests/vectors)."""
+    """The JS and shader tests read these files (python -m relume.face.vectors tests/vectors)."""
     with open(os.path.join(os.path.dirname(VECTORS), name)) as f:
         committed = json.load(f)
     assert committed == json.loads(json.dumps(vectors()[name]))

@@ -6,12 +6,12 @@ import pytest
 
 from relume.bench.common import float_fit, held_out
 from relume.bench.metrics import psnr
-from relume.bases import get_basis
-from relume.build import Options, build
-from relume.manifest import read_face
-from relume.render import relight, render, render_float
-from relume.stack import open_stack, read_image
-from relume.synth import SynthOptions, synth
+from relume.core.bases import get_basis
+from relume.make.build import Options, build
+from relume.face.manifest import read_face
+from relume.face.render import relight, render, render_float
+from relume.fit.stack import open_stack, read_image
+from relume.synth.stack import SynthOptions, synth
 
 
 def test_face_layout_and_openlime_fields(small_face):
@@ -78,7 +78,7 @@ def test_every_level_renders_at_its_size(small_face):
 
 
 def test_tile_borders_repeat_their_neighbours(small_face):
-    from relume.imageio import read_tile
+    from relume.core.imageio import read_tile
     left = read_tile(str(small_face / "plane_0_files" / "7" / "0_1.png"))
     right = read_tile(str(small_face / "plane_0_files" / "7" / "1_1.png"))
     assert left.shape[1] == 33 and right.shape[1] == 34
@@ -111,7 +111,7 @@ def test_rebuild_replaces_the_old_face_and_failure_keeps_it(tmp_path, small_stac
     assert read_face(str(face)).basis.name == "ptm"
     before = sorted(os.listdir(face))
     (stack / "image010.png").write_bytes((stack / "image010.png").read_bytes()[:300])
-    from relume.errors import InputError
+    from relume.core.errors import InputError
     with pytest.raises(InputError, match="image010.png"):
         build(str(stack), str(face), Options(basis="hsh3", tile_size=32))
     assert read_face(str(face)).basis.name == "ptm" and sorted(os.listdir(face)) == before
@@ -119,7 +119,7 @@ def test_rebuild_replaces_the_old_face_and_failure_keeps_it(tmp_path, small_stac
 
 
 def test_auto_mask_keeps_the_whole_frame_when_nothing_stands_out(tmp_path):
-    from relume.mask import auto_mask
+    from relume.fit.mask import auto_mask
     rng = np.random.default_rng(0)
     assert auto_mask(rng.uniform(0.4, 0.6, (64, 64)).astype(np.float32)).all()
     gradient = np.tile(np.linspace(0.2, 0.35, 64, dtype=np.float32), (64, 1))  # lit unevenly, no backdrop
@@ -232,7 +232,7 @@ def test_the_revision_is_a_digest_of_the_tiles(tmp_path, small_stack):
     other = build(str(small_stack), str(tmp_path / "c"), Options(tile_size=32, basis="hsh2"))["relume"]["revision"]
     assert len(first) == 16 and int(first, 16) >= 0
     assert first == again != other
-    from relume.deepzoom import revision
+    from relume.face.deepzoom import revision
     tile = next((tmp_path / "a" / "plane_0_files").rglob("*.jpg"))
     tile.write_bytes(tile.read_bytes() + b"\0")
     assert revision(str(tmp_path / "a")) != first

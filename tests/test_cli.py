@@ -6,7 +6,7 @@ import shutil
 import pytest
 
 from conftest import assert_refused, relume
-from relume.synth import SynthOptions, synth
+from relume.synth.stack import SynthOptions, synth
 
 
 @pytest.fixture
@@ -151,7 +151,7 @@ def test_build_render_info_as_a_user(tmp_path, stack):
     out = tmp_path / "lit.png"
     result = relume("render", tmp_path / "face", "--light", "0.5", "0", "0.87", "-o", out, "--level", "6")
     assert result.returncode == 0, result.stderr
-    from relume.stack import read_image
+    from relume.fit.stack import read_image
     assert read_image(str(out)).shape == (48, 48, 4)
     info = relume("info", tmp_path / "face")
     assert info.returncode == 0
@@ -197,7 +197,7 @@ def test_demo_builds_the_demo_collection_into_a_site(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "6 faces (6 built, 0 reused)" in result.stdout and "demo content" in result.stdout
     site = tmp_path / "demo" / "site"
-    from relume.manifest import read_face
+    from relume.face.manifest import read_face
     assert read_face(str(site / "faces" / "aurelia-obverse")).basis.name == "hsh3"
     assert (site / "index.html").is_file() and (site / "thumbs" / "stater-reverse.png").is_file()
     again = relume("demo", "--out", tmp_path / "demo", "--no-serve")

@@ -9,7 +9,7 @@ import pytest
 
 from conftest import ROOT, relume
 
-from relume.content import read_collection
+from relume.site.content import read_collection
 
 
 def edit(path, old, new, count=1):
@@ -43,7 +43,7 @@ def test_the_test_collection_is_valid(collection):
 
 
 def test_the_demo_collection_is_valid_against_the_schema():
-    from relume.content import _schema, parse
+    from relume.site.content import _schema, parse
 
     tree, problems, _ = parse(os.path.join(ROOT, "kiosk-content", "demo", "collection.xml"))
     assert problems == [] and _schema().validate(tree), _schema().error_log

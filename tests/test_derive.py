@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
 
-from relume.derive import band_surface, colour_albedo, light_table, luminance_bytes, surface, trim_counts
-from relume.encoding import from_linear
-from relume.fit import LUMA
-from relume.lights import light_directions
-from relume.synth import make_coin, render_coin
+from relume.fit.derive import band_surface, colour_albedo, light_table, luminance_bytes, surface, trim_counts
+from relume.core.encoding import from_linear
+from relume.fit.solve import LUMA
+from relume.core.lights import light_directions
+from relume.synth.stack import make_coin, render_coin
 
 
 def angular_error(a, b, mask):
@@ -49,7 +49,7 @@ def test_trimming_keeps_shadows_and_highlights_from_bending_normals(coin, monkey
     lights = light_directions(49, "dome")
     band = stack_of(coin, lights, shadows=True)
     trimmed, _ = derive(band, lights)
-    import relume.derive as module
+    import relume.fit.derive as module
     monkeypatch.setattr(module, "DARK_FRACTION", 0.0)
     monkeypatch.setattr(module, "BRIGHT_FRACTION", 0.0)
     plain, _ = derive(band, lights)

@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 
 from conftest import assert_refused, relume
-from relume.bases import get_basis
+from relume.core.bases import get_basis
 from relume.formats import open_coefficients
-from relume.render import relight, render_coefficients
-from relume.stack import read_image
+from relume.face.render import relight, render_coefficients
+from relume.fit.stack import read_image
 
 
 def ptm_header(fmt, width, height, scale, bias, extra=""):
@@ -131,7 +131,7 @@ def test_rti_by_hand_is_read_top_down(tmp_path):
 @pytest.fixture(scope="module")
 def faces(tmp_path_factory, small_stack):
     """Faces of the small stack in hsh3, ptm and lptm."""
-    from relume.build import Options, build
+    from relume.make.build import Options, build
 
     folder = tmp_path_factory.mktemp("faces")
     for basis in ("hsh3", "ptm", "lptm"):

@@ -2,10 +2,10 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from relume.bases import get_basis
-from relume.fit import CONDITION_LIMIT, LUMA, fit_band, solver
-from relume.render import relight
-from relume.lights import light_directions
+from relume.core.bases import get_basis
+from relume.fit.solve import CONDITION_LIMIT, LUMA, fit_band, solver
+from relume.face.render import relight
+from relume.core.lights import light_directions
 
 
 def images_from(planes, basis, lights):

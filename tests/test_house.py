@@ -84,12 +84,12 @@ def test_openimageio_is_imported_by_one_module():
     users = sorted(name for name, path in modules().items()
                    if "OpenImageIO" in {a.name for n in ast.walk(ast.parse(open(path).read()))
                                         if isinstance(n, ast.Import) for a in n.names})
-    assert users == ["relume.imageio"]
+    assert users == ["relume.core.imageio"]
 
 
 def test_production_code_never_imports_synth_or_bench():
-    leaves = ("relume.synth", "relume.synthcapture", "relume.bench")
-    tops = ("relume.cli", "relume.demo")  # the commands that run them, and the demo made of synthetic coins
+    leaves = ("relume.synth", "relume.bench")
+    tops = ("relume.cli", "relume.site.demo")  # the commands that run them, and the demo made of synthetic coins
     for name, deps in graph().items():
         if name.startswith(leaves + tops):
             continue

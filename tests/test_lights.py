@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from relume.errors import InputError
-from relume.lights import basename, read_lp
+from relume.core.errors import InputError
+from relume.core.lights import basename, read_lp
 
 
 def write(tmp_path, text):

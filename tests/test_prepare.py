@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from conftest import assert_refused, relume
-from relume.lights import read_lp
-from relume.prepare import PrepareOptions, prepare
-from relume.spheres import light_from_highlight
-from relume.synthcapture import CaptureOptions, capture_errors, layout, synth_capture
+from relume.core.lights import read_lp
+from relume.capture.prepare import PrepareOptions, prepare
+from relume.capture.spheres import light_from_highlight
+from relume.synth.capture import CaptureOptions, capture_errors, layout, synth_capture
 
 SIZE = 192
 
@@ -216,8 +216,8 @@ def copy_photos(captures, tmp_path):
 
 
 def test_a_grey_patch_white_balances_a_colour_cast(captures, tmp_path):
-    from relume.encoding import from_linear, to_linear
-    from relume.stack import read_image
+    from relume.core.encoding import from_linear, to_linear
+    from relume.fit.stack import read_image
 
     folder = copy_photos(captures, tmp_path)
     for path in folder.iterdir():  # a warm cast, as under tungsten light

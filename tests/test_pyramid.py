@@ -1,9 +1,9 @@
 import numpy as np
 
-from relume.bases import get_basis
-from relume.fit import fit_band, solver
-from relume.pyramid import Planes, build_levels, halve, halve_mask, level_count, level_size, mask_levels
-from relume.lights import light_directions
+from relume.core.bases import get_basis
+from relume.fit.solve import fit_band, solver
+from relume.face.pyramid import Planes, build_levels, halve, halve_mask, level_count, level_size, mask_levels
+from relume.core.lights import light_directions
 
 
 def test_averaged_coefficients_equal_the_fit_of_averaged_images():

@@ -1,6 +1,6 @@
 import numpy as np
 
-from relume.quantise import CANDIDATES, choose_ranges, dequantise, quantise
+from relume.face.quantise import CANDIDATES, choose_ranges, dequantise, quantise
 
 
 def test_round_trip_is_within_half_a_step_inside_the_range():

@@ -17,7 +17,7 @@ import urllib.request
 import pytest
 
 from conftest import relume
-from relume.serve import CONTENT_SECURITY_POLICY
+from relume.site.serve import CONTENT_SECURITY_POLICY
 
 
 @pytest.fixture

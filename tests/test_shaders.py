@@ -6,11 +6,11 @@ import os
 import numpy as np
 import pytest
 
-from relume.build import Options, build
-from relume.manifest import read_face
-from relume.render import MODES, SPECULAR, render, shader_uniforms
-from relume.deepzoom import tile_box, tile_path
-from relume.imageio import read_tile
+from relume.make.build import Options, build
+from relume.face.manifest import read_face
+from relume.face.render import MODES, SPECULAR, render, shader_uniforms
+from relume.face.deepzoom import tile_box, tile_path
+from relume.core.imageio import read_tile
 
 from conftest import ROOT, shared
 

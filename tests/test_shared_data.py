@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 from conftest import assert_refused, relume, shared
-from relume.bases import get_basis
+from relume.core.bases import get_basis
 from relume.bench.accuracy import accuracy_row
-from relume.manifest import read_face
-from relume.render import render
-from relume.imageio import read_tile
+from relume.face.manifest import read_face
+from relume.face.render import render
+from relume.core.imageio import read_tile
 
 
 def test_missing_shared_data_skips_here_and_fails_under_ci(monkeypatch):
@@ -72,7 +72,7 @@ def test_synthrti_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, materia
 
 @pytest.mark.parametrize("bits, basis", [(8, "hsh3"), (16, "hsh3"), (8, "hsh4"), (8, "lptm")])
 def test_synthetic_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, bits, basis):
-    from relume.synth import SynthOptions, synth
+    from relume.synth.stack import SynthOptions, synth
     stack = tmp_path / "s"
     synth(str(stack), SynthOptions(size=192, lights=36, test_lights=8, bits=bits))
     row = accuracy_row(str(stack), str(stack / "Test"), basis, "auto", str(tmp_path))
@@ -83,9 +83,9 @@ def test_neuralrti_icon_builds_and_leave_one_out_is_close(tmp_path):
     """Fit without one image, relight at its light, compare with the photograph."""
     from relume.bench.common import float_fit
     from relume.bench.metrics import psnr
-    from relume.lights import write_lp
-    from relume.render import relight
-    from relume.stack import open_stack, read_image
+    from relume.core.lights import write_lp
+    from relume.face.render import relight
+    from relume.fit.stack import open_stack, read_image
     src = shared("neuralrti-icon")
     full = open_stack(src)
     held = 17

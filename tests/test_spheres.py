@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from conftest import assert_refused, relume
-from relume.prepare import prepare
-from relume.spheretrack import limb_radius, steadied
-from relume.synth import SynthOptions, synth
-from relume.synthcapture import CaptureOptions, capture_errors, synth_capture
+from relume.capture.prepare import prepare
+from relume.capture.spheretrack import limb_radius, steadied
+from relume.synth.stack import SynthOptions, synth
+from relume.synth.capture import CaptureOptions, capture_errors, synth_capture
 
 SIZE, RADIUS = 441, 41.5  # a 639 px wide frame, the sphere 83 px across: the sessions
 
@@ -149,7 +149,7 @@ def test_a_given_circle_is_refined_like_a_found_one(sessions, tmp_path):
     folder = sessions("hand-held")
     truth = json.loads((folder / "truth" / "capture.json").read_text())["spheres"][0]
     rough = (truth[0] + 1.5, truth[1] - 1.0, truth[2] + 2.0)
-    from relume.prepare import PrepareOptions
+    from relume.capture.prepare import PrepareOptions
 
     records, _ = prepare(str(folder), str(tmp_path / "stack"), PrepareOptions(spheres=(rough,)))
     errors = light_errors(records, folder)

@@ -9,12 +9,12 @@ from hypothesis import given, settings, strategies as st
 import numpy as np
 import pytest
 
-from relume.bases import get_basis
-from relume.lights import write_lp
-from relume.manifest import read_face
-from relume.render import read_level, relight, render_float
-from relume.lights import light_directions
-from relume.synth import write_frame
+from relume.core.bases import get_basis
+from relume.core.lights import write_lp
+from relume.face.manifest import read_face
+from relume.face.render import read_level, relight, render_float
+from relume.core.lights import light_directions
+from relume.synth.stack import write_frame
 
 from conftest import assert_refused, relume
 

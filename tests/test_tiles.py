@@ -1,6 +1,6 @@
 import numpy as np
 
-from relume.deepzoom import grid, present, tile_box
+from relume.face.deepzoom import grid, present, tile_box
 
 
 def test_tile_boxes_carry_the_overlap_inside_the_level():

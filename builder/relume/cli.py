@@ -15,9 +15,9 @@ import threading
 
 import numpy as np
 
-from .content import ContentErrors
-from .errors import InputError, ReportedError
-from .modes import MODES
+from .core.errors import InputError, ReportedError
+from .face.modes import MODES
+from .site.content import ContentErrors
 
 
 class _Parser(argparse.ArgumentParser):
@@ -74,7 +74,7 @@ def _say(message):
 
 def _put_back(args):
     """A face or site that a killed swap left hidden is put back before the command reads it."""
-    from .atomic import recover
+    from .core.atomic import recover
 
     for name in ("face", "path", "stack"):
         if isinstance(getattr(args, name, None), str):
@@ -105,16 +105,16 @@ def _quiet_libraries():
 
 
 def _parser():
-    from .bases import BASES
-    from .build import Options
-    from .deepzoom import FORMATS
-    from .encoding import ENCODINGS
-    from .lights import LIGHT_SETS
-    from .prepare import PrepareOptions
-    from .ptmfile import JPEG_QUALITY
-    from .stack import NON_FINITE
-    from .synth import SynthOptions
-    from .synthcapture import SPHERE_STYLES, CaptureOptions
+    from .capture.prepare import PrepareOptions
+    from .core.bases import BASES
+    from .core.encoding import ENCODINGS
+    from .core.lights import LIGHT_SETS
+    from .face.deepzoom import FORMATS
+    from .fit.stack import NON_FINITE
+    from .formats.ptmfile import JPEG_QUALITY
+    from .make.build import Options
+    from .synth.capture import SPHERE_STYLES, CaptureOptions
+    from .synth.stack import SynthOptions
 
     p = _Parser(prog="relume", description="Relightable images of coins (RTI).")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -250,8 +250,8 @@ def options_from(cls, args, **given):
 
 
 def _build(args):
-    from .build import Options, build
-    from .info import summary_line
+    from .formats.info import summary_line
+    from .make.build import Options, build
 
     out = args.out or default_face(args.stack)
     options = options_from(Options, args)
@@ -271,8 +271,8 @@ def default_face(stack):
 
 
 def _render(args):
+    from .core.imageio import write_image
     from .formats import is_tiled
-    from .imageio import write_image
 
     light = np.array(args.light, np.float64)
     if not np.all(np.isfinite(light)) or np.linalg.norm(light) < 1e-9:
@@ -281,8 +281,8 @@ def _render(args):
     if not is_tiled(args.face):
         rgba = _render_file(args, light)
     else:
-        from .manifest import read_face
-        from .render import render
+        from .face.manifest import read_face
+        from .face.render import render
 
         params = dict(zip(MODES["specular"].params, args.specular)) if args.specular and args.mode == "specular" else None
         rgba = render(read_face(args.face), light, args.level, args.mode, params)
@@ -291,8 +291,8 @@ def _render(args):
 
 
 def _render_file(args, light):
+    from .face.render import render_coefficients
     from .formats import open_coefficients
-    from .render import render_coefficients
 
     if args.level is not None:
         raise InputError(args.face, "a .rti or .ptm file (or a folder of plane images) holds one level; "
@@ -304,20 +304,20 @@ def _render_file(args, light):
 
 
 def _export(args):
-    from .export import export
+    from .formats.export import export
 
     print(f"{args.output}: {export(args.face, args.output, args.jpeg, args.quality)}")
 
 
 def _info(args):
-    from .info import show
+    from .formats.info import show
 
     show(args.face, args.json)
 
 
 def _synth(args):
-    from .progress import bar
-    from .synth import SynthOptions, synth
+    from .core.progress import bar
+    from .synth.stack import SynthOptions, synth
 
     if args.spheres:
         return _synth_capture(args)
@@ -332,8 +332,8 @@ def _synth(args):
 
 
 def _synth_capture(args):
-    from .progress import bar
-    from .synthcapture import CaptureOptions, largest_radius, synth_capture
+    from .core.progress import bar
+    from .synth.capture import CaptureOptions, largest_radius, synth_capture
 
     options = options_from(CaptureOptions, args, white_target=not args.no_white_target)
     if options.format == "jpg" and options.bits != 8:
@@ -350,7 +350,7 @@ def _synth_capture(args):
 
 
 def _prepare(args):
-    from .prepare import PrepareOptions, prepare, table
+    from .capture.prepare import PrepareOptions, prepare, table
 
     options = options_from(PrepareOptions, args, spheres=tuple(tuple(s) for s in args.sphere or ()))
     records, summary = prepare(args.photos, args.out, options)
@@ -362,8 +362,8 @@ def _prepare(args):
 
 
 def _demo(args):
-    from .demo import make_demo
-    from .progress import bar
+    from .core.progress import bar
+    from .site.demo import make_demo
 
     print(f"making the demo collection in {args.out} (synthetic coins: demo content) ...")
     site, summary = make_demo(args.out, progress=lambda items, total: bar(items, total, "render"))
@@ -373,7 +373,7 @@ def _demo(args):
 
 
 def _validate(args):
-    from .content import read_collection
+    from .site.content import read_collection
 
     collection = read_collection(args.content)
     for line in collection.warning_lines():
@@ -382,14 +382,14 @@ def _validate(args):
 
 
 def _site(args):
-    from .site import build_site
+    from .site.site import build_site
 
     summary = build_site(args.content, args.out)
     print(f"{args.out}: {summary}")
 
 
 def _serve(args):
-    from .serve import serve
+    from .site.serve import serve
 
     def ready(url):
         print(f"serving {os.path.abspath(args.path)} at {url} (Ctrl-C to stop)", flush=True)

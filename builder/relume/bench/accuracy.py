@@ -10,13 +10,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..bases import get_basis
-from ..build import Options, build, tile_format
-from ..fit import fit_band, solver
-from ..imageio import decoded_type
-from ..manifest import disk_bytes, read_face
-from ..render import relight, render_float
-from ..stack import bands, open_stack
+from ..core.bases import get_basis
+from ..core.imageio import decoded_type
+from ..face.manifest import disk_bytes, read_face
+from ..face.render import relight, render_float
+from ..fit.solve import fit_band, solver
+from ..fit.stack import bands, open_stack
+from ..make.build import Options, build, tile_format
 from .common import BASES, Section, decode_only, float_fit, held_out, synth_case, synthrti_cases, table, truth_mask
 from .metrics import held_out_psnr, psnr, ssim
 

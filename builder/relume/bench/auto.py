@@ -4,9 +4,9 @@ choosing the basis per tile would pay."""
 import os
 import statistics
 
-from ..bases import get_basis
-from ..build import Options
-from ..stack import open_stack
+from ..core.bases import get_basis
+from ..fit.stack import open_stack
+from ..make.build import Options
 from .accuracy import built_row
 from .common import Section, synth_case, synthrti_cases, table
 
@@ -39,7 +39,7 @@ def tile_auto(ctx):
     """Whether choosing the basis per tile would pay: the images a per-tile
     choice needs (each tile the first candidate that meets the target at
     leave-one-out lights on its own pixels) against the per-face choice."""
-    from ..autobasis import BUILD_MARGIN_DB, CANDIDATES, sample_mask, loo_psnr, sample_stack
+    from ..fit.autobasis import BUILD_MARGIN_DB, CANDIDATES, sample_mask, loo_psnr, sample_stack
 
     data, quick, work = ctx.data, ctx.quick, ctx.work
     cases = synthrti_cases(data, 3 if quick else None)

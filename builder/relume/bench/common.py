@@ -14,12 +14,12 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from ..fit import fit_band, solver
-from ..imageio import decoded_type, read_image
-from ..lights import read_lp
-from ..paths import SHARED_DATA
-from ..stack import bands, open_stack
-from ..synth import SynthOptions, synth
+from ..core.imageio import decoded_type, read_image
+from ..core.lights import read_lp
+from ..core.paths import SHARED_DATA
+from ..fit.solve import fit_band, solver
+from ..fit.stack import bands, open_stack
+from ..synth.stack import SynthOptions, synth
 
 BASES = ("hsh1", "hsh2", "hsh3", "hsh4", "ptm", "lptm")
 

@@ -5,17 +5,17 @@ import time
 
 import numpy as np
 
-from ..build import Options, build
-from ..manifest import disk_bytes, read_face
+from ..face.manifest import disk_bytes, read_face
+from ..make.build import Options, build
 from .common import Section, synth_case, table
 from .metrics import psnr
 
 
 def field_files(ctx):
     """Faces written as .rti and .ptm and read back: round-trip PSNR and bytes."""
+    from ..face.render import render, render_coefficients
     from ..formats import open_coefficients
-    from ..export import export
-    from ..render import render, render_coefficients
+    from ..formats.export import export
 
     quick, work = ctx.quick, ctx.work
     size = 256 if quick else 1024

@@ -7,7 +7,7 @@ import statistics
 import subprocess
 import sys
 
-from ..synth import SynthOptions, synth
+from ..synth.stack import SynthOptions, synth
 from .common import Section, decode_only, table
 
 
@@ -28,7 +28,7 @@ def measured_build(stack_dir, out, basis="hsh3"):
     The peak is the child's own VmHWM: getrusage's ru_maxrss survives exec on
     Linux and would report the benchmark's own size whenever that is larger.
     """
-    code = ("import re, sys, time; from relume.build import Options, build; t = time.perf_counter(); "
+    code = ("import re, sys, time; from relume.make.build import Options, build; t = time.perf_counter(); "
             "build(sys.argv[1], sys.argv[2], Options(basis=sys.argv[3])); seconds = time.perf_counter() - t; "
             "status = open('/proc/self/status').read(); "
             "print(seconds, re.search(r'VmHWM:\\s+(\\d+) kB', status).group(1))")

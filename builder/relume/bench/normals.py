@@ -4,10 +4,10 @@ import os
 
 import numpy as np
 
-from ..derive import band_surface
-from ..imageio import decoded_type, read_image
-from ..stack import bands, open_stack
-from ..synth import SynthOptions, synth
+from ..core.imageio import decoded_type, read_image
+from ..fit.derive import band_surface
+from ..fit.stack import bands, open_stack
+from ..synth.stack import SynthOptions, synth
 from .common import Section, synthrti_cases, table
 from .metrics import angular_error
 

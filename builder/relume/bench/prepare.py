@@ -12,9 +12,9 @@ import time
 
 import numpy as np
 
-from ..errors import InputError
-from ..prepare import PrepareOptions, prepare
-from ..synthcapture import CaptureOptions, capture_errors, synth_capture
+from ..capture.prepare import PrepareOptions, prepare
+from ..core.errors import InputError
+from ..synth.capture import CaptureOptions, capture_errors, synth_capture
 from .common import Section, table
 
 

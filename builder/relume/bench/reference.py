@@ -5,10 +5,10 @@ import statistics
 
 import numpy as np
 
-from ..bases import get_basis
-from ..imageio import decoded_type
-from ..render import relight
-from ..stack import bands, open_stack
+from ..core.bases import get_basis
+from ..core.imageio import decoded_type
+from ..face.render import relight
+from ..fit.stack import bands, open_stack
 from .common import BASES, Section, float_fit, held_out, synth_case, synthrti_cases, table, truth_mask
 from .metrics import held_out_psnr, psnr
 
@@ -32,7 +32,7 @@ def stack_images(stack):
 
 def reference(ctx):
     """Held-out PSNR of every basis (float64 fit) against Gaussian RBF interpolation of the images."""
-    from ..autobasis import loo_psnr
+    from ..fit.autobasis import loo_psnr
 
     data, quick, work = ctx.data, ctx.quick, ctx.work
     cases = synthrti_cases(data, 2 if quick else None)

@@ -4,10 +4,10 @@ images that carry nothing, saves."""
 import os
 import shutil
 
-from ..build import Options, build
-from ..manifest import disk_bytes, read_face
-from ..quantise import image_steps
-from ..synth import SynthOptions, synth
+from ..face.manifest import disk_bytes, read_face
+from ..face.quantise import image_steps
+from ..make.build import Options, build
+from ..synth.stack import SynthOptions, synth
 from .common import Section, synth_case, synthrti_cases, table
 
 

@@ -15,8 +15,8 @@ import sys
 import threading
 import time
 
-from ..build import Options, build
-from ..paths import BUILDER
+from ..core.paths import BUILDER
+from ..make.build import Options, build
 from .common import Section, synth_case, table
 
 

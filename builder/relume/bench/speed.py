@@ -6,9 +6,9 @@ import time
 
 import numpy as np
 
-from ..bases import get_basis
-from ..build import build
-from ..synth import SynthOptions, synth
+from ..core.bases import get_basis
+from ..make.build import build
+from ..synth.stack import SynthOptions, synth
 from .common import Section, decode_only, table
 
 
@@ -41,7 +41,7 @@ def speed(ctx):
 
 def frame_time(runs=5):
     """Median seconds of ``render.shade`` on a 1920x1080 frame of hsh3 texels."""
-    from ..render import shade
+    from ..face.render import shade
 
     basis = get_basis("hsh3")
     texels = np.random.default_rng(0).uniform(0, 1, (1080, 1920, 27)).astype(np.float32)

@@ -1,0 +1,151 @@
+"""Relighting bases: the one reference for how a light becomes plane weights.
+
+A basis turns light directions into one weight per term; a face stores, per
+pixel, one coefficient per term (and per colour channel, or a luminance term
+set plus a colour for LRGB). The viewer, ``relume render`` and the shader
+parity tests all take their weights from here (``reference_vectors``, written
+by ``relume.face.vectors`` into tests/vectors and checked by tests/test_bases.py).
+
+Conventions (shared/design.md): lights are unit vectors, x right, y up, z
+toward the camera. HSH uses theta = acos(lz) clamped to THETA_MAX and
+phi = atan2(ly, lx) wrapped to [0, 2 pi). PTM is the ``.ptm`` file order
+L = a0 lu^2 + a1 lv^2 + a2 lu lv + a3 lu + a4 lv + a5.
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+# The one zenith clamp, used by the fitter, the renderer and the shader, and
+# written in every manifest. Lights lower than this are evaluated as if at it.
+THETA_MAX = math.pi / 2 - 0.01
+
+
+@dataclass(frozen=True)
+class Basis:
+    """A relighting basis.
+
+    name: 'hsh1'..'hsh4', 'ptm', 'lptm'.
+    family: 'hsh' or 'ptm' (the Relight/OpenLIME ``type``).
+    colorspace: 'rgb' (terms per colour channel) or 'lrgb' (luminance terms
+        times a per-pixel colour).
+    terms: number of weights per light.
+    storage: term indices in the order their planes are stored, chosen so
+        that Relight/OpenLIME read the same face.
+    """
+
+    name: str
+    family: str
+    colorspace: str
+    terms: int
+    storage: tuple
+
+    def weights(self, lights, theta_max=THETA_MAX):
+        """(N, terms) float64 weights for (N, 3) light directions."""
+        lights = np.atleast_2d(np.asarray(lights, np.float64))
+        if self.family == "hsh":
+            return hsh_weights(lights, int(math.isqrt(self.terms)), theta_max)
+        return ptm_weights(lights)
+
+    @property
+    def images(self):
+        """How many RGB images (three planes each) one level of the face takes."""
+        return self.terms // 3 + 1 if self.colorspace == "lrgb" else self.terms
+
+
+def _ptm_storage():
+    # OpenLIME evaluates PTM as [1, lu, lv, lu^2, lu lv, lv^2].
+    return (5, 3, 4, 0, 2, 1)
+
+
+BASES = {
+    **{f"hsh{k}": Basis(f"hsh{k}", "hsh", "rgb", k * k, tuple(range(k * k))) for k in (1, 2, 3, 4)},
+    "ptm": Basis("ptm", "ptm", "rgb", 6, _ptm_storage()),
+    "lptm": Basis("lptm", "ptm", "lrgb", 6, _ptm_storage()),
+}
+
+
+def get_basis(name):
+    """The Basis called ``name`` (KeyError lists the known ones)."""
+    try:
+        return BASES[name]
+    except KeyError:
+        raise KeyError(f"unknown basis {name!r}; known: {', '.join(BASES)}") from None
+
+
+def hsh_angles(lights, theta_max=THETA_MAX):
+    """(theta, phi) of (N, 3) lights: zenith clamped to theta_max, phi in [0, 2 pi)."""
+    z = np.clip(lights[:, 2] / np.linalg.norm(lights, axis=1), -1.0, 1.0)
+    theta = np.minimum(np.arccos(z), theta_max)
+    phi = np.mod(np.arctan2(lights[:, 1], lights[:, 0]), 2 * math.pi)
+    return theta, phi
+
+
+def hsh_weights(lights, order, theta_max=THETA_MAX):
+    """Hemispherical harmonics of ``order`` (1..4): (N, order^2) weights.
+
+    Term l(l+1)+m holds cos(|m| phi) for m < 0 and sin(m phi) for m > 0, the
+    order of RTIBuilder's ``.rti`` files; the signs match the 9 terms written
+    out in the design page (a factor (-1)^(|m|+1) on shifted associated
+    Legendre functions without the Condon-Shortley phase).
+    """
+    theta, phi = hsh_angles(lights, theta_max)
+    c = np.cos(theta)
+    x = 2 * c - 1
+    sin_x = 2 * np.sqrt(np.clip(c - c * c, 0, None))  # sqrt(1 - x^2)
+    out = np.empty((len(lights), order * order))
+    for l in range(order):
+        for m in range(-l, l + 1):
+            a = abs(m)
+            norm = math.sqrt((2 * l + 1) / (2 * math.pi) * math.factorial(l - a) / math.factorial(l + a))
+            value = norm * _legendre(l, a, x, sin_x)
+            if a:
+                trig = np.cos(a * phi) if m < 0 else np.sin(a * phi)
+                value = value * math.sqrt(2) * trig * (-1) ** (a + 1)
+            out[:, l * (l + 1) + m] = value
+    return out
+
+
+def _legendre(l, m, x, sin_x):
+    """Associated Legendre P_l^m(x) without the Condon-Shortley phase."""
+    pmm = np.full_like(x, float(np.prod(np.arange(1, 2 * m, 2)))) * sin_x**m
+    if l == m:
+        return pmm
+    prev, cur = pmm, x * (2 * m + 1) * pmm
+    for n in range(m + 2, l + 1):
+        prev, cur = cur, ((2 * n - 1) * x * cur - (n + m - 1) * prev) / (n - m)
+    return cur
+
+
+def ptm_weights(lights):
+    """PTM biquadratic in (lu, lv) = (lx, ly): (N, 6) in ``.ptm`` file order."""
+    u, v = lights[:, 0], lights[:, 1]
+    return np.stack([u * u, v * v, u * v, u, v, np.ones_like(u)], axis=1)
+
+
+def vector_lights():
+    """A spread of test lights: zenith, every octant, low, and below the clamp."""
+    lights = [(0, 0, 1), (1, 0, 1), (0, 1, 1), (-1, 0, 1), (0, -1, 1), (1, 1, 1),
+              (-1, -1, 0.3), (0.3, -0.8, 0.5), (-0.9, 0.2, 0.1), (0.6, 0.6, 0.001),
+              (0.05, 0.02, 0.999), (-0.2, 0.7, 0.4)]
+    lights = np.array(lights, np.float64)
+    return lights / np.linalg.norm(lights, axis=1, keepdims=True)
+
+
+def reference_vectors():
+    """Lights -> weights for every basis, for the JS and shader tests."""
+    lights = vector_lights()
+    return {
+        "theta_max": THETA_MAX,
+        "lights": lights.round(12).tolist(),
+        "bases": {
+            name: {
+                "terms": b.terms,
+                "storage": list(b.storage),
+                "weights": b.weights(lights).round(12).tolist(),
+            }
+            for name, b in BASES.items()
+        },
+    }
+

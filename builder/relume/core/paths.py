@@ -1,0 +1,13 @@
+"""Where the package finds the repository's other parts: the web app, the
+collection schema and demo, the shared data. One place, so that moving the
+package (or installing it elsewhere) changes one line."""
+
+import os
+
+ROOT = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))  # builder/relume/core
+BUILDER = os.path.join(ROOT, "builder")  # the folder holding the package
+WEB = os.path.join(ROOT, "web")
+CONTENT = os.path.join(ROOT, "kiosk-content")
+SCHEMA = os.path.join(CONTENT, "collection.xsd")
+DEMO = os.path.join(CONTENT, "demo")
+SHARED_DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data"))

@@ -1,0 +1,265 @@
+"""The face manifest, ``info.json``: writing ours and reading ours or Relight's.
+
+The top level follows the Relight/OpenLIME convention (``type``,
+``colorspace``, ``nplanes``, ``lights``, ``materials[{scale, bias}]``,
+``width``, ``height``, ``format``), where a coefficient is
+``(byte / 255 - bias) * scale``. Everything Relume needs beside that lives
+under ``relume``, where a value is ``byte / 255 * scale + bias``. ``read_face``
+turns either kind of face into one ``Face`` in Relume's convention.
+"""
+
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+import json
+import math
+import os
+
+import numpy as np
+
+from .. import __version__
+from ..core.bases import BASES, get_basis
+from ..core.errors import InputError
+from .deepzoom import read_dzi, tile_path
+
+DEQUANTISE = "value = byte / 255 * scale + bias"
+# OpenLIME's viewer clamps HSH zenith at pi/2 - 0.15; a face it wrote is shown
+# with that clamp here too, so that both viewers agree on it.
+OPENLIME_THETA_MAX = math.pi / 2 - 0.15
+MANIFEST = "info.json"
+
+
+@dataclass
+class Layer:
+    """A named set of RGB tile pyramids, the dequantisation of their planes,
+    and the rule that turns them into values.
+
+    images: pyramid names (``plane_0`` ...), three planes each.
+    scale, bias: (3 * len(images),) float64, value = byte / 255 * scale + bias.
+    constant: images not stored: their planes are constants (scale 0).
+    basis: the weight rule of a relightable layer (its planes are weighted
+        by the light, ``render.shade``), or None for a layer whose values
+        are its planes (normals, albedo).
+    """
+
+    name: str
+    images: list
+    scale: np.ndarray
+    bias: np.ndarray
+    constant: list = field(default_factory=list)
+    basis: object = None
+
+
+@dataclass
+class Level:
+    """One stored level: its Deep Zoom number, size, and which tiles exist."""
+
+    number: int
+    width: int
+    height: int
+    present: np.ndarray  # (rows, cols) bool
+
+
+@dataclass
+class Face:
+    path: str
+    width: int
+    height: int
+    basis: object
+    theta_max: float
+    tile_size: int
+    overlap: int
+    format: str
+    levels: list  # coarse first
+    layers: dict
+    info: dict
+
+    def level(self, number=None):
+        """The Level numbered ``number`` (default: full resolution)."""
+        if number is None:
+            return self.levels[-1]
+        for level in self.levels:
+            if level.number == number:
+                return level
+        numbers = ", ".join(str(l.number) for l in self.levels)
+        raise InputError(self.path, f"face has no level {number} (levels: {numbers})")
+
+
+def openlime_material(scale, bias):
+    """Relume scale/bias to Relight's: (byte/255 - b) * s == byte/255 * S + B."""
+    scale = np.asarray(scale, np.float64)
+    safe = np.where(scale > 0, scale, 1.0)
+    return {"scale": [float(s) for s in safe], "bias": [float(-b / s) for b, s in zip(bias, safe)]}
+
+
+def encode_tiles(present):
+    return ["".join("1" if t else "0" for t in row) for row in present]
+
+
+def decode_tiles(rows):
+    return np.array([[ch == "1" for ch in row] for row in rows], bool).reshape(len(rows), -1)
+
+
+def disk_bytes(path):
+    """Bytes on disk of a file, or of every file in a folder (a face)."""
+    if not os.path.isdir(path):
+        return os.path.getsize(path)
+    return sum(os.path.getsize(os.path.join(root, f)) for root, _, files in os.walk(path) for f in files)
+
+
+def face_manifest(basis, width, height, lights, theta_max, layers, levels, tiles, measured):
+    """The info.json of a Relume face, as a dict.
+
+    layers: {name: {images, scale, bias (per plane), constant (images not
+        stored), encoding (words, optional)}}; the relight layer's rule is ``basis``.
+    levels: [{level, width, height, present: (rows, cols) bool}], coarse first.
+    tiles: {format, size, overlap, quality}.
+    measured: what the build recorded (mask, basis_choice, fit, quantisation, stack).
+    """
+    relight = layers["relight"]
+    nplanes = 3 * basis.images
+    out_layers = {}
+    for name, layer in layers.items():
+        spec = {"images": list(layer["images"]), "scale": [float(v) for v in layer["scale"]],
+                "bias": [float(v) for v in layer["bias"]]}
+        if layer.get("encoding"):
+            spec["encoding"] = layer["encoding"]
+        if name == "relight":
+            spec["rule"] = basis.name
+        if layer.get("constant"):
+            spec["constant"] = list(layer["constant"])
+        out_layers[name] = spec
+    return {
+        "width": width, "height": height, "format": tiles["format"],
+        "type": basis.family, "colorspace": basis.colorspace, "nplanes": nplanes,
+        "lights": [round(float(v), 6) for v in np.asarray(lights).ravel()],
+        "materials": [openlime_material(relight["scale"], relight["bias"])],
+        "relume": {
+            "version": 1, "builder": f"relume {__version__}",
+            "basis": basis.name, "terms": basis.terms, "storage": list(basis.storage),
+            "theta_max": theta_max, "dequantise": DEQUANTISE,
+            "tile_size": tiles["size"], "overlap": tiles["overlap"], "layout": "deepzoom, level 0 is 1x1 px",
+            "tile_quality": tiles["quality"],
+            "levels": [{"level": l["level"], "width": l["width"], "height": l["height"],
+                        "tiles": encode_tiles(l["present"])} for l in levels],
+            "layers": out_layers,
+            **measured,
+        },
+    }
+
+
+def write_manifest(folder, info):
+    with open(os.path.join(folder, MANIFEST), "w", encoding="utf-8") as f:
+        json.dump(info, f, indent=1)
+        f.write("\n")
+
+
+def read_face(path):
+    """Open a face folder (or its info.json): Relume's or Relight/OpenLIME's."""
+    folder, manifest, info = read_manifest(path)
+    with manifest_fields(manifest):
+        return _relume_face(folder, info) if "relume" in info else _openlime_face(folder, info)
+
+
+def read_manifest(path):
+    """(folder, manifest path, parsed info.json) of a face folder or its info.json."""
+    folder = os.path.dirname(path) if os.path.basename(path) == MANIFEST else path
+    manifest = os.path.join(folder, MANIFEST)
+    if not os.path.isfile(manifest):
+        raise InputError(path, "not a face: no info.json")
+    try:
+        with open(manifest, encoding="utf-8") as f:
+            return folder, manifest, json.load(f)
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(manifest, f"cannot read manifest ({e})")
+    except json.JSONDecodeError as e:
+        raise InputError(manifest, f"malformed JSON: {e.msg}", e.lineno)
+
+
+@contextmanager
+def manifest_fields(manifest):
+    """Turn a missing or mistyped field of ``manifest`` into one InputError."""
+    try:
+        yield
+    except (KeyError, TypeError, ValueError) as e:
+        raise InputError(manifest, f"manifest is missing or has a wrong field ({e})")
+
+
+def _relume_face(folder, info):
+    r = info["relume"]
+    layers = {
+        name: Layer(name, list(spec["images"]), np.array(spec["scale"], np.float64), np.array(spec["bias"], np.float64),
+                    list(spec.get("constant", [])), get_basis(spec["rule"]) if "rule" in spec else None)
+        for name, spec in r["layers"].items()
+    }
+    levels = [Level(l["level"], l["width"], l["height"], decode_tiles(l["tiles"])) for l in r["levels"]]
+    return Face(folder, info["width"], info["height"], get_basis(r["basis"]), r["theta_max"], r["tile_size"],
+                r["overlap"], info["format"], levels, layers, info)
+
+
+def _openlime_face(folder, info):
+    basis, layer = openlime_layer(info)
+    dzi = read_dzi(os.path.join(folder, layer.images[0] + ".dzi"))
+    fmt = info.get("format", dzi["format"])
+    levels = _levels_on_disk(folder, layer.images[0], info["width"], info["height"], dzi["size"], fmt)
+    return Face(folder, info["width"], info["height"], basis, OPENLIME_THETA_MAX, dzi["size"], dzi["overlap"],
+                fmt, levels, {"relight": layer}, info)
+
+
+def face_lights(info):
+    """(N, 3) unit capture lights a manifest records (``lights``), or None
+    when it records none or ones that are not unit vectors above the object."""
+    try:
+        values = np.asarray(info.get("lights") or [], np.float64)
+    except (TypeError, ValueError):
+        return None
+    if values.size == 0 or values.size % 3:
+        return None
+    lights = values.reshape(-1, 3)
+    norms = np.linalg.norm(lights, axis=1)
+    return lights / norms[:, None] if np.all(norms > 0) and np.all(lights[:, 2] > 0) else None
+
+
+def openlime_layer(info):
+    """(Basis, relight Layer in Relume's dequantisation) of a Relight/OpenLIME manifest."""
+    basis = _openlime_basis(info)
+    nplanes = int(info["nplanes"])
+    if nplanes != 3 * basis.images:
+        raise ValueError(f"nplanes {nplanes} does not fit {basis.name} ({3 * basis.images} planes)")
+    material = info["materials"][0]
+    s = np.array(material["scale"], np.float64)[:nplanes]
+    b = np.array(material["bias"], np.float64)[:nplanes]
+    if len(s) != nplanes or len(b) != nplanes:
+        raise ValueError(f"materials hold {len(s)} scales and {len(b)} biases for {nplanes} planes")
+    images = [f"plane_{j}" for j in range(math.ceil(nplanes / 3))]
+    return basis, Layer("relight", images, s, -b * s, basis=basis)
+
+
+def _openlime_basis(info):
+    kind, colorspace, nplanes = info.get("type"), info.get("colorspace", "rgb"), int(info["nplanes"])
+    if kind == "hsh" and colorspace == "rgb":
+        return get_basis(f"hsh{math.isqrt(nplanes // 3)}")
+    if kind == "ptm":
+        return BASES["lptm" if colorspace == "lrgb" else "ptm"]
+    raise ValueError(f"type {kind!r} with colorspace {colorspace!r} is not supported yet")
+
+
+def openlime_levels(width, height, tile_size):
+    """[(width, height)] of a Relight/OpenLIME pyramid's levels, coarse first:
+    they start at the level that fits one tile (not at 1x1 px) and halve,
+    rounding up, from full size. web/viewer/face.js uses the same rule."""
+    finest = max(0, math.ceil(math.log2(max(width, height) / tile_size)))
+    return [[math.ceil(width / 2 ** (finest - n)), math.ceil(height / 2 ** (finest - n))] for n in range(finest + 1)]
+
+
+def _levels_on_disk(folder, image, width, height, size, fmt):
+    """Levels of a Relight/OpenLIME pyramid, which tiles of each its folders hold."""
+    base = os.path.join(folder, image + "_files")
+    if not os.path.isdir(base):
+        raise InputError(base, "pyramid has no levels")
+    levels = []
+    for n, (w, h) in enumerate(openlime_levels(width, height, size)):
+        cols, rows = math.ceil(w / size), math.ceil(h / size)
+        present = np.array([[os.path.exists(tile_path(folder, image, n, c, r, fmt)) for c in range(cols)]
+                            for r in range(rows)], bool)
+        levels.append(Level(n, w, h, present))
+    return levels

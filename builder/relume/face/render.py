@@ -1,0 +1,169 @@
+"""Relighting: the numpy reference of what the shader draws.
+
+``plane_weights`` turns a light into one weight per stored plane and output
+channel; ``relight`` applies them to dequantised planes. ``shader_uniforms``
+folds them into the dequantisation, as the viewer does before each frame
+(web/viewer/light.js), and ``shade`` is the fragment shader's arithmetic
+(web/shaders/relight.frag) on those uniforms: texels (bytes / 255) times
+(weight * scale), plus the summed (weight * bias). ``relume render`` reads a
+level back from its tiles, shades it, clamps and rounds it to 8 bit.
+"""
+
+import numpy as np
+
+from ..core.bases import BASES, THETA_MAX, vector_lights
+from ..core.errors import InputError
+from ..core.imageio import read_tile
+from .deepzoom import tile_box, tile_path
+from .modes import get_mode, mode_params
+
+
+def plane_weights(basis, light, theta_max=THETA_MAX):
+    """(3, P) weights over the stored relight planes for one light.
+
+    For 'rgb' bases, output channel c = sum_p W[c, p] * plane_p. For 'lrgb'
+    the luminance weights sit in every row over planes 3..P and the colour
+    planes 0..2 get zero: the caller multiplies by the colour (``relight``).
+    """
+    w = basis.weights(np.asarray(light, np.float64)[None], theta_max)[0][list(basis.storage)]
+    if basis.colorspace == "lrgb":
+        out = np.zeros((3, 3 + basis.terms))
+        out[:, 3:] = w
+        return out
+    out = np.zeros((3, 3 * basis.terms))
+    for c in range(3):
+        out[c, c::3] = w
+    return out
+
+
+def relight(planes, basis, light, theta_max=THETA_MAX):
+    """(H, W, 3) float32 relit image from (H, W, P) coefficient planes (unclamped)."""
+    weights = plane_weights(basis, light, theta_max).astype(np.float32)
+    out = planes @ weights.T
+    if basis.colorspace == "lrgb":
+        out = out * planes[..., :3]
+    return out
+
+
+def read_level(face, layer_name, number=None):
+    """Bytes of a layer's images at one level, assembled from tiles.
+
+    Returns (H, W, 3 * images) uint8 and an (H, W) bool map of the pixels
+    covered by a present tile.
+    """
+    level = face.level(number)
+    layer = face.layers[layer_name]
+    out = np.zeros((level.height, level.width, 3 * len(layer.images)), np.uint8)
+    covered = np.zeros((level.height, level.width), bool)
+    size, overlap = face.tile_size, face.overlap
+    for row, col in zip(*np.nonzero(level.present)):
+        x0, y0, x1, y1 = tile_box(col, row, level.width, level.height, size, overlap)
+        cx0, cy0 = col * size, row * size
+        cx1, cy1 = min(level.width, cx0 + size), min(level.height, cy0 + size)
+        for j, image in enumerate(layer.images):
+            if image in layer.constant:
+                continue  # scale 0: any byte is the constant
+            tile = read_tile(tile_path(face.path, image, level.number, col, row, face.format))
+            if tile.shape[:2] != (y1 - y0, x1 - x0):
+                raise InputError(tile_path(face.path, image, level.number, col, row, face.format),
+                                 f"tile is {tile.shape[1]}x{tile.shape[0]}, expected {x1 - x0}x{y1 - y0}")
+            out[cy0:cy1, cx0:cx1, 3 * j : 3 * j + 3] = tile[cy0 - y0 : cy1 - y0, cx0 - x0 : cx1 - x0]
+        covered[cy0:cy1, cx0:cx1] = True
+    return out, covered
+
+
+def render_float(face, light, number=None, mode="relight", params=None):
+    """(H, W, 3) float32 of a face at one level before the 8-bit output, and
+    the (H, W) bool map of pixels under a stored tile.
+
+    mode: a name of ``modes.MODES``; params: its parameters (defaults for
+    those not given). Each layer the mode names is read and evaluated by its
+    own rule, then the mode combines them.
+    """
+    mode = get_mode(mode)
+    params = mode_params(mode, params)
+    values, covered = [], None
+    for name in mode.layers:
+        if name not in face.layers:
+            raise InputError(face.path, f"face has no {name} layer, which --mode {mode.name} needs "
+                                        f"(it has: {', '.join(face.layers)}); relume build it into a Relume face")
+        data, covered = read_level(face, name, number)
+        values.append(layer_values(face.layers[name], data.astype(np.float32) / np.float32(255), light, face.theta_max))
+    return mode.combine(values, light, params), covered
+
+
+def render(face, light, number=None, mode="relight", params=None):
+    """(H, W, 4) uint8 RGBA of a face at one level, as the shader draws it.
+
+    Pixels under no stored tile are transparent black.
+    """
+    rgb, covered = render_float(face, light, number, mode, params)
+    rgba = np.zeros(rgb.shape[:2] + (4,), np.uint8)
+    rgba[..., :3] = np.rint(np.clip(rgb, 0, 1) * 255)
+    rgba[..., 3] = covered * 255
+    rgba[~covered] = 0
+    return rgba
+
+
+def layer_values(layer, texels, light, theta_max):
+    """(H, W, 3) float32 values of a layer from its texels (H, W, P) in [0, 1]:
+    relit at ``light`` when the layer has a weight rule (a basis), dequantised otherwise."""
+    if layer.basis is not None:
+        return shade(texels, layer.scale, layer.bias, layer.basis, light, theta_max)
+    return dequantised(texels, layer)
+
+
+def render_coefficients(coefficients, light):
+    """(H, W, 4) uint8 RGBA of fitted input (``Coefficients``) relit at its
+    one, full resolution: ``relight`` on its dequantised planes, band by band."""
+    out = np.zeros((coefficients.height, coefficients.width, 4), np.uint8)
+    for y0, y1, planes in coefficients.bands():
+        rgb = relight(planes, coefficients.basis, light, coefficients.theta_max)
+        out[y0:y1, :, :3] = np.rint(np.clip(rgb, 0, 1) * 255)
+    out[..., 3] = 255 if coefficients.covered is None else coefficients.covered * 255
+    return out
+
+
+def dequantised(texels, layer):
+    """(H, W, 3) values of a one-image layer from its texels in [0, 1]."""
+    return texels * layer.scale.astype(np.float32) + layer.bias.astype(np.float32)
+
+
+def shader_uniforms(basis, scale, bias, light, theta_max):
+    """The relight pass's uniforms for one light.
+
+    Returns matrices (images, 3, 3) float32, M[j, c_in, c_out] (flattened in
+    C order, GLSL's column-major mat3), and bias (3,) float32, such that
+    colour = sum_j texel_j @ M[j] + bias (times the colour image for LRGB).
+    """
+    w = plane_weights(basis, light, theta_max)  # (3 outputs, P planes)
+    ws = w * np.asarray(scale)
+    matrices = ws.reshape(3, -1, 3).transpose(1, 2, 0)
+    return matrices.astype(np.float32), (w @ np.asarray(bias)).astype(np.float32)
+
+
+def shade(texels, scale, bias, basis, light, theta_max):
+    """The shader's relighting of texels (H, W, P) in [0, 1]: (H, W, 3) float32."""
+    matrices, offset = shader_uniforms(basis, scale, bias, light, theta_max)
+    out = texels @ matrices.reshape(-1, 3) + offset
+    if basis.colorspace == "lrgb":
+        out = out * (texels[..., :3] * scale[:3].astype(np.float32) + bias[:3].astype(np.float32))
+    return out
+
+
+def reference_uniforms():
+    """Lights -> relight uniforms for every basis on a made-up layer, for the JS tests."""
+    out = {"theta_max": THETA_MAX, "lights": vector_lights().round(12).tolist(), "bases": {}}
+    for name, basis in BASES.items():
+        planes = 3 * basis.images
+        scale = 0.5 + 0.1 * np.arange(planes)
+        bias = -0.2 + 0.03 * np.arange(planes)
+        cases = [shader_uniforms(basis, scale, bias, light, THETA_MAX) for light in vector_lights()]
+        out["bases"][name] = {
+            "storage": list(basis.storage), "colorspace": basis.colorspace,
+            "scale": scale.round(12).tolist(), "bias": bias.round(12).tolist(),
+            "matrices": [m.ravel().astype(float).round(6).tolist() for m, _ in cases],
+            "offsets": [b.astype(float).round(6).tolist() for _, b in cases],
+        }
+    return out
+

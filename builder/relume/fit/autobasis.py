@@ -1,0 +1,80 @@
+"""``--basis auto``: the smallest basis whose relit images meet a target PSNR
+at leave-one-out lights.
+
+For a linear least-squares fit, leaving light i out changes its prediction by
+exactly the residual over (1 - h_i), h the diagonal of the hat matrix
+W M (M the regularised pseudo-inverse; exact for Tikhonov too). So one fit
+of a sample of pixels gives every light's held-out error without a refit.
+The values are as stored (what a screen shows), like the accuracy benchmark.
+"""
+
+import math
+
+import numpy as np
+
+from ..core.bases import get_basis
+from ..core.imageio import decoded_type
+from .mask import auto_mask
+from .solve import LUMA, colour_ratio, solver
+from .stack import bands
+
+# Fewest stored images (bytes) first.
+CANDIDATES = ("hsh1", "lptm", "hsh2", "ptm", "hsh3", "hsh4")
+# Building (8-bit planes, tiles) costs at most ~0.1 dB (docs/benchmarks.md): aim a little higher.
+BUILD_MARGIN_DB = 0.2
+SAMPLE = 2**14  # pixels
+
+
+def choose_basis(stack, target_db, mask=None, candidates=CANDIDATES):
+    """(basis name, {name: leave-one-out PSNR dB}) for a stack.
+
+    The first candidate whose leave-one-out PSNR on the object reaches
+    target + BUILD_MARGIN_DB, else the best one. ``mask``: (H, W) bool, or
+    None for the automatic mask.
+    """
+    samples, stride = sample_stack(stack)
+    inside = sample_mask(samples, mask, stride)
+    scores = {}
+    for name in candidates:
+        scores[name] = round(loo_psnr(samples[:, inside], get_basis(name), stack.lights), 2)
+        if scores[name] >= target_db + BUILD_MARGIN_DB:
+            return name, scores
+    return max(scores, key=scores.get), scores
+
+
+def sample_stack(stack):
+    """(N, h, w, C) float64 samples in [0, 1] on a regular grid of about SAMPLE pixels, and its stride."""
+    stride = max(1, math.ceil(math.sqrt(stack.width * stack.height / SAMPLE)))
+    peak = decoded_type(stack.bits)[1]
+    rows = [band[:, (-y0) % stride :: stride, ::stride] / peak for y0, _, band in bands(stack)]
+    return np.concatenate(rows, axis=1).astype(np.float64), stride
+
+
+def sample_mask(samples, mask, stride):
+    """(h, w) bool: which of ``sample_stack``'s pixels lie on the object (``mask``, or the automatic one)."""
+    if mask is not None:
+        return mask[::stride, ::stride][: samples.shape[1], : samples.shape[2]]
+    mean = samples.mean(axis=0)
+    return auto_mask(mean[..., 0] if mean.shape[-1] == 1 else mean @ LUMA)
+
+
+def loo_psnr(samples, basis, lights, held=None):
+    """Leave-one-out PSNR (dB, peak 1) of ``basis`` over (N, P, C) samples,
+    each light left out in turn (or only those indexed by ``held``)."""
+    weights = basis.weights(lights)
+    matrix = solver(weights, basis.name).matrix.astype(np.float64)
+    hat = weights @ matrix
+    # A light the fit cannot do without (h near 1) is one it cannot predict: keep that visible.
+    keep = np.maximum(1.0 - np.diag(hat), 1e-3)[:, None]
+    n, p, c = samples.shape
+    if basis.colorspace == "lrgb":
+        y = samples @ LUMA.astype(np.float64) if c == 3 else samples[..., 0]
+        residual = (y - hat @ y) / keep
+        colour = colour_ratio(samples.mean(axis=0), fallback=1.0) if c == 3 else 1.0
+        predicted = (y - residual)[..., None] * colour[None]
+        error = samples - predicted
+    else:
+        flat = samples.reshape(n, -1)
+        error = (flat - hat @ flat) / keep
+    mse = float(np.mean(error[held if held is not None else slice(None)] ** 2))
+    return float("inf") if mse == 0 else -10 * math.log10(mse)

@@ -1,0 +1,185 @@
+"""Reading a capture stack: a ``.lp`` light file and its images, in bands of rows.
+
+Images are decoded through OpenImageIO (JPEG, PNG, TIFF at 8 or 16 bits,
+OpenEXR float) and handed on as float32, normalised to [0, 1] for integer
+formats and as stored for float formats. The whole stack is never held at
+once: ``bands`` yields a few rows of every image at a time, so memory depends
+on the band height, not on the number or size of the images.
+"""
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+import os
+
+import numpy as np
+from ..core.encoding import detect
+from ..core.errors import InputError
+from ..core.imageio import RowReader, decoded_type, image_info, read_image
+from ..core.lights import read_lp
+from ..core.progress import warn
+
+BAND_BYTES = 48 * 2**20  # one band of the whole stack as float32: small enough to stay near the cache
+
+@dataclass(frozen=True)
+class Stack:
+    """A checked stack: every image exists, decodes, and has the same shape.
+
+    paths: image paths in light-file order.
+    lights: (N, 3) unit light directions.
+    width, height: pixels; channels: 3 (colour) or 1 (grey) as fitted.
+    """
+
+    lp_path: str
+    paths: tuple
+    lights: np.ndarray
+    width: int
+    height: int
+    channels: int
+    bits: str
+    encoding: str  # 'srgb' or 'linear' (see encoding.detect)
+    non_finite: str = "error"  # NaN or infinite samples: 'error', or 'zero' (set to 0, reported)
+    reported: set = field(default_factory=set, compare=False)  # images whose non-finite pixels were reported
+
+    @property
+    def count(self):
+        return len(self.paths)
+
+
+NAME = "a stack (a .lp light file, or a folder holding one)"
+FITTED, TILED = False, False  # images to fit
+
+
+def claims(path):
+    """Whether ``path`` is a stack: a .lp file, or a folder holding one."""
+    if os.path.isdir(path):
+        return any(name.lower().endswith(".lp") for name in os.listdir(path))
+    return path.lower().endswith(".lp")
+
+
+def find_lp(stack):
+    """The ``.lp`` file of STACK: the file itself, or the one in a folder."""
+    if os.path.isdir(stack):
+        found = sorted(f for f in os.listdir(stack) if f.lower().endswith(".lp"))
+        if not found:
+            raise InputError(stack, "folder holds no .lp light file")
+        if len(found) > 1:
+            raise InputError(stack, f"folder holds {len(found)} .lp files ({', '.join(found)}); name one")
+        return os.path.join(stack, found[0])
+    if not os.path.exists(stack):
+        raise InputError(stack, "no such file or folder")
+    if not stack.lower().endswith(".lp"):
+        raise InputError(stack, "expected a .lp light file or a folder holding one")
+    return stack
+
+
+def stack_files(stack):
+    """(parsed .lp, image paths in its order) of a stack, without opening an image."""
+    lp = read_lp(find_lp(stack))
+    folder = os.path.dirname(os.path.abspath(lp.path))
+    listing = _listing(folder)
+    return lp, [_resolve(lp, folder, listing, name, line) for name, line in zip(lp.names, lp.lines)]
+
+
+NON_FINITE = ("error", "zero")
+
+
+def read(path):
+    return open_stack(path)
+
+
+def open_stack(stack, encoding="auto", non_finite="error"):
+    """Find, parse and check a stack without decoding its pixels.
+
+    encoding: 'auto' (from the first image's metadata), 'srgb' or 'linear'.
+    non_finite: what NaN or infinite samples of float images get: 'error'
+    (the build stops, naming the image), or 'zero' (set to 0, with a warning
+    per image).
+    """
+    lp, paths = stack_files(stack)
+    specs = [image_info(p) for p in paths]
+    first = specs[0]
+    for path, spec in zip(paths[1:], specs[1:]):
+        if (spec.width, spec.height) != (first.width, first.height):
+            raise InputError(path, f"image is {spec.width}x{spec.height}, but {os.path.basename(paths[0])} is {first.width}x{first.height}")
+        if spec.channels != first.channels:
+            raise InputError(path, f"image has {spec.channels} channels, but {os.path.basename(paths[0])} has {first.channels}")
+    channels = 3 if first.channels >= 3 else 1
+    if encoding == "auto":
+        encoding = detect(first.colorspace, decoded_type(first.bits)[0] == np.float32)
+    return Stack(lp.path, tuple(paths), lp.directions, first.width, first.height, channels, first.bits,
+                 encoding, non_finite)
+
+
+def _listing(folder):
+    try:
+        return {name.lower(): name for name in os.listdir(folder)}
+    except OSError as e:
+        raise InputError(folder, f"cannot list folder ({e.strerror})")
+
+
+def _resolve(lp, folder, listing, name, line):
+    exact = os.path.join(folder, name)
+    if os.path.isfile(exact):
+        return exact
+    other_case = listing.get(name.lower())
+    if other_case:
+        return os.path.join(folder, other_case)
+    raise InputError(lp.path, f"image {name!r} not found in {folder}", line)
+
+
+def band_rows(stack, budget=BAND_BYTES):
+    """Rows per band so that one band of the whole stack fits the budget."""
+    row = stack.count * stack.width * stack.channels * 4
+    return int(max(1, min(stack.height, budget // row)))
+
+
+def bands(stack, rows=None):
+    """Yield ``(y0, y1, band)`` over the stack, top to bottom.
+
+    band: (N, y1 - y0, width, channels) in the stack's native type (see
+    ``imageio.decoded_type``); float samples that are not finite stop the build or
+    are set to 0 (``stack.non_finite``). A reader thread decodes the next
+    band while the caller works on this one.
+    """
+    rows = rows or band_rows(stack)
+    dtype = decoded_type(stack.bits)[0]
+    spans = [(y0, min(stack.height, y0 + rows)) for y0 in range(0, stack.height, rows)]
+    inputs = [RowReader(p) for p in stack.paths]
+
+    def read(span):
+        y0, y1 = span
+        band = np.empty((stack.count, y1 - y0, stack.width, stack.channels), dtype)
+        for i, inp in enumerate(inputs):
+            band[i] = _finite_rows(stack, inp.path, inp.rows(y0, y1, stack.channels, dtype))
+        return band
+
+    try:
+        with ThreadPoolExecutor(max_workers=1) as reader:
+            pending = reader.submit(read, spans[0])
+            for k, (y0, y1) in enumerate(spans):
+                band = pending.result()
+                if k + 1 < len(spans):
+                    pending = reader.submit(read, spans[k + 1])
+                yield y0, y1, band
+    finally:
+        for inp in inputs:
+            inp.close()
+
+
+def _finite_rows(stack, path, pixels):
+    """The rows, with any NaN or infinite sample refused or set to 0 (as ``stack.non_finite`` says)."""
+    if pixels.dtype.kind != "f" or np.isfinite(pixels).all():
+        return pixels
+    if stack.non_finite == "error":
+        raise InputError(path, f"{_non_finite_pixels(path)} not finite (NaN or infinite); "
+                               "repair the image, or build with --non-finite zero to set them to 0")
+    if path not in stack.reported:
+        stack.reported.add(path)
+        warn(f"{path}: {_non_finite_pixels(path)} not finite (NaN or infinite); set to 0")
+    return np.nan_to_num(pixels, nan=0.0, posinf=0.0, neginf=0.0)
+
+
+def _non_finite_pixels(path):
+    """How many pixels of the image have a sample that is NaN or infinite, in words ("3 pixels are")."""
+    count = int(np.count_nonzero(~np.isfinite(read_image(path)).all(axis=-1)))
+    return f"{count:,} pixel is" if count == 1 else f"{count:,} pixels are"

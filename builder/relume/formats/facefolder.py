@@ -1,0 +1,29 @@
+"""A face folder in the Deep Zoom layout, Relume's or Relight/OpenLIME's,
+read back as its full-resolution Coefficients (to export, or to build again)."""
+
+import os
+
+import numpy as np
+
+from ..face.coefficients import Coefficients
+from ..face.manifest import MANIFEST, face_lights, read_face
+from ..face.render import read_level
+
+NAME = "a face folder (Relume's, or Relight/OpenLIME's in the Deep Zoom layout)"
+FITTED, TILED = True, True  # coefficients, with levels and tiles to render from
+
+
+def claims(path):
+    folder = os.path.dirname(path) if os.path.basename(path) == MANIFEST else path
+    return os.path.isfile(os.path.join(folder, MANIFEST)) and os.path.isfile(os.path.join(folder, "plane_0.dzi"))
+
+
+def read(path):
+    """The Coefficients of a face folder (or its info.json)."""
+    face = read_face(path)
+    data, covered = read_level(face, "relight")
+    layer = face.layers["relight"]
+    kind = "Relume face" if "relume" in face.info else "Relight/OpenLIME face"
+    return Coefficients(face.path, kind, face.basis, face.width, face.height, lambda y0, y1: data[y0:y1],
+                        layer.scale, layer.bias, face.theta_max, covered=None if covered.all() else covered,
+                        lights=face_lights(face.info))

@@ -1,0 +1,79 @@
+"""``relume info``: what a face (or a file fitted elsewhere) holds: size,
+basis, levels, tiles, bytes, and the error its quantisation implies."""
+
+import json
+import math
+
+from ..face.manifest import disk_bytes, read_face
+from . import is_tiled, open_coefficients
+
+
+def show(path, as_json=False):
+    """Print what the face folder, or fitted file, at ``path`` holds (as JSON when asked)."""
+    if not is_tiled(path):
+        return _file_info(path, as_json)
+    face = read_face(path)
+    if as_json:
+        print(json.dumps(face_summary(face), indent=1))
+    else:
+        print_info(face)
+
+
+def _file_info(path, as_json):
+    c = open_coefficients(path)
+    summary = {"path": c.path, "format": c.kind, "width": c.width, "height": c.height, "basis": c.basis.name,
+               "bytes": disk_bytes(c.path)}
+    if as_json:
+        print(json.dumps(summary, indent=1))
+        return
+    print(f"file      {c.path} ({c.kind})")
+    print(f"size      {c.width} x {c.height} px")
+    print(f"basis     {c.basis.name} ({c.basis.family}, {c.basis.colorspace}, {c.basis.terms} terms)")
+    print(f"bytes     {summary['bytes']:,} ({8 * summary['bytes'] / (c.width * c.height):.2f} bits per pixel)")
+
+
+def print_info(face):
+    """What a face holds, one line per topic."""
+    summary = face_summary(face)
+    print(f"face      {face.path}")
+    print(f"size      {face.width} x {face.height} px")
+    print(f"basis     {face.basis.name} ({face.basis.family}, {face.basis.colorspace}, {face.basis.terms} terms), "
+          f"theta clamp {math.degrees(face.theta_max):.2f} deg")
+    print(f"levels    {summary['levels']} ({', '.join(f'{w}x{h}' for w, h in summary['level_sizes'][-3:])} ...)")
+    print(f"tiles     {summary['tiles']} of {summary['tile_slots']} stored ({face.tile_size} px, overlap "
+          f"{face.overlap}, {face.format})")
+    print(f"layers    {', '.join(f'{k} ({len(v.images)} images)' for k, v in face.layers.items())}")
+    print(f"bytes     {summary['bytes']:,} ({summary['bits_per_pixel']:.2f} bits per full-resolution pixel)")
+    choice = face.info.get("relume", {}).get("basis_choice", {})
+    if "target_psnr" in choice:
+        tried = ", ".join(f"{k} {v} dB" for k, v in choice["loo_psnr"].items())
+        print(f"auto      target {choice['target_psnr']} dB at leave-one-out lights "
+              f"({'met' if choice['met'] else 'not met'}): {tried}")
+    q = summary.get("relit_psnr_estimate")
+    print(f"error     {'8-bit quantisation ~%.1f dB PSNR at the captured lights' % q if q else 'not recorded'}")
+    for w in summary.get("warnings", []):
+        print(f"warning   {w}")
+
+
+def face_summary(face):
+    """What ``relume info`` reports, as a dict."""
+    tiles = sum(int(l.present.sum()) for l in face.levels)
+    slots = sum(l.present.size for l in face.levels)
+    total = disk_bytes(face.path)
+    r = face.info.get("relume", {})
+    return {
+        "path": face.path, "width": face.width, "height": face.height, "basis": face.basis.name,
+        "theta_max": face.theta_max, "levels": len(face.levels),
+        "level_sizes": [(l.width, l.height) for l in face.levels], "tiles": tiles, "tile_slots": slots,
+        "layers": {k: v.images for k, v in face.layers.items()}, "bytes": total,
+        "bits_per_pixel": 8 * total / (face.width * face.height),
+        "relit_psnr_estimate": r.get("quantisation", {}).get("relit_psnr_estimate"),
+        "warnings": r.get("fit", {}).get("warnings", []),
+    }
+
+
+def summary_line(info):
+    """One line on a face just built: size, basis, levels, mask, the 8-bit step's error."""
+    r = info["relume"]
+    return (f"{info['width']}x{info['height']} {r['basis']}, {len(r['levels'])} levels, "
+            f"mask {100 * r['mask']['coverage']:.0f}%, 8-bit step ~{r['quantisation']['relit_psnr_estimate']} dB")

@@ -1,0 +1,383 @@
+"""``relume build``: a stack (or fitted input) in, a tiled relightable face out.
+
+stack -> fit (+ normals, albedo) -> mask -> pyramid -> quantise -> tiles ->
+manifest, streamed in bands of rows; fitted input (``.rti``, ``.ptm``, a
+face folder) enters at the same place as the fit's output (``sources``). Everything is written into a hidden
+temporary folder beside the destination and renamed into place at the end,
+so a failed or interrupted build leaves the old face (or nothing) behind.
+"""
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, replace
+import math
+import os
+import shutil
+import time
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from ..core.atomic import folder_beside
+from ..core.bases import get_basis
+from ..core.errors import InputError
+from ..core.imageio import JPEG_QUALITY, read_tile, write_tile
+from ..core.progress import bar, warn
+from ..face.deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, revision, tile_box, tile_path
+from ..face.manifest import MANIFEST, face_manifest, write_manifest
+from ..face.pyramid import Planes, build_levels, mask_levels
+from ..face.quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
+from ..fit.autobasis import BUILD_MARGIN_DB, choose_basis
+from ..fit.mask import auto_mask, file_mask
+from ..fit.solve import LUMA, solver
+from ..fit.stack import open_stack
+from ..formats import is_fitted, open_coefficients
+from .sources import FittedSource, StackSource
+
+DEFAULT_BASIS = "hsh3"
+SAMPLES = 2**14  # pixels sampled to choose the quantisation ranges
+AUTO_QUALITIES = (95, 90, 85, 80, 75)  # JPEG qualities 'auto' tries below the default, finest first
+
+
+@dataclass(frozen=True)
+class Options:
+    basis: str = None  # None: hsh3 for a stack, the input's own for fitted input
+    format: str = "auto"  # 'auto' (see tile_format), 'jpg', 'png' or 'webp'
+    mask: str = None  # a mask image, 'auto', or 'none'
+    tile_size: int = TILE_SIZE
+    band_rows: int = None
+    encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
+    target_psnr: float = 40.0  # dB at leave-one-out lights, for basis 'auto'
+    jpeg_quality: int = JPEG_QUALITY  # 'auto' bases lower it while the target holds
+    non_finite: str = "error"  # NaN or infinite samples of a float stack: 'error' or 'zero'
+
+
+def build(source, out, options=Options(), timings=None):
+    """Build the face of ``source`` into folder ``out``; returns its manifest.
+
+    source: a stack (a ``.lp`` file or a folder holding one), or fitted
+    input (a ``.rti`` or ``.ptm`` file, or a face folder), whose coefficients
+    are tiled as they are.
+    timings: a dict to receive the seconds spent in each stage (for ``bench``).
+    """
+    if options.format not in ("auto",) + FORMATS:
+        raise InputError(out, f"unknown tile format {options.format!r} (known: auto, {', '.join(FORMATS)})")
+    if is_fitted(source):
+        return _build_fitted(source, out, options, timings)
+    if options.basis not in ("auto", None):
+        _basis(source, options.basis)  # an unknown name fails before any reading
+    stack = open_stack(source, options.encoding, options.non_finite)
+    given_mask = _given_mask(options.mask, stack)
+    _check_destination(out)
+    basis, choice = _chosen_basis(stack, given_mask, options)
+    options = replace(options, basis=basis.name, format=tile_format(basis, options.format))
+    solve = solver(basis.weights(stack.lights), basis.name)
+    for note in solve.warnings:
+        warn(f"{stack.lp_path}: {note}")
+    return _build_with(StackSource(stack, basis, solve, options.band_rows), out, given_mask, options, timings, choice)
+
+
+def _build_fitted(path, out, options, timings):
+    coefficients = open_coefficients(path)
+    basis = coefficients.basis
+    if options.basis not in (None, basis.name):
+        raise InputError(path, f"holds {basis.name} coefficients, which a build keeps as they are; "
+                               f"drop --basis (or pass --basis {basis.name})")
+    given_mask = _given_mask(options.mask, coefficients)
+    _check_destination(out)
+    options = replace(options, basis=basis.name, format=tile_format(basis, options.format))
+    return _build_with(FittedSource(coefficients), out, given_mask, options, timings)
+
+
+def _build_with(source, out, given_mask, options, timings, choice=None):
+    # The build already keeps the cores busy with its own threads (reader,
+    # fit, normals, tiles); BLAS threads on top of them halve the speed.
+    with folder_beside(out) as tmp, threadpool_limits(limits=1, user_api="blas"):
+        return _build_into(tmp, source, given_mask, options, _Clock(timings), choice)
+
+
+def tile_format(basis, requested="auto"):
+    """The tile format: JPEG (quality 98, 4:4:4) keeps bases of up to 9 terms
+    within 0.1-0.2 dB of the float fit; the 16-term HSH amplifies its error
+    past 0.3 dB on noisy stacks (measured), so 'auto' gives it lossless WebP."""
+    if requested != "auto":
+        return requested
+    return "webp" if basis.terms >= 16 else "jpg"
+
+
+def _basis(stack_path, name):
+    try:
+        return get_basis(name)
+    except KeyError as e:
+        raise InputError(stack_path, e.args[0])
+
+
+def _chosen_basis(stack, given_mask, options):
+    """(Basis, how it was chosen or None): the named basis (hsh3 when none
+    is), or for 'auto' the smallest that meets the target at leave-one-out lights."""
+    if options.basis != "auto":
+        return get_basis(options.basis or DEFAULT_BASIS), None
+    name, scores = choose_basis(stack, options.target_psnr, given_mask)
+    met = scores[name] >= options.target_psnr + BUILD_MARGIN_DB
+    if not met:
+        warn(f"{stack.lp_path}: no basis reaches {options.target_psnr} dB (plus {BUILD_MARGIN_DB} dB for building) "
+             f"at leave-one-out lights; using {name} ({scores[name]} dB)")
+    return get_basis(name), {"target_psnr": options.target_psnr, "margin_db": BUILD_MARGIN_DB,
+                             "loo_psnr": scores, "met": met}
+
+
+def _given_mask(option, stack):
+    if option in (None, "auto"):
+        return None
+    if option == "none":
+        return np.ones((stack.height, stack.width), bool)
+    return file_mask(option, stack.width, stack.height)
+
+
+def _check_destination(out):
+    if os.path.exists(out) and not (os.path.isdir(out) and (not os.listdir(out) or
+                                                            os.path.exists(os.path.join(out, MANIFEST)))):
+        raise InputError(out, "exists and is not a face; refusing to replace it")
+
+
+class _Clock:
+    """Adds the seconds since the last lap to a named stage, when asked to."""
+
+    def __init__(self, timings):
+        self.timings, self.last = timings, time.perf_counter()
+
+    def lap(self, stage):
+        now = time.perf_counter()
+        if self.timings is not None:
+            self.timings[stage] = self.timings.get(stage, 0.0) + now - self.last
+        self.last = now
+
+
+def _build_into(folder, source, given_mask, options, clock, choice=None):
+    work = os.path.join(folder, ".work")
+    os.makedirs(work)
+    basis = source.basis
+    nrelight = 3 * basis.images
+    planes = Planes(os.path.join(work, "level.f32"), source.height, source.width, nrelight + 6)
+    mean, sampled, stride = _fit_pass(source, planes)
+    clock.lap("decode, fit, normals")
+    mask = given_mask if given_mask is not None else auto_mask(mean)
+    del mean
+    scale, bias, rms = _ranges(sampled, _stored_pixels(mask, options.tile_size), stride, nrelight)
+    del sampled
+    layers = _layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms))
+    clock.lap("mask, quantisation ranges")
+    levels = build_levels(planes, work)
+    masks = mask_levels(mask)
+    if choice and options.format == "jpg":
+        options = replace(options, jpeg_quality=_auto_quality(levels[-1], masks[-1], scale, bias, basis,
+                                                              source.lights, choice, options, work))
+    clock.lap("pyramid")
+    level_info = _write_levels(folder, levels, masks, layers, scale, bias, options)
+    clock.lap("quantise, tiles")
+    for level in levels:
+        level.remove()
+    shutil.rmtree(work)
+    info = _manifest(source, mask, given_mask, layers, scale, bias, rms, level_info, options, choice)
+    info["relume"]["revision"] = revision(folder)
+    for name, _ in _stored_images(layers):
+        with open(os.path.join(folder, f"{name}.dzi"), "w") as f:
+            f.write(dzi_xml(source.width, source.height, options.format, options.tile_size, OVERLAP))
+    write_manifest(folder, info)
+    clock.lap("manifest")
+    return info
+
+
+def _fit_pass(source, planes):
+    """Every band of ``source`` into ``planes``.
+
+    Returns the mean luminance (H, W), for the mask, and a grid sample of
+    the planes (every ``stride``-th pixel, with its row numbers), for the
+    quantisation ranges.
+    """
+    mean = np.empty((source.height, source.width), np.float32)
+    stride = max(1, math.ceil(math.sqrt(source.width * source.height / SAMPLES)))
+    sampled = []
+    for y0, y1, rows, colour in bar(source.bands(), total=source.band_count, desc="fit"):
+        planes.append(rows)
+        mean[y0:y1] = colour @ LUMA
+        first = (-y0) % stride
+        sampled.append((np.arange(y0 + first, y1, stride), rows[first::stride, ::stride].copy()))
+    return mean, sampled, stride
+
+
+def _stored_pixels(mask, size):
+    """(H, W) bool: the pixels of the full-resolution tiles that are stored."""
+    have = present(mask, size, OVERLAP)
+    return np.repeat(np.repeat(have, size, axis=0), size, axis=1)[: mask.shape[0], : mask.shape[1]]
+
+
+def _ranges(samples, mask, stride, nrelight):
+    """Quantisation ranges from the sampled pixels that stored tiles hold
+    (``mask``): the object and the backdrop around it. Ranges chosen on the
+    object alone clip the backdrop's colour (the Relight sample on blue cloth:
+    27 dB outside the coin, 48 dB with it, for 0.15 dB less on the coin)."""
+    picked = []
+    for ys, rows in samples:
+        inside = mask[ys][:, ::stride][:, : rows.shape[1]]
+        picked.append(rows[inside])
+    values = np.concatenate(picked) if picked else np.zeros((1, nrelight + 6), np.float32)
+    if len(values) == 0:
+        values = np.concatenate([rows.reshape(-1, rows.shape[-1]) for _, rows in samples])
+    scale, bias, rms = choose_ranges(values)
+    # Normals keep a fixed encoding (-1..1) so that every viewer can decode them.
+    n = slice(nrelight, nrelight + 3)
+    scale[n], bias[n] = 2.0, -1.0
+    rms[n] = np.sqrt(np.mean((dequantise(quantise(values[:, n], 2.0, -1.0), 2.0, -1.0) - values[:, n]) ** 2, axis=0))
+    return scale, bias, rms
+
+
+def _constant_images(basis, theta_max, scale, bias, rms):
+    """Names of the relight images that carry nothing (``IDLE_STEPS`` at any
+    light down to 5 degrees); their planes become constants, in place:
+    scale 0 and bias mid-range, so any byte dequantises to the constant."""
+    steps = image_steps(basis, scale[: 3 * basis.images], theta_max)
+    idle = [j for j, s in enumerate(steps) if s < IDLE_STEPS and j != int(np.argmax(steps))]  # one is kept
+    for j in idle:
+        planes = slice(3 * j, 3 * j + 3)
+        bias[planes] += scale[planes] / 2
+        rms[planes] = scale[planes] / math.sqrt(12)
+        scale[planes] = 0
+    return [f"plane_{j}" for j in idle]
+
+
+def _layers(basis, constant=()):
+    """Which pyramid images hold which planes, by layer name; ``constant``:
+    relight images left out (their planes are constants)."""
+    relight = [f"plane_{j}" for j in range(basis.images)]
+    return {
+        "relight": {"images": relight, "planes": slice(0, 3 * len(relight)), "constant": list(constant)},
+        "normals": {"images": ["normals"], "planes": slice(3 * len(relight), 3 * len(relight) + 3), "constant": []},
+        "albedo": {"images": ["albedo"], "planes": slice(3 * len(relight) + 3, 3 * len(relight) + 6), "constant": []},
+    }
+
+
+def _stored_images(layers):
+    """(image name, its first plane) of every image the face stores."""
+    return [(name, 3 * j + layer["planes"].start)
+            for layer in layers.values() for j, name in enumerate(layer["images"]) if name not in layer["constant"]]
+
+
+def _write_levels(folder, levels, masks, layers, scale, bias, options):
+    """Quantise every level and write its present tiles; returns level records."""
+    images = _stored_images(layers)
+    for name, _ in images:
+        for number in range(len(levels)):
+            os.makedirs(os.path.join(folder, f"{name}_files", str(number)))
+    records = []
+    size = options.tile_size
+    jobs = sum(grid(l.width, l.height, size)[1] for l in levels)
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool, bar(total=jobs, desc="tiles") as progress:
+        for number, (level, mask) in enumerate(zip(levels, masks)):
+            have = present(mask, size, OVERLAP)
+            for row in range(have.shape[0]):
+                _write_row(pool, folder, number, level, row, have[row], images, scale, bias, options)
+                progress.update(1)
+            records.append({"level": number, "width": level.width, "height": level.height, "present": have})
+    return records
+
+
+def _write_row(pool, folder, number, level, row, have, images, scale, bias, options):
+    """Quantise and write one row of tiles, a tile per worker; the row's rows
+    are read once and shared (workers only read them)."""
+    size = options.tile_size
+    y0 = max(0, row * size - OVERLAP)
+    rows = level.read(y0, (row + 1) * size + OVERLAP)
+
+    def write(col):
+        x0, _, x1, _ = tile_box(col, row, level.width, level.height, size, OVERLAP)
+        tile = quantise(rows[:, x0:x1], scale, bias)
+        for name, first in images:
+            write_tile(tile_path(folder, name, number, col, row, options.format), tile[..., first : first + 3],
+                       options.format, options.jpeg_quality)
+
+    for done in [pool.submit(write, col) for col in np.flatnonzero(have)]:
+        done.result()
+
+
+def _auto_quality(level, mask, scale, bias, basis, lights, choice, options, work):
+    """The coarsest JPEG quality at which the relit error (the fit's, at
+    leave-one-out lights, plus the tiles') still meets the target; noted in ``choice``."""
+    nrelight = 3 * basis.images
+    tiles = _sample_tiles(level, mask, options.tile_size)
+    fit_mse = 10 ** (-choice["loo_psnr"][basis.name] / 10)
+    chosen, predicted = None, None
+    for quality in (JPEG_QUALITY, *AUTO_QUALITIES):
+        rms = jpeg_plane_rms(tiles, scale[:nrelight], bias[:nrelight], quality, work)
+        tiles_db = _relit_psnr(basis, lights, rms)
+        total = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
+        if chosen is not None and total < options.target_psnr + BUILD_MARGIN_DB:
+            break
+        chosen, predicted = quality, total
+    choice["jpeg_quality"], choice["predicted_psnr"] = chosen, round(predicted, 2)
+    return chosen
+
+
+def _sample_tiles(level, mask, size, count=4):
+    """Up to ``count`` full-resolution tiles (h, w, planes) float32, those most covered by the object."""
+    have = present(mask, size, 0)
+    cover = [(mask[r * size:(r + 1) * size, c * size:(c + 1) * size].mean(), r, c) for r, c in zip(*np.nonzero(have))]
+    out = []
+    for _, r, c in sorted(cover, reverse=True)[:count]:
+        rows = level.read(r * size, min(level.height, (r + 1) * size))
+        out.append(np.array(rows[:, c * size:(c + 1) * size]))
+    return out
+
+
+def jpeg_plane_rms(tiles, scale, bias, quality, work):
+    """(planes,) RMS error of each plane after 8-bit quantisation and JPEG at ``quality``."""
+    squared, count = np.zeros(len(scale)), 0
+    path = os.path.join(work, "quality.jpg")
+    for tile in tiles:
+        values = tile[..., : len(scale)]
+        data = quantise(values, scale, bias)
+        back = np.empty_like(data)
+        for first in range(0, len(scale), 3):
+            write_tile(path, data[..., first : first + 3], "jpg", quality)
+            back[..., first : first + 3] = read_tile(path)
+        error = dequantise(back, scale, bias) - values
+        squared += (error.astype(np.float64) ** 2).sum(axis=(0, 1))
+        count += values.shape[0] * values.shape[1]
+    return np.sqrt(squared / max(count, 1))
+
+
+def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, options, choice):
+    basis = source.basis
+    nrelight = 3 * basis.images
+    planes = {name: {"images": layer["images"], "scale": scale[layer["planes"]], "bias": bias[layer["planes"]],
+                     "constant": layer["constant"]} for name, layer in layers.items()}
+    planes["normals"]["encoding"] = "unit normal xyz (x right, y up, z toward the camera)"
+    planes["albedo"]["encoding"] = f"rgb reflectance, {source.encoding} like the stack"
+    fit, stack = source.records()
+    measured = {
+        "mask": {"source": "auto" if given_mask is None else os.path.basename(str(options.mask)),
+                 "coverage": round(float(mask.mean()), 4)},
+        "basis_choice": choice or {"requested": basis.name},
+        "fit": fit,
+        "quantisation": {"rms": [float(v) for v in rms],
+                         "relit_psnr_estimate": _relit_psnr(basis, source.lights, rms[:nrelight])},
+        "stack": stack,
+    }
+    tiles = {"format": options.format, "size": options.tile_size, "overlap": OVERLAP,
+             "quality": options.jpeg_quality if options.format == "jpg" else "lossless"}
+    return face_manifest(basis, source.width, source.height, source.lights, source.theta_max, planes, levels, tiles,
+                         measured)
+
+
+def _relit_psnr(basis, lights, rms):
+    """Expected PSNR (dB, peak 1) of the 8-bit step at the captured lights.
+
+    The relit value is a weighted sum of planes, so independent plane errors
+    add in variance with the squared weights.
+    """
+    w = basis.weights(lights)[:, list(basis.storage)]
+    if basis.colorspace == "lrgb":
+        var = (w**2) @ (rms[3:] ** 2)
+    else:
+        var = np.stack([(w**2) @ (rms[c::3] ** 2) for c in range(3)], axis=1).mean(axis=1)
+    mse = float(np.mean(var))
+    return round(-10 * math.log10(mse), 2) if mse > 0 else None

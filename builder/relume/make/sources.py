@@ -1,0 +1,127 @@
+"""Where a build's planes come from, band by band: a captured stack, fitted
+here, or input fitted elsewhere (``.rti``, ``.ptm``, a face folder), read.
+
+A source yields rows of every plane the face stores: the relight planes, the
+normals and the albedo, and the mean colour over the lights (for the mask).
+For fitted input the normals and albedo come from the same photometric
+stereo as for a stack (``derive``), run on the face relit at a virtual dome
+of lights: the file holds no photographs to run it on.
+"""
+
+from concurrent.futures import ThreadPoolExecutor
+import math
+import os
+
+import numpy as np
+
+from ..core.bases import THETA_MAX
+from ..core.imageio import decoded_type
+from ..core.lights import light_directions
+from ..core.scratch import Scratch
+from ..face.coefficients import BAND_ROWS
+from ..face.render import plane_weights
+from ..fit.derive import band_surface, colour_albedo
+from ..fit.solve import LUMA, fit_band
+from ..fit.stack import band_rows, bands
+
+VIRTUAL_LIGHTS = 49  # the dome that fitted input is relit at for its normals
+
+
+class StackSource:
+    """A stack's planes, fitted in two stages that run on both cores: a
+    worker thread converts the samples to float and fits them (BLAS), while
+    the calling thread ranks the bytes for the normals."""
+
+    def __init__(self, stack, basis, solve, rows=None):
+        self.stack, self.basis, self.solve = stack, basis, solve
+        self.width, self.height, self.lights = stack.width, stack.height, stack.lights
+        self.encoding, self.theta_max = stack.encoding, THETA_MAX
+        self.rows = rows or band_rows(stack)
+        self.peak = decoded_type(stack.bits)[1]
+        self.scratch = Scratch()  # the calling thread's
+
+    @property
+    def band_count(self):
+        return math.ceil(self.height / self.rows)
+
+    def bands(self):
+        """Yield (y0, y1, rows (h, W, planes + 6) float32, mean colour (h, W, 3)).
+
+        The rows are a buffer reused by the next band: copy what you keep.
+        """
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            for y0, y1, band in bands(self.stack, self.rows):
+                yield (y0, y1, *self._fit(pool, band))
+
+    def _fit(self, pool, band):
+        n, h, w, _ = band.shape
+        rows = self.scratch.get("planes", (h, w, 3 * self.basis.images + 6), np.float32)
+        fitted = pool.submit(lambda: fit_band(band, self.peak, self.basis, self.solve, out=rows)[1])
+        normal, albedo_y = band_surface(band, self.peak, self.encoding, self.lights, self.scratch)
+        rows[..., -6:-3] = normal
+        colour = fitted.result()
+        rows[..., -3:] = colour_albedo(albedo_y, colour, self.encoding)
+        return rows, colour
+
+    def records(self):
+        """(fit, stack) records for the manifest."""
+        s, solve = self.stack, self.solve
+        fit = {"lights": s.count, "condition": _finite(solve.condition), "regularisation": solve.regularisation,
+               "warnings": solve.warnings}
+        return fit, {"images": s.count, "pixel_format": s.bits, "channels": s.channels, "encoding": s.encoding}
+
+
+class FittedSource:
+    """The planes of fitted input (``Coefficients``), with normals and albedo
+    derived from the face relit at its capture lights, or at a virtual dome
+    when the file records none."""
+
+    encoding = "srgb"  # fitted values are what a viewer displays
+
+    def __init__(self, coefficients):
+        self.coefficients = coefficients
+        self.basis = coefficients.basis
+        self.width, self.height = coefficients.width, coefficients.height
+        self.theta_max = coefficients.theta_max
+        self.virtual = coefficients.lights is None
+        self.lights = light_directions(VIRTUAL_LIGHTS) if self.virtual else coefficients.lights
+        self.band_count = math.ceil(self.height / BAND_ROWS)
+        self.scratch = Scratch()
+        self._luminance, self._mean = _weights(self.basis, self.lights, self.theta_max)
+
+    def bands(self):
+        for y0, y1, planes in self.coefficients.bands(BAND_ROWS):
+            yield (y0, y1, *self._rows(planes))
+
+    def _rows(self, planes):
+        h, w, p = planes.shape
+        if self.basis.colorspace == "lrgb":
+            colour = planes[..., :3] * (planes[..., 3:] @ self._mean)[..., None]
+        else:
+            colour = planes.reshape(h, w, -1, 3).transpose(0, 1, 3, 2) @ self._mean
+        luminance = np.maximum(planes @ self._luminance, 0).transpose(2, 0, 1)[..., None]  # (N, h, W, 1)
+        normal, albedo_y = band_surface(np.ascontiguousarray(luminance), 1.0, self.encoding, self.lights,
+                                        self.scratch)
+        rows = np.concatenate([planes, normal, colour_albedo(albedo_y, colour, self.encoding)], axis=-1)
+        return rows, colour.astype(np.float32)
+
+    def records(self):
+        c = self.coefficients
+        lights = f"virtual dome of {len(self.lights)} (the file records none)" if self.virtual else len(self.lights)
+        fit = {"source": c.kind, "lights": lights, "warnings": []}
+        # the file's name only: a face is published, its builder's folders are not
+        return fit, {"source": os.path.basename(c.path.rstrip(os.sep)), "format": c.kind, "encoding": self.encoding}
+
+
+def _weights(basis, lights, theta_max):
+    """(planes, N) weights giving each light's luminance, and the (terms,)
+    weights of the mean over the lights."""
+    per_light = np.stack([plane_weights(basis, light, theta_max) for light in lights])  # (N, 3, P)
+    luminance = np.einsum("c,ncp->pn", LUMA.astype(np.float64), per_light)
+    # the luma of Relume's LRGB colour is 1, so its luminance terms need no colour
+    mean = per_light[:, 0, 3:].mean(axis=0) if basis.colorspace == "lrgb" else per_light[:, 0, 0::3].mean(axis=0)
+    return luminance.astype(np.float32), mean.astype(np.float32)
+
+
+def _finite(value):
+    return float(value) if math.isfinite(value) else None

@@ -1,0 +1,179 @@
+"""``relume synth``: a synthetic coin stack with ground truth.
+
+A coin is a height field (rim, a relief portrait, a legend around the rim)
+with spatially varying metal: a diffuse colour with patina and a specular
+(Blinn-Phong) lobe, optional cast shadows, on a dark backdrop. It is lit
+from a dome, a ring or free-form light set; the stack, held-out test images
+and the true normals, albedo and mask are written as a capture tool would:
+8- and 16-bit images sRGB-encoded, EXR linear.
+"""
+
+from dataclasses import dataclass
+import math
+import os
+
+import cv2
+import numpy as np
+
+from ..core.encoding import from_linear
+from ..core.imageio import write_image
+from ..core.lights import LIGHT_SETS, light_directions, write_lp
+
+
+
+@dataclass(frozen=True)
+class SynthOptions:
+    size: int = 512
+    lights: int = 49
+    light_set: str = "dome"
+    test_lights: int = 12
+    bits: int = 8
+    format: str = "png"
+    shadows: bool = True
+    noise: float = 0.002
+    legend: str = "RELVME - MONETA - AVG"
+    seed: int = 1
+
+
+@dataclass
+class Coin:
+    """The scene: height (px), unit normals, albedo, specular strength, mask."""
+
+    height: np.ndarray
+    normals: np.ndarray
+    albedo: np.ndarray
+    specular: np.ndarray
+    shininess: float
+    mask: np.ndarray
+
+
+def make_coin(size, legend="RELVME", seed=1):
+    """A coin filling most of a size x size frame."""
+    rng = np.random.default_rng(seed)
+    yy, xx = np.mgrid[0:size, 0:size].astype(np.float32)
+    c = (size - 1) / 2
+    r = np.hypot(xx - c, yy - c) / (0.44 * size)
+    mask = r <= 1.0
+    s = size / 512.0
+    height = np.where(mask, 6 * s, 0).astype(np.float32)
+    height += np.where((r > 0.88) & mask, 5 * s * np.clip((r - 0.88) / 0.04, 0, 1), 0)
+    height += _portrait(xx, yy, c, size) * 14 * s * np.clip((0.8 - r) / 0.15, 0, 1)
+    height += _legend(size, legend) * 3 * s * mask
+    height = cv2.GaussianBlur(height, (0, 0), 1.2 * s)
+    patina = cv2.GaussianBlur(rng.standard_normal((size, size)).astype(np.float32), (0, 0), 12 * s)
+    patina = patina / (np.abs(patina).max() + 1e-6)
+    bronze = np.array([0.62, 0.45, 0.28], np.float32)
+    green = np.array([0.32, 0.45, 0.36], np.float32)
+    mix = np.clip(0.5 + 0.8 * patina, 0, 1)[..., None] * (r < 0.95)[..., None] * 0.6
+    albedo = bronze * (1 - mix) + green * mix
+    backdrop = 0.05 + 0.01 * rng.standard_normal((size, size, 1)).astype(np.float32)
+    albedo = np.where(mask[..., None], albedo, backdrop)
+    specular = np.where(mask, 0.35 * (1 - mix[..., 0] / 0.6) + 0.05, 0.0).astype(np.float32)
+    return Coin(height, _normals(height), albedo.astype(np.float32), specular, 40.0, mask)
+
+
+def _portrait(xx, yy, c, size):
+    """A head in profile, as a sum of smooth bumps (in units of its height)."""
+    parts = [(0.00, -0.05, 0.22, 0.26, 1.0), (0.14, -0.02, 0.08, 0.06, 0.6), (0.05, 0.22, 0.12, 0.14, 0.7),
+             (-0.12, -0.18, 0.12, 0.10, 0.5), (0.02, 0.40, 0.16, 0.06, 0.4)]
+    out = np.zeros_like(xx)
+    for dx, dy, sx, sy, a in parts:
+        u = (xx - c - dx * size) / (sx * size)
+        v = (yy - c - dy * size) / (sy * size)
+        out += a * np.exp(-0.5 * (u * u + v * v))
+    return np.clip(out, 0, 1.2)
+
+
+def _legend(size, text):
+    """Raised letters around the rim: text drawn on a straight strip (x is the
+    angle, y runs inward from the frame's edge), then wrapped by warpPolar."""
+    radius, turns = size // 2, size * 3
+    strip = np.zeros((radius, turns), np.uint8)
+    scale = size / 260
+    thick = max(1, int(size / 160))
+    (tw, th), _ = cv2.getTextSize(text, cv2.FONT_HERSHEY_DUPLEX, scale, thick)
+    baseline = int(radius - 0.72 * 0.44 * size)
+    cv2.putText(strip, text, (int(max(0, turns * 0.75 - tw / 2)), baseline), cv2.FONT_HERSHEY_DUPLEX, scale, 255,
+                thick, cv2.LINE_AA)
+    polar = np.ascontiguousarray(strip[::-1].T)  # rows: angle, cols: radius from the centre
+    flags = cv2.WARP_POLAR_LINEAR + cv2.WARP_INVERSE_MAP + cv2.INTER_LINEAR
+    letters = cv2.warpPolar(polar, (size, size), ((size - 1) / 2, (size - 1) / 2), radius, flags)
+    return letters.astype(np.float32) / 255
+
+
+def _normals(height):
+    """Unit normals of a height field: x right, y up (rows grow down)."""
+    gy, gx = np.gradient(height)
+    n = np.stack([-gx, gy, np.ones_like(height)], axis=2)
+    return (n / np.linalg.norm(n, axis=2, keepdims=True)).astype(np.float32)
+
+
+def render_coin(coin, light, shadows=True):
+    """(H, W, 3) float32 image of the coin under a unit light direction."""
+    light = np.asarray(light, np.float32)
+    n = coin.normals
+    ndotl = np.clip(n @ light, 0, None)
+    half = light + np.array([0, 0, 1], np.float32)
+    half /= np.linalg.norm(half)
+    spec = coin.specular * np.clip(n @ half, 0, None) ** coin.shininess * (ndotl > 0)
+    lit = _shadow(coin.height, light) if shadows else 1.0
+    return (coin.albedo * (ndotl * lit)[..., None] + (spec * lit)[..., None]).astype(np.float32)
+
+
+def _shadow(height, light, steps=24):
+    """1 where the light reaches the surface, 0 in cast shadow (height-field march)."""
+    horizontal = math.hypot(light[0], light[1])
+    if horizontal < 1e-6:
+        return np.ones_like(height)
+    slope = light[2] / horizontal  # height gained per pixel toward the light
+    reach = min(height.max() / max(slope, 1e-3), height.shape[0] / 4)
+    yy, xx = np.mgrid[0 : height.shape[0], 0 : height.shape[1]].astype(np.float32)
+    dx, dy = light[0] / horizontal, -light[1] / horizontal  # image rows grow down
+    blocked = np.zeros_like(height, bool)
+    for t in np.linspace(1, max(reach, 1), steps):
+        mx, my = (xx + dx * t).astype(np.float32), (yy + dy * t).astype(np.float32)
+        ahead = cv2.remap(height, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        blocked |= ahead > height + slope * t + 0.05
+    lit = 1 - blocked.astype(np.float32)
+    return cv2.GaussianBlur(lit, (0, 0), 0.7)
+
+
+def write_frame(path, pixels, bits, encode=False):
+    """Write (H, W, C) float pixels as an 8- or 16-bit image (float for .exr).
+
+    encode: sRGB-encode linear pixels first, as a camera does for integer
+    files (EXR stays linear). JPEG at quality 95 with halved chroma, as cameras write it."""
+    if path.endswith(".exr"):
+        write_image(path, pixels)
+        return
+    if encode:
+        pixels = from_linear(pixels, "srgb")
+    peak = 255 if bits == 8 else 65535
+    data = np.rint(np.clip(pixels, 0, 1) * peak).astype(np.uint8 if bits == 8 else np.uint16)
+    write_image(path, data, quality=95, full_chroma=False)
+
+
+def synth(out, options=SynthOptions(), progress=lambda it, total: it):
+    """Write a stack, held-out test images and ground truth into ``out``."""
+    if options.format == "jpg" and options.bits != 8:
+        raise ValueError("JPEG holds 8 bits only")
+    rng = np.random.default_rng(options.seed)
+    coin = make_coin(options.size, options.legend, options.seed)
+    os.makedirs(os.path.join(out, "Test"), exist_ok=True)
+    os.makedirs(os.path.join(out, "truth"), exist_ok=True)
+    lights = light_directions(options.lights, options.light_set, options.seed)
+    test = light_directions(options.test_lights, "free", options.seed + 100, min_elevation=20)
+    for folder, lp, dirs in ((out, "stack.lp", lights), (os.path.join(out, "Test"), "dirs.lp", test)):
+        names = [f"image{i + 1:03d}.{options.format}" for i in range(len(dirs))]
+        for name, light in progress(list(zip(names, dirs)), len(names)):
+            image = render_coin(coin, light, options.shadows)
+            if options.noise:
+                image = image + rng.normal(0, options.noise, image.shape).astype(np.float32)
+            write_frame(os.path.join(folder, name), image, options.bits, encode=True)
+        write_lp(os.path.join(folder, lp), names, dirs)
+    truth = os.path.join(out, "truth")
+    write_frame(os.path.join(truth, "normals.exr"), coin.normals, 32)
+    write_frame(os.path.join(truth, "normals.png"), coin.normals * 0.5 + 0.5, 8)
+    write_frame(os.path.join(truth, "albedo.png"), coin.albedo, 8, encode=True)
+    write_frame(os.path.join(truth, "mask.png"), coin.mask[..., None].astype(np.float32), 8)
+    return out
