@@ -38,13 +38,14 @@ def folder_beside(out):
     Any OSError while making or swapping it names ``out``, never the hidden folder.
     """
     out = os.path.abspath(out)
-    with _reported(out):
-        parent = _parent(out)
-        with _locked(parent):
-            _recover(out)
-            tmp = tempfile.mkdtemp(prefix=_prefix(out), suffix=".new", dir=parent)
-            hold = _hold(tmp)
+    tmp = hold = None
     try:
+        with _reported(out):
+            parent = _parent(out)
+            with _locked(parent), _signals_held():  # an interrupt lands once tmp is known, to be removed
+                _recover(out)
+                tmp = tempfile.mkdtemp(prefix=_prefix(out), suffix=".new", dir=parent)
+                hold = _hold(tmp)
         with _reported(out, tmp):
             yield tmp
             os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp made it private
@@ -54,10 +55,12 @@ def folder_beside(out):
                 if replaced:
                     shutil.rmtree(replaced, ignore_errors=True)
     except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
+        if tmp:
+            shutil.rmtree(tmp, ignore_errors=True)
         raise
     finally:
-        _release(hold, tmp)
+        if hold is not None:
+            _release(hold, tmp)
 
 
 @contextmanager
@@ -65,21 +68,24 @@ def file_beside(path):
     """Yield a hidden path beside ``path`` (same suffix, for writers that go
     by it); on success it replaces ``path``."""
     path = os.path.abspath(path)
-    with _reported(path):
-        parent = _parent(path)
-        with _locked(parent):
-            _recover(path)
-            hold, tmp = tempfile.mkstemp(prefix=_prefix(path), suffix=f".new{os.path.splitext(path)[1]}", dir=parent)
-            fcntl.flock(hold, fcntl.LOCK_EX)
+    hold = tmp = None
     try:
+        with _reported(path):
+            parent = _parent(path)
+            with _locked(parent), _signals_held():  # an interrupt lands once tmp is known, to be removed
+                _recover(path)
+                hold, tmp = tempfile.mkstemp(prefix=_prefix(path), suffix=f".new{os.path.splitext(path)[1]}",
+                                             dir=parent)
+                fcntl.flock(hold, fcntl.LOCK_EX)
         with _reported(path, tmp):
             yield tmp
             os.chmod(tmp, 0o666 & ~_umask())
             with _signals_held():
                 os.replace(tmp, path)
     finally:
-        os.close(hold)
-        if os.path.exists(tmp):
+        if hold is not None:
+            os.close(hold)
+        if tmp and os.path.exists(tmp):
             os.remove(tmp)
 
 
