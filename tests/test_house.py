@@ -1,6 +1,7 @@
-"""The shape of the code: no import circle, one module for OpenImageIO,
-the leaves (synth, bench) never imported by production code, and no file a
-reader cannot take in at one sitting."""
+"""The shape of the code: every module in a room, dependencies pointing one
+way between rooms (the leaves, synth and bench, imported by no production
+code), no import circle, one module for OpenImageIO, and no file a reader
+cannot take in at one sitting."""
 
 import ast
 import os
@@ -80,21 +81,47 @@ def test_no_import_circle_in_the_package():
     assert found is None, " -> ".join(found)
 
 
+# Rooms, lowest first: a module imports its own room and lower ones only.
+RANKS = {"core": 0, "fit": 1, "capture": 2, "face": 2, "formats": 3, "make": 4, "site": 5}
+LEAVES = ("synth", "bench")  # nothing in production imports them
+TOP = ("relume", "relume.cli", "relume.__main__")  # the command line sits over everything
+
+
+def room(module):
+    parts = module.split(".")
+    return parts[1] if len(parts) >= 2 and module not in TOP else None
+
+
+def test_every_module_lives_in_a_room():
+    loose = sorted(m for m in modules() if room(m) is None and m not in TOP)
+    assert not loose, loose
+    assert set(room(m) for m in modules() if room(m)) == set(RANKS) | set(LEAVES)
+
+
+def test_dependencies_point_one_way_between_rooms():
+    wrong = []
+    for name, deps in graph().items():
+        here = room(name)
+        for dep in deps:
+            there = room(dep)
+            if name in TOP or here == there or there is None:
+                continue
+            if there in LEAVES:
+                allowed = here in LEAVES or name == "relume.site.demo"  # the demo is made of synthetic coins
+            elif here in LEAVES:
+                allowed = True
+            else:
+                allowed = RANKS[there] < RANKS[here]
+            if not allowed:
+                wrong.append(f"{name} imports {dep}")
+    assert not wrong, wrong
+
+
 def test_openimageio_is_imported_by_one_module():
     users = sorted(name for name, path in modules().items()
                    if "OpenImageIO" in {a.name for n in ast.walk(ast.parse(open(path).read()))
                                         if isinstance(n, ast.Import) for a in n.names})
     assert users == ["relume.core.imageio"]
-
-
-def test_production_code_never_imports_synth_or_bench():
-    leaves = ("relume.synth", "relume.bench")
-    tops = ("relume.cli", "relume.site.demo")  # the commands that run them, and the demo made of synthetic coins
-    for name, deps in graph().items():
-        if name.startswith(leaves + tops):
-            continue
-        wrong = sorted(d for d in deps if d.startswith(leaves))
-        assert not wrong, f"{name} imports {wrong}"
 
 
 def test_no_file_is_longer_than_a_sitting():
