@@ -8,7 +8,8 @@ import pytest
 
 from relume.build import Options, build
 from relume.manifest import read_face
-from relume.render import MODES, SPECULAR, render, shader_uniforms
+from relume.modes import MODES
+from relume.render import render, shader_uniforms
 from relume.tiles import read_tile, tile_box, tile_path
 
 from conftest import ROOT, shared
@@ -18,9 +19,6 @@ moderngl = pytest.importorskip("moderngl", reason="moderngl is a test dependency
 SHADERS = os.path.join(ROOT, "web", "shaders")
 MAX_IMAGES = 16
 LIGHTS = [(0, 0, 1), (0.6, 0.3, 0.74), (-0.5, -0.7, 0.5), (0.95, 0.05, 0.3), (-0.2, 0.9, 0.1)]
-MODE_NUMBER = {"relight": 0, "normals": 1, "specular": 2, "albedo": 3}
-MODE_LAYERS = {"relight": ("relight",), "normals": ("normals",), "specular": ("relight", "normals"),
-               "albedo": ("albedo",)}
 
 
 @pytest.fixture(scope="module")
@@ -59,9 +57,7 @@ def shader_render(gl, face, light, number, mode):
         cx0, cy0 = col * size, row * size
         cx1, cy1 = min(level.width, cx0 + size), min(level.height, cy0 + size)
         textures = []
-        for unit, name in enumerate(("relight", "normals", "albedo")):
-            if name not in MODE_LAYERS[mode]:
-                continue
+        for unit, name in enumerate(MODES[mode].layers):  # the mode's layers by position: u_layer<unit>
             images = [read_tile(tile_path(face.path, image, level.number, col, row, face.format))
                       for image in face.layers[name].images]
             rgba = np.concatenate([np.stack(images), np.full(images[0].shape[:2] + (1,), 255, np.uint8)[None]
@@ -93,14 +89,16 @@ def set_shading(program, face, light, mode):
     program["u_lrgb"].value = face.basis.colorspace == "lrgb"
     program["u_colour_scale"].value = tuple(relight.scale[:3])
     program["u_colour_bias"].value = tuple(relight.bias[:3])
-    other = face.layers.get("albedo" if mode == "albedo" else "normals")
-    program["u_layer_scale"].value = tuple(other.scale[:3]) if other else (1, 1, 1)
-    program["u_layer_bias"].value = tuple(other.bias[:3]) if other else (0, 0, 0)
+    recipe = MODES[mode]
+    plain = [face.layers[name] for name in recipe.layers if name != "relight"]  # the mode's plain layer
+    program["u_layer_scale"].value = tuple(plain[0].scale[:3]) if plain else (1, 1, 1)
+    program["u_layer_bias"].value = tuple(plain[0].bias[:3]) if plain else (0, 0, 0)
     program["u_light"].value = tuple(light)
-    program["u_specular"].value = SPECULAR
-    program["u_mode"].value = MODE_NUMBER[mode]
-    for unit, name in enumerate(("relight", "normals", "albedo")):
-        program[f"u_{name}"].value = unit
+    specular = MODES["specular"].params
+    program["u_specular"].value = (specular["kd"], specular["ks"], specular["exponent"])
+    program["u_mode"].value = recipe.shader
+    for unit in range(len(recipe.layers)):
+        program[f"u_layer{unit}"].value = unit
 
 
 def assert_parity(gl, face, light, number, mode):

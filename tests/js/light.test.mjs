@@ -21,9 +21,9 @@ test('weights match the Python reference for every basis and light', () => {
 test('relight uniforms fold weights into the dequantisation as the Python renderer does', () => {
   const { theta_max: thetaMax, lights, bases } = vectors('uniforms.json');
   for (const [name, spec] of Object.entries(bases)) {
-    const face = { basis: name, storage: spec.storage, colorspace: spec.colorspace, thetaMax };
+    const face = { storage: spec.storage, colorspace: spec.colorspace, thetaMax };
     lights.forEach((light, i) => {
-      const { matrices, bias } = relightUniforms(face, { scale: spec.scale, bias: spec.bias }, light);
+      const { matrices, bias } = relightUniforms(face, { rule: name, scale: spec.scale, bias: spec.bias }, light);
       close(Array.from(matrices), spec.matrices[i], 1e-5, `${name} matrices, light ${i}`);
       close(bias, spec.offsets[i], 1e-5, `${name} bias, light ${i}`);
     });

@@ -1,9 +1,13 @@
 #version 300 es
 // Relighting in one pass. Each layer's tile is an array texture, one RGB image
-// (three coefficient planes) per layer. The CPU folds the basis weights into the
-// dequantisation (value = byte / 255 * scale + bias), so relighting is
+// (three coefficient planes) per layer. A mode (web/viewer/modes.js, the same
+// table as builder/relume/modes.py) binds its layers by position: u_layer0,
+// u_layer1 on texture units 0 and 1, and u_mode picks its MODE_* branch.
+// The CPU folds the basis weights into the dequantisation (value = byte / 255
+// * scale + bias), so relighting a layer with a weight rule is, for every basis,
 //   colour = sum_j M_j * texel_j + bias      (M_j: 3x3, weight times scale)
-// times the dequantised colour image for LRGB faces.
+// times the dequantised colour image for LRGB faces; a plain layer (normals,
+// albedo) is dequantised only.
 
 precision highp float;
 precision highp sampler2DArray;
@@ -15,16 +19,15 @@ precision highp sampler2DArray;
 #define MODE_ALBEDO 3
 
 uniform int u_mode;
-uniform sampler2DArray u_relight;
-uniform sampler2DArray u_normals;
-uniform sampler2DArray u_albedo;
+uniform sampler2DArray u_layer0;  // the mode's layers, in its recipe's order
+uniform sampler2DArray u_layer1;
 uniform int u_images;
 uniform mat3 u_weights[MAX_IMAGES];
 uniform vec3 u_bias;
 uniform bool u_lrgb;
 uniform vec3 u_colour_scale;   // the LRGB colour image's dequantisation
 uniform vec3 u_colour_bias;
-uniform vec3 u_layer_scale;    // the normals' or the albedo's dequantisation
+uniform vec3 u_layer_scale;    // the mode's plain layer's dequantisation
 uniform vec3 u_layer_bias;
 uniform vec3 u_light;          // unit light, object space (specular)
 uniform vec3 u_specular;       // kd, ks, exponent
@@ -36,28 +39,28 @@ vec3 relit() {
   vec3 sum = u_bias;
   for (int j = 0; j < MAX_IMAGES; j++) {
     if (j >= u_images) break;
-    sum += u_weights[j] * texture(u_relight, vec3(v_uv, float(j))).rgb;
+    sum += u_weights[j] * texture(u_layer0, vec3(v_uv, float(j))).rgb;
   }
-  if (u_lrgb) sum *= texture(u_relight, vec3(v_uv, 0.0)).rgb * u_colour_scale + u_colour_bias;
+  if (u_lrgb) sum *= texture(u_layer0, vec3(v_uv, 0.0)).rgb * u_colour_scale + u_colour_bias;
   return sum;
 }
 
-vec3 layer(sampler2DArray planes) {
+vec3 plain(sampler2DArray planes) {
   return texture(planes, vec3(v_uv, 0.0)).rgb * u_layer_scale + u_layer_bias;
 }
 
 void main() {
   vec3 rgb;
-  if (u_mode == MODE_NORMALS) {
-    rgb = layer(u_normals) * 0.5 + 0.5;
-  } else if (u_mode == MODE_ALBEDO) {
-    rgb = layer(u_albedo);
-  } else if (u_mode == MODE_SPECULAR) {
-    vec3 n = layer(u_normals);
+  if (u_mode == MODE_NORMALS) {          // layers: normals
+    rgb = plain(u_layer0) * 0.5 + 0.5;
+  } else if (u_mode == MODE_ALBEDO) {    // layers: albedo
+    rgb = plain(u_layer0);
+  } else if (u_mode == MODE_SPECULAR) {  // layers: relight, normals
+    vec3 n = plain(u_layer1);
     vec3 h = normalize(u_light + vec3(0.0, 0.0, 1.0));
     float lobe = pow(max(dot(n, h) / max(length(n), 1e-6), 0.0), u_specular.z);
     rgb = u_specular.x * relit() + u_specular.y * lobe;
-  } else {
+  } else {                               // MODE_RELIGHT, layers: relight
     rgb = relit();
   }
   colour = vec4(clamp(rgb, 0.0, 1.0), 1.0);

@@ -2,12 +2,15 @@
 // into one model in Relume's conventions, as builder/relume/manifest.py does.
 //
 // Model: {base, width, height, basis, storage, colorspace, thetaMax, tileSize,
-// overlap, format, levels (coarse first), layers: {name: {images, scale, bias,
-// stored}}} where a plane's value is byte / 255 * scale + bias; `stored` lists
-// the indices of the images that have tiles (the others carry nothing and are
-// constants: scale 0). Every field is checked first (checks.js). `revision`,
-// when the manifest has one, versions every tile URL (?v=): a server may cache
-// tiles for good, and a rebuilt face is never served stale.
+// overlap, format, levels (coarse first), layers: {name: {rule, images, scale,
+// bias, stored}}} where a plane's value is byte / 255 * scale + bias; `stored`
+// lists the indices of the images that have tiles (the others carry nothing and
+// are constants: scale 0). A layer's `rule` says how a light becomes its value:
+// a basis name for the relightable layer (weights of that basis, summed over
+// its planes), null for a plain layer (normals, albedo: the dequantised
+// texel). Every field is checked first (checks.js). `revision`, when the
+// manifest has one, versions every tile URL (?v=): a server may cache tiles for
+// good, and a rebuilt face is never served stale.
 
 import { checkOpenlime, checkRelume } from './checks.js';
 
@@ -36,7 +39,9 @@ export function relumeFace(base, info, file = 'info.json') {
   for (const [name, spec] of Object.entries(r.layers)) {
     const constant = new Set(spec.constant ?? []);
     const stored = spec.images.flatMap((image, j) => (constant.has(image) ? [] : [j]));
-    layers[name] = { images: spec.images, scale: spec.scale, bias: spec.bias, stored };
+    // Relume's manifest: the relight layer's weights come from relume.basis; the other layers are plain.
+    const rule = name === 'relight' ? r.basis : null;
+    layers[name] = { rule, images: spec.images, scale: spec.scale, bias: spec.bias, stored };
   }
   const levels = r.levels.map((l) => level(l.level, l.width, l.height, r.tile_size, l.tiles));
   return {
@@ -66,7 +71,7 @@ export function openlimeFace(base, info, dzi, file = 'info.json') {
     basis, storage: basis.startsWith('hsh') ? range(nplanes / 3) : PTM_STORAGE,
     colorspace: info.colorspace ?? 'rgb', thetaMax: OPENLIME_THETA_MAX,
     tileSize: dzi.tileSize, overlap: dzi.overlap, levels,
-    layers: { relight: { images, scale, bias, stored: range(images.length) } },
+    layers: { relight: { rule: basis, images, scale, bias, stored: range(images.length) } },
   };
 }
 

@@ -19,13 +19,13 @@ import { openFace, tileUrl } from './face.js';
 import { Input } from './input.js';
 import { imageUniforms, lightFromDisc, relightUniforms, rotateLight } from './light.js';
 import { TileLoader } from './loader.js';
+import { MODES } from './modes.js';
 import { texCoords, tileKey } from './pyramid.js';
-import { MODE_LAYERS, Renderer } from './renderer.js';
+import { Renderer } from './renderer.js';
 import { drawList, plan } from './scheduler.js';
 
 const SHADERS = new URL('../shaders/', import.meta.url);
 const DEFAULT_LIGHT = [0.4, 0.4, Math.sqrt(1 - 0.32)];
-export const SPECULAR = { kd: 1.0, ks: 0.35, exponent: 30.0 }; // as relume render's default
 const RADIANS = Math.PI / 180;
 // What the viewer says to a visitor; pages pass their own (translated) words.
 export const WORDS = {
@@ -49,7 +49,7 @@ export class Viewer {
     this.face = null;
     this.camera = null;
     this.mode = options.mode ?? 'relight';
-    this.specular = { ...SPECULAR };
+    this.specular = { ...MODES.specular.params }; // as relume render's default
     this.objectLight = normalise(options.light ?? DEFAULT_LIGHT);
     this.frameRequested = false;
     this.idleWaiters = [];
@@ -164,9 +164,10 @@ export class Viewer {
   }
 
   setMode(name, params = {}) {
-    if (!MODE_LAYERS[name]) throw new Error(`unknown mode ${name} (known: ${Object.keys(MODE_LAYERS).join(', ')})`);
-    if (name !== 'relight' && this.face && !MODE_LAYERS[name].every((l) => this.face.layers[l])) {
-      throw new Error(`this face has no ${MODE_LAYERS[name].join(' and ')} layer for mode ${name}`);
+    if (!Object.hasOwn(MODES, name)) throw new Error(`unknown mode ${name} (known: ${Object.keys(MODES).join(', ')})`);
+    const { layers } = MODES[name];
+    if (this.face && !layers.every((l) => this.face.layers[l])) {
+      throw new Error(`this face has no ${layers.join(' and ')} layer for mode ${name}`);
     }
     this.mode = name;
     Object.assign(this.specular, params);
@@ -268,7 +269,7 @@ export class Viewer {
     if (!this.face) return;
     const dpr = window.devicePixelRatio || 1;
     const p = plan(this.face, this.camera.visiblePolygon(), this.camera.view.center, this.camera.scale() * dpr);
-    const layers = MODE_LAYERS[this.mode];
+    const { layers } = MODES[this.mode];
     this.targets = p.targets;
     this.keep = new Set(p.wanted.flatMap((t) => layers.map((l) => layerKey(l, t))));
     const jobs = [];
@@ -314,16 +315,16 @@ export class Viewer {
   frame() {
     this.frameRequested = false;
     if (!this.face || !this.renderer) return;
-    const layers = MODE_LAYERS[this.mode];
+    const { layers, shader } = MODES[this.mode];
     const ready = (tile) => layers.every((l) => this.cache.has(layerKey(l, tile)));
     const items = drawList(this.face, this.targets, ready).map(({ tile, rect }) => ({
       rect,
       uv: texCoords(this.face, tile.index, tile.col, tile.row, rect),
-      textures: Object.fromEntries(layers.map((l) => [l, this.cache.get(layerKey(l, tile)).texture])),
+      textures: layers.map((l) => this.cache.get(layerKey(l, tile)).texture), // in binding order
     }));
     this.renderer.draw({
       width: this.canvas.width, height: this.canvas.height, clip: this.camera.clipMatrix(),
-      mode: this.mode, shading: this.shading(), items,
+      shader, shading: this.shading(), items,
     });
     // Hotspots over a stage with no image on it point at nothing: the overlay waits for the first tile.
     this.container.classList.toggle('relume-empty', items.length === 0);
@@ -331,15 +332,21 @@ export class Viewer {
     this.settle();
   }
 
+  /**
+   * The uniforms of the mode's layers, each by its rule: the layer with a
+   * basis is relit at the light (the shader's one dot product), a plain one
+   * (rule null) is only dequantised.
+   */
   shading() {
     const face = this.face;
-    const relight = face.layers.relight;
-    const { matrices, bias } = relightUniforms(face, relight, this.objectLight);
-    const colour = imageUniforms(relight, 0);
-    const other = face.layers[this.mode === 'albedo' ? 'albedo' : 'normals'];
-    const layer = other ? imageUniforms(other, 0) : { scale: [1, 1, 1], bias: [0, 0, 0] };
+    const layers = MODES[this.mode].layers.map((name) => face.layers[name]);
+    const relit = layers.find((l) => l.rule !== null);
+    const plain = layers.find((l) => l.rule === null);
+    const { matrices, bias } = relit ? relightUniforms(face, relit, this.objectLight) : { matrices: new Float32Array(0), bias: [0, 0, 0] };
+    const colour = relit ? imageUniforms(relit, 0) : { scale: [1, 1, 1], bias: [0, 0, 0] };
+    const layer = plain ? imageUniforms(plain, 0) : { scale: [1, 1, 1], bias: [0, 0, 0] };
     return {
-      images: relight.images.length, matrices, bias, lrgb: face.colorspace === 'lrgb',
+      images: relit ? relit.images.length : 0, matrices, bias, lrgb: face.colorspace === 'lrgb',
       colourScale: colour.scale, colourBias: colour.bias, layerScale: layer.scale, layerBias: layer.bias,
       light: this.objectLight, specular: [this.specular.kd, this.specular.ks, this.specular.exponent],
     };

@@ -59,13 +59,13 @@ function legendre(l, m, x, sinX) {
 /**
  * Uniforms of the relight pass for one light.
  *
- * layer: {scale, bias} per stored plane (3 per image); face: {basis, storage,
- * colorspace, thetaMax}. Returns {matrices: Float32Array(9 * images), bias:
+ * layer: {rule (its basis, as face.js gives it), scale, bias} per stored plane
+ * (3 per image); face: {storage, colorspace, thetaMax}. Returns {matrices: Float32Array(9 * images), bias:
  * [r, g, b]}: output = sum_j M_j * texel_j + bias (texels in 0..1, M_j column-
  * major as GLSL wants), times the colour image for 'lrgb' (see colourUniforms).
  */
 export function relightUniforms(face, layer, light) {
-  const w = basisWeights(face.basis, light, face.thetaMax);
+  const w = basisWeights(layer.rule, light, face.thetaMax);
   const stored = face.storage.map((k) => w[k]);
   const images = layer.scale.length / 3;
   const matrices = new Float32Array(9 * images);

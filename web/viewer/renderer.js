@@ -1,12 +1,7 @@
 // The renderer: WebGL2 state, tile textures, and one draw per frame of the
-// tiles the scheduler lists, all through web/shaders (the one copy).
-
-export const MODES = { relight: 0, normals: 1, specular: 2, albedo: 3 };
-// The layers each mode reads: a mode fetches only these.
-export const MODE_LAYERS = {
-  relight: ['relight'], normals: ['normals'], specular: ['relight', 'normals'], albedo: ['albedo'],
-};
-const UNITS = { relight: 0, normals: 1, albedo: 2 };
+// tiles the scheduler lists, all through web/shaders (the one copy). It knows
+// no mode or layer by name: a frame brings its recipe's shader branch and each
+// tile's textures in the recipe's binding order (texture unit = position).
 
 export class Renderer {
   /** canvas: an HTMLCanvasElement; shaders: {vertex, fragment} GLSL ES 3.00 sources. */
@@ -48,8 +43,9 @@ export class Renderer {
   }
 
   /**
-   * Draw a frame. frame: {width, height (device px), clip (mat3), mode, shading
-   * (uniform values from the viewer), items: [{textures: {layer: texture}, rect, uv}]}.
+   * Draw a frame. frame: {width, height (device px), clip (mat3), shader (the
+   * mode's MODE_* branch), shading (uniform values from the viewer), items:
+   * [{textures: [one per layer of the mode, in binding order], rect, uv}]}.
    */
   draw(frame) {
     const gl = this.gl;
@@ -61,14 +57,14 @@ export class Renderer {
     gl.useProgram(this.program);
     gl.bindVertexArray(this.quad);
     gl.uniformMatrix3fv(u.u_clip, false, frame.clip);
-    gl.uniform1i(u.u_mode, MODES[frame.mode]);
-    for (const [layer, unit] of Object.entries(UNITS)) gl.uniform1i(u[`u_${layer}`], unit);
+    gl.uniform1i(u.u_mode, frame.shader);
+    for (let unit = 0; u[`u_layer${unit}`]; unit++) gl.uniform1i(u[`u_layer${unit}`], unit);
     setShading(gl, u, frame.shading);
     for (const item of frame.items) {
-      for (const [layer, texture] of Object.entries(item.textures)) {
-        gl.activeTexture(gl.TEXTURE0 + UNITS[layer]);
+      item.textures.forEach((texture, unit) => {
+        gl.activeTexture(gl.TEXTURE0 + unit);
         gl.bindTexture(gl.TEXTURE_2D_ARRAY, texture);
-      }
+      });
       gl.uniform4fv(u.u_rect, item.rect);
       gl.uniform4fv(u.u_uv, item.uv);
       gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
