@@ -16,7 +16,9 @@ import { checkOpenlime, checkRelume } from './checks.js';
 
 // OpenLIME's viewer clamps the HSH zenith at pi/2 - 0.15: its faces are shown so.
 export const OPENLIME_THETA_MAX = Math.PI / 2 - 0.15;
-const PTM_STORAGE = [5, 3, 4, 0, 2, 1];
+// The PTM term (in .ptm file order) each stored plane of a Relight face holds: plane k is term
+// PTM_STORAGE[k], as builder/relume stores ptm and lptm too.
+export const PTM_STORAGE = [5, 3, 4, 0, 2, 1];
 
 /**
  * Fetch and read the face whose manifest is at `url` (a face folder or its
@@ -59,13 +61,8 @@ export function openlimeFace(base, info, dzi, file = 'info.json') {
   const images = Array.from({ length: Math.ceil(nplanes / 3) }, (_, j) => `plane_${j}`);
   const scale = s.slice(0, nplanes);
   const bias = b.slice(0, nplanes).map((v, p) => -v * s[p]);
-  // Relight's pyramids start at the level that fits one tile, not at 1x1 px.
-  const finest = Math.max(0, Math.ceil(Math.log2(Math.max(info.width, info.height) / dzi.tileSize)));
-  const levels = [];
-  for (let n = 0; n <= finest; n++) {
-    const f = 2 ** (finest - n);
-    levels.push(level(n, Math.ceil(info.width / f), Math.ceil(info.height / f), dzi.tileSize, null));
-  }
+  const levels = openlimeLevels(info.width, info.height, dzi.tileSize)
+    .map(([width, height], n) => level(n, width, height, dzi.tileSize, null));
   return {
     base, width: info.width, height: info.height, format: info.format ?? dzi.format,
     basis, storage: basis.startsWith('hsh') ? range(nplanes / 3) : PTM_STORAGE,
@@ -73,6 +70,20 @@ export function openlimeFace(base, info, dzi, file = 'info.json') {
     tileSize: dzi.tileSize, overlap: dzi.overlap, levels,
     layers: { relight: { rule: basis, images, scale, bias, stored: range(images.length) } },
   };
+}
+
+/**
+ * [[width, height], ...] of a Relight/OpenLIME pyramid's levels, coarse first:
+ * they start at the level that fits one tile (not at 1x1 px) and halve,
+ * rounding up, from full size. builder/relume/manifest.py's openlime_levels is
+ * the same rule (tests/js/constants.test.mjs checks its cases).
+ */
+export function openlimeLevels(width, height, tileSize) {
+  const finest = Math.max(0, Math.ceil(Math.log2(Math.max(width, height) / tileSize)));
+  return range(finest + 1).map((n) => {
+    const f = 2 ** (finest - n);
+    return [Math.ceil(width / f), Math.ceil(height / f)];
+  });
 }
 
 function openlimeBasis(info) {

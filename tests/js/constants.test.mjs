@@ -1,0 +1,70 @@
+// The numbers and tables the viewer shares with the builder, against what the
+// Python side exports (tests/vectors/constants.json, written by
+// `python -m relume.vectors tests/vectors`).
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+
+import { OPENLIME_THETA_MAX, PTM_STORAGE, openlimeFace, openlimeLevels } from '../../web/viewer/face.js';
+import { MODES } from '../../web/viewer/modes.js';
+
+const constants = JSON.parse(readFileSync(new URL('../vectors/constants.json', import.meta.url), 'utf8'));
+const shader = readFileSync(new URL('../../web/shaders/relight.frag', import.meta.url), 'utf8');
+
+/** A Relight/OpenLIME manifest and Deep Zoom descriptor of `type` with `nplanes` planes. */
+function openlime(type, colorspace, nplanes, width = 600, height = 400, tileSize = 256) {
+  const info = {
+    width, height, format: 'jpg', type, colorspace, nplanes,
+    materials: [{ scale: new Array(nplanes).fill(1), bias: new Array(nplanes).fill(0) }],
+  };
+  return [info, { format: 'jpg', overlap: 0, tileSize, width, height }];
+}
+
+test("the OpenLIME clamp is the builder's", () => {
+  assert.equal(OPENLIME_THETA_MAX, constants.openlime_theta_max);
+});
+
+test("the storage order of every basis a Relight face can have is the builder's", () => {
+  assert.deepEqual(PTM_STORAGE, constants.storage.ptm);
+  assert.deepEqual(PTM_STORAGE, constants.storage.lptm);
+  const faces = {
+    hsh1: openlime('hsh', 'rgb', 3), hsh2: openlime('hsh', 'rgb', 12), hsh3: openlime('hsh', 'rgb', 27),
+    hsh4: openlime('hsh', 'rgb', 48), ptm: openlime('ptm', 'rgb', 18), lptm: openlime('ptm', 'lrgb', 9),
+  };
+  assert.deepEqual(Object.keys(faces).sort(), Object.keys(constants.storage).sort());
+  for (const [basis, [info, dzi]] of Object.entries(faces)) {
+    const face = openlimeFace('/', info, dzi);
+    assert.equal(face.basis, basis);
+    assert.deepEqual(face.storage, constants.storage[basis], basis);
+    assert.equal(face.layers.relight.rule, basis, `${basis}: the relight layer's rule is its basis`);
+  }
+});
+
+test("the modes table is the builder's, exactly", () => {
+  assert.deepEqual(MODES, constants.modes);
+  assert.deepEqual(Object.keys(MODES), Object.keys(constants.modes)); // and in the same order
+});
+
+test("the shader's MODE_* branches are the recipes' shader numbers", () => {
+  const defines = Object.fromEntries([...shader.matchAll(/^#define MODE_(\w+) (\d+)\s*$/gm)]
+    .map(([, name, number]) => [name.toLowerCase(), Number(number)]));
+  const recipes = Object.fromEntries(Object.entries(constants.modes).map(([name, m]) => [name, m.shader]));
+  assert.deepEqual(defines, recipes);
+});
+
+test("the OpenLIME level rule reproduces every case of the builder's", () => {
+  assert.ok(constants.openlime_levels.length > 0);
+  for (const { width, height, tile_size: tileSize, levels } of constants.openlime_levels) {
+    assert.deepEqual(openlimeLevels(width, height, tileSize), levels, `${width} x ${height}, tiles of ${tileSize}`);
+  }
+});
+
+test('an OpenLIME face has the levels of the rule', () => {
+  for (const { width, height, tile_size: tileSize, levels } of constants.openlime_levels) {
+    const [info, dzi] = openlime('hsh', 'rgb', 27, width, height, tileSize);
+    const face = openlimeFace('/', info, dzi);
+    assert.deepEqual(face.levels.map((l) => [l.width, l.height]), levels);
+    assert.deepEqual(face.levels.map((l) => l.number), levels.map((_, n) => n));
+  }
+});
