@@ -22,9 +22,9 @@ import { TileLoader } from './loader.js';
 import { MODES } from './modes.js';
 import { texCoords, tileKey } from './pyramid.js';
 import { Renderer } from './renderer.js';
+import { addStylesheet, fetchResource, loadShaders } from './resources.js';
 import { drawList, plan } from './scheduler.js';
 
-const SHADERS = new URL('../shaders/', import.meta.url);
 const DEFAULT_LIGHT = [0.4, 0.4, Math.sqrt(1 - 0.32)];
 const RADIANS = Math.PI / 180;
 // What the viewer says to a visitor; pages pass their own (translated) words.
@@ -83,13 +83,13 @@ export class Viewer {
     this.notice.hidden = true;
   }
 
-  /** Open the face whose manifest is at `url`; resolves to the face model. */
   /**
    * Open the face whose manifest is at `url`; resolves to the face model. On
    * failure the container says so in the visitor's words, and the promise
    * rejects (and 'error' reports) with what went wrong technically.
    */
   async open(url) {
+    if (this.destroyed) throw new Error('this viewer was destroyed');
     try {
       this.renderer ??= new Renderer(this.canvas, await loadShaders());
     } catch (e) {
@@ -98,11 +98,13 @@ export class Viewer {
       throw e;
     }
     const face = await openFace(new URL(url, document.baseURI).href, fetchResource).catch((e) => {
+      if (this.destroyed) throw e;
       this.close();
       this.say('cannotShow');
       this.emit('error', { message: e.message, url });
       throw e;
     });
+    if (this.destroyed) throw new Error('this viewer was destroyed while the face opened');
     this.close();
     this.say(null);
     this.face = face;
@@ -129,8 +131,12 @@ export class Viewer {
     this.container.classList.add('relume-empty');
   }
 
+  /** Take the viewer off the page: its listeners, observer, pending frame and tiles gone. */
   destroy() {
     this.close();
+    this.destroyed = true;
+    cancelAnimationFrame(this.frameId);
+    this.frameRequested = false;
     removeEventListener('online', this.onOnline);
     this.input.destroy();
     this.observer.disconnect();
@@ -307,9 +313,9 @@ export class Viewer {
   }
 
   redraw() {
-    if (this.frameRequested) return;
+    if (this.frameRequested || this.destroyed) return;
     this.frameRequested = true;
-    requestAnimationFrame(() => this.frame());
+    this.frameId = requestAnimationFrame(() => this.frame());
   }
 
   frame() {
@@ -412,35 +418,4 @@ function element(tag, className, parent) {
 function normalise([x, y, z]) {
   const n = Math.hypot(x, y, z) || 1;
   return [x / n, y / n, z / n];
-}
-
-function addStylesheet() {
-  const href = new URL('viewer.css', import.meta.url).href;
-  if ([...document.styleSheets].some((s) => s.href === href)) return;
-  const link = document.createElement('link');
-  link.rel = 'stylesheet';
-  link.href = href;
-  document.head.appendChild(link);
-}
-
-let shaders;
-function loadShaders() {
-  shaders ??= Promise.all(['tile.vert', 'relight.frag'].map((name) => fetchResource(new URL(name, SHADERS).href, 'text')))
-    .then(([vertex, fragment]) => ({ vertex, fragment }))
-    .catch((e) => {
-      shaders = null; // fetched again at the next open: the server may be back
-      throw e;
-    });
-  return shaders;
-}
-
-async function fetchResource(url, kind) {
-  const response = await fetch(url);
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-  if (kind === 'text') return response.text();
-  try {
-    return await response.json();
-  } catch (e) {
-    throw new Error(`${url}: not valid JSON (${e.message})`);
-  }
 }
