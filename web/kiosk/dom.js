@@ -7,3 +7,8 @@ export function h(tag, text = '', className = '') {
   if (className) e.className = className;
   return e;
 }
+
+/** Whether the visitor asked their system for less motion (animations then jump to their end). */
+export function reducedMotion() {
+  return matchMedia('(prefers-reduced-motion: reduce)').matches;
+}

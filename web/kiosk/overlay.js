@@ -23,8 +23,19 @@ export class HotspotOverlay {
     this.layer.className = 'hotspot-layer';
     viewer.overlay.appendChild(this.layer);
     this.show([]);
-    viewer.on('view', () => this.schedule());
-    new ResizeObserver(() => this.schedule()).observe(viewer.container);
+    this.unlisten = viewer.on('view', () => this.schedule());
+    this.resizes = new ResizeObserver(() => this.schedule());
+    this.resizes.observe(viewer.container);
+  }
+
+  /** Stop following the viewer and take the buttons away. */
+  destroy() {
+    this.unlisten();
+    this.resizes.disconnect();
+    cancelAnimationFrame(this.frame);
+    this.frame = null;
+    this.destroyed = true;
+    this.layer.remove();
   }
 
   /** Show these hotspots (one face's) instead of the ones before. */
@@ -41,6 +52,7 @@ export class HotspotOverlay {
   }
 
   schedule() {
+    if (this.destroyed) return;
     this.frame ??= requestAnimationFrame(() => {
       this.frame = null;
       this.place();

@@ -24,8 +24,12 @@ export function showMeAt(from, show, t) {
   };
 }
 
-/** Glide `viewer` to `show` over SHOW_ME_MS (at once when `instant`); returns a function that stops it. */
-export function showMe(viewer, show, instant) {
+/**
+ * Glide `viewer` to `show` over SHOW_ME_MS (at once when `instant`), a step
+ * per animation frame of `frames` (its requestAnimationFrame and
+ * cancelAnimationFrame); returns a function that stops it.
+ */
+export function showMe(viewer, show, instant, frames = globalThis) {
   const from = { light: viewer.light, view: viewer.view };
   const start = performance.now();
   let frame;
@@ -34,8 +38,8 @@ export function showMe(viewer, show, instant) {
     const { view, light } = showMeAt(from, show, t);
     viewer.setView(view);
     viewer.setLight(...light);
-    frame = t < 1 ? requestAnimationFrame(step) : null;
+    frame = t < 1 ? frames.requestAnimationFrame(step) : null;
   };
-  frame = requestAnimationFrame(step);
-  return () => cancelAnimationFrame(frame);
+  frame = frames.requestAnimationFrame(step);
+  return () => frames.cancelAnimationFrame(frame);
 }

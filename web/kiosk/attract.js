@@ -1,0 +1,51 @@
+// The attract loop of an idle kiosk: the featured coins one after another,
+// the light sweeping slowly round each, until a visitor touches the screen.
+
+import { h } from './dom.js';
+import { say } from './strings.js';
+
+const ATTRACT_PERIOD_S = 14; // one sweep of the light around the coin
+const ATTRACT_COIN_S = 28; // then the next featured coin
+
+export class AttractLoop {
+  /** app: the App (its model, viewer, page, language and lifetime). */
+  constructor(app) {
+    this.app = app;
+    this.frame = null;
+  }
+
+  get running() {
+    return !this.app.el.attract.hidden;
+  }
+
+  start() {
+    const { app } = this;
+    const featured = app.model.featured.filter((id) => app.model.coin.get(id));
+    if (!featured.length) return;
+    const box = app.el.attract;
+    box.hidden = false;
+    box.replaceChildren(h('p', say(app.lang, 'attract'), 'attract-call'));
+    app.root.classList.add('attracting');
+    const begin = performance.now();
+    let shown = -1;
+    const step = (now) => {
+      const s = (now - begin) / 1000;
+      const index = Math.floor(s / ATTRACT_COIN_S) % featured.length;
+      if (index !== shown) {
+        shown = index;
+        app.render({ screen: 'coin', coin: featured[index], side: 'obverse' });
+      }
+      const a = (2 * Math.PI * s) / ATTRACT_PERIOD_S;
+      app.viewer.setLight(0.75 * Math.cos(a), 0.75 * Math.sin(a));
+      this.frame = app.lifetime.requestAnimationFrame(step);
+    };
+    this.frame = app.lifetime.requestAnimationFrame(step);
+  }
+
+  stop() {
+    this.app.lifetime.cancelAnimationFrame(this.frame);
+    this.frame = null;
+    this.app.el.attract.hidden = true;
+    this.app.root.classList.remove('attracting');
+  }
+}

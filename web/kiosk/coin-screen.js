@@ -1,0 +1,154 @@
+// The coin screen: the viewer on a coin's face (opened, flipped, opened again
+// while it fails), the coin's details, and the hotspots on the coin.
+
+import { h, reducedMotion } from './dom.js';
+import { HotspotOverlay, MAX_BUTTONS } from './overlay.js';
+import { pathUrl } from './routes.js';
+import { say } from './strings.js';
+
+const REOPEN_MS = [2000, 4000, 8000]; // a face that could not open is tried again, while it is on screen
+
+export class CoinScreen {
+  /** app: the App (its viewer, page, model, language, routes and lifetime). */
+  constructor(app) {
+    this.app = app;
+    this.openFace = null; // "coin/side" in the viewer, or being opened
+    this.shownFace = null; // "coin/side" once it is open
+    this.reopen = null;
+    this.reopenAttempts = 0;
+    this.hotspots = new HotspotOverlay(app.viewer, (spot) => this.hotspotButton(spot));
+  }
+
+  /** Whether the face in the viewer is the one asked for, open (not being opened). */
+  get faceShown() {
+    return this.shownFace === this.openFace;
+  }
+
+  /** Show the coin (and the story) of a 'coin' or 'hotspot' route. */
+  async show(route) {
+    const { app } = this;
+    const coin = app.model.coin.get(route.coin);
+    const side = coin.faces[route.side] ? route.side : 'obverse';
+    this.details(coin, side);
+    app.story.show(route.screen === 'hotspot' ? app.model.hotspot.get(route.hotspot) : null);
+    const other = side === 'obverse' ? 'reverse' : 'obverse';
+    app.el.flip.hidden = !coin.faces[other];
+    app.el.flip.textContent = `⟲ ${say(app.lang, 'flip')} (${say(app.lang, other)})`;
+    app.el.hint.textContent = say(app.lang, 'hint');
+    const key = `${coin.id}/${side}`;
+    if (this.openFace !== key) {
+      const flipping = this.openFace?.startsWith(`${coin.id}/`);
+      this.openFace = key;
+      this.shownFace = null;
+      this.hotspots.show([]);
+      if (flipping) await this.turn(90);
+      try {
+        await app.viewer.open(pathUrl(`faces/${coin.id}-${side}/info.json`));
+      } catch {
+        // The viewer says so in the visitor's words (and the console why); try again while on screen.
+        if (this.openFace === key) this.reopenLater(key);
+        return;
+      } finally {
+        if (flipping) await this.turn(0);
+      }
+      if (this.openFace !== key) return; // another route came meanwhile (or the app ended)
+      this.shownFace = key;
+      this.reopenAttempts = 0;
+    }
+    if (route.view) app.viewer.setView(route.view);
+    if (route.light) app.viewer.setLight(...route.light);
+    this.hotspots.show(coin.faces[side]?.hotspots ?? []);
+  }
+
+  /** Open the face again after a while (it failed: the server or the network may be back). */
+  reopenLater(key) {
+    const delay = REOPEN_MS[Math.min(this.reopenAttempts, REOPEN_MS.length - 1)];
+    this.reopenAttempts += 1;
+    this.stopReopening();
+    this.reopen = this.app.lifetime.setTimeout(() => {
+      if (this.openFace !== key) return;
+      this.openFace = null;
+      this.app.render(this.app.route);
+    }, delay);
+  }
+
+  /** Forget a pending reopen (its screen is being left or shown afresh). */
+  stopReopening() {
+    this.app.lifetime.clearTimeout(this.reopen);
+    this.reopen = null;
+  }
+
+  turn(degrees) {
+    const { flipper } = this.app.el;
+    const from = flipper.style.transform || 'rotateY(0deg)';
+    const to = `rotateY(${degrees}deg)`;
+    flipper.style.transform = to;
+    return flipper.animate([{ transform: from }, { transform: to }], { duration: reducedMotion() ? 0 : 220, easing: 'ease-in-out' }).finished;
+  }
+
+  flip() {
+    const { route } = this.app;
+    const other = route.side === 'reverse' ? 'obverse' : 'reverse';
+    this.app.go({ screen: 'coin', coin: route.coin, side: other });
+  }
+
+  details(coin, side) {
+    const { app } = this;
+    const { lang } = app;
+    const d = app.el.details;
+    d.replaceChildren(h('h1', app.text(coin.name)));
+    d.appendChild(h('p', say(lang, side), 'side'));
+    const facts = h('dl', '', 'facts');
+    const fact = (key, value) => { facts.appendChild(h('dt', say(lang, key))); facts.appendChild(h('dd', value)); };
+    fact('date', app.text(coin.date));
+    fact('mint', app.text(coin.mint));
+    fact('material', app.text(coin.material));
+    fact('weight', `${format(coin.weight.value, lang)} ${coin.weight.unit}`);
+    fact('diameter', `${format(coin.diameter.value, lang)} ${coin.diameter.unit}`);
+    d.appendChild(facts);
+    const description = h('div', '', 'description');
+    description.appendChild(app.prose(coin.description));
+    d.appendChild(description);
+    const spots = coin.faces[side]?.hotspots ?? [];
+    if (spots.length) {
+      d.appendChild(h('h2', say(lang, 'hotspots')));
+      const list = h('ul', '', 'hotspot-list');
+      // A list of tens of thousands would cost every frame (the page's layout walks it); past
+      // the buttons a screen holds, the rest are found by zooming in on the coin.
+      for (const spot of spots.slice(0, MAX_BUTTONS)) {
+        const b = h('button', app.text(spot.title));
+        b.type = 'button';
+        b.onclick = () => app.go({ screen: 'hotspot', coin: coin.id, side, hotspot: spot.id });
+        const li = h('li');
+        li.appendChild(b);
+        list.appendChild(li);
+      }
+      d.appendChild(list);
+      const more = spots.length - MAX_BUTTONS;
+      if (more > 0) d.appendChild(h('p', say(lang, 'moreHotspots').replace('{n}', format(more, lang)), 'more-hotspots'));
+    }
+    d.appendChild(h('p', `${say(lang, 'credits')}: ${app.text(coin.credits)}`, 'credits'));
+  }
+
+  /** The button of one hotspot on the coin (the overlay places it). */
+  hotspotButton(spot) {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.className = `hotspot ${spot.region.kind}`;
+    b.setAttribute('aria-label', this.app.text(spot.title));
+    b.dataset.hotspot = spot.id;
+    b.onclick = () => this.app.go({ screen: 'hotspot', coin: spot.coin, side: spot.side, hotspot: spot.id, ...this.app.lightAndView() });
+    return b;
+  }
+
+  /** The app ends: no face opening carries on, no reopen, no hotspot overlay. */
+  destroy() {
+    this.openFace = this.shownFace = null;
+    this.stopReopening();
+    this.hotspots.destroy();
+  }
+}
+
+function format(value, lang) {
+  return new Intl.NumberFormat(lang).format(value);
+}

@@ -1,0 +1,86 @@
+// A hotspot's story beside its coin: the curator's text, images, audio and
+// video (captions, transcripts), and "show me", which glides the light and
+// view to the curator's choice.
+
+import { h, reducedMotion } from './dom.js';
+import { pathUrl } from './routes.js';
+import { showMe } from './show-me.js';
+import { say } from './strings.js';
+
+export class Story {
+  /** app: the App (its page, viewer, language, routes and lifetime). */
+  constructor(app) {
+    this.app = app;
+    this.stopGlide = null;
+  }
+
+  /** Show the story of `spot` in the story panel, or close the panel (null). */
+  show(spot) {
+    const { app } = this;
+    const s = app.el.story;
+    s.hidden = !spot;
+    app.el.coinScreen.classList.toggle('with-story', Boolean(spot));
+    if (!spot) return s.replaceChildren();
+    const close = h('button', '×', 'close');
+    close.type = 'button';
+    close.setAttribute('aria-label', say(app.lang, 'close'));
+    close.onclick = () => app.go({ screen: 'coin', coin: spot.coin, side: spot.side, ...app.lightAndView() });
+    const title = h('h2', app.text(spot.title));
+    title.tabIndex = -1; // focus lands on the story that opened, for keyboards and screen readers
+    s.replaceChildren(close, title);
+    const body = h('div', '', 'story-text');
+    body.appendChild(app.prose(spot.story));
+    s.appendChild(body);
+    for (const media of spot.media) s.appendChild(this.media(media));
+    s.onkeydown = (e) => { if (e.key === 'Escape') close.click(); };
+    app.lifetime.requestAnimationFrame(() => title.focus({ preventScroll: true }));
+    if (spot.show) {
+      const show = h('button', say(app.lang, 'showMe'), 'show-me');
+      show.type = 'button';
+      show.onclick = () => this.showMe(spot.show);
+      s.appendChild(show);
+    }
+  }
+
+  /** A <figure> of one media item: image, audio or video, its caption, captions track and transcript. */
+  media(m) {
+    const { app } = this;
+    const figure = h('figure', '', 'media');
+    const src = pathUrl(`content/${m.src}`);
+    const caption = app.text(m.caption);
+    let element;
+    if (m.type === 'image') {
+      element = document.createElement('img');
+      element.alt = caption;
+    } else {
+      element = document.createElement(m.type); // audio or video
+      element.controls = true;
+      if (m.captions) {
+        const track = document.createElement('track');
+        Object.assign(track, { kind: 'captions', src: pathUrl(`content/${m.captions}`), srclang: app.lang, default: true });
+        element.appendChild(track);
+      }
+    }
+    element.src = src;
+    figure.appendChild(element);
+    figure.appendChild(h('figcaption', caption));
+    if (m.transcript.size) {
+      const details = h('details');
+      details.appendChild(h('summary', say(app.lang, 'transcript')));
+      details.appendChild(app.prose(m.transcript));
+      figure.appendChild(details);
+    }
+    return figure;
+  }
+
+  /** Move the light and view to the curator's choice, smoothly (at once for reduced motion). */
+  showMe(show) {
+    this.stopShowMe();
+    this.stopGlide = showMe(this.app.viewer, show, reducedMotion(), this.app.lifetime);
+  }
+
+  stopShowMe() {
+    this.stopGlide?.();
+    this.stopGlide = null;
+  }
+}
