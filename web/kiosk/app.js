@@ -5,10 +5,11 @@
 // only the light and view, changed by the viewer, are written back into it.
 //
 // This is the shell: start(), routes, the header and its language switch, and
-// the app's end (destroy). The screens are in screens.js (home, category) and
-// coin-screen.js (a coin, its details and hotspots), the hotspot story in
-// story.js, kiosk mode (lockdown, idle, reset, attract) in kiosk-mode.js; what
-// they add to the page beyond their elements goes through lifetime.js.
+// the app's end (destroy). The page's fixed parts are built by page.js; the
+// screens are in screens.js (home, category) and coin-screen.js (a coin, its
+// details and hotspots), the hotspot story in story.js, kiosk mode (lockdown,
+// idle warning, reset) in kiosk-mode.js and its attract loop in attract.js.
+// What they add to the page beyond their own elements goes through lifetime.js.
 
 import { Viewer } from '../viewer/index.js';
 import { CoinScreen } from './coin-screen.js';
