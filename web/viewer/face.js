@@ -1,19 +1,24 @@
 // A face: its manifest (Relume's info.json or a Relight/OpenLIME one) read
-// into one model in Relume's conventions, as builder/relume/manifest.py does.
+// into one model in Relume's conventions, as builder/relume/face/manifest.py does.
 //
 // Model: {base, width, height, basis, storage, colorspace, thetaMax, tileSize,
-// overlap, format, levels (coarse first), layers: {name: {images, scale, bias,
-// stored}}} where a plane's value is byte / 255 * scale + bias; `stored` lists
-// the indices of the images that have tiles (the others carry nothing and are
-// constants: scale 0). Every field is checked first (checks.js). `revision`,
-// when the manifest has one, versions every tile URL (?v=): a server may cache
-// tiles for good, and a rebuilt face is never served stale.
+// overlap, format, levels (coarse first), layers: {name: {rule, images, scale,
+// bias, stored}}} where a plane's value is byte / 255 * scale + bias; `stored`
+// lists the indices of the images that have tiles (the others carry nothing and
+// are constants: scale 0). A layer's `rule` says how a light becomes its value:
+// a basis name for the relightable layer (weights of that basis, summed over
+// its planes), null for a plain layer (normals, albedo: the dequantised
+// texel). Every field is checked first (checks.js). `revision`, when the
+// manifest has one, versions every tile URL (?v=): a server may cache tiles for
+// good, and a rebuilt face is never served stale.
 
 import { checkOpenlime, checkRelume } from './checks.js';
 
 // OpenLIME's viewer clamps the HSH zenith at pi/2 - 0.15: its faces are shown so.
 export const OPENLIME_THETA_MAX = Math.PI / 2 - 0.15;
-const PTM_STORAGE = [5, 3, 4, 0, 2, 1];
+// The PTM term (in .ptm file order) each stored plane of a Relight face holds: plane k is term
+// PTM_STORAGE[k], as builder/relume stores ptm and lptm too.
+export const PTM_STORAGE = [5, 3, 4, 0, 2, 1];
 
 /**
  * Fetch and read the face whose manifest is at `url` (a face folder or its
@@ -36,7 +41,9 @@ export function relumeFace(base, info, file = 'info.json') {
   for (const [name, spec] of Object.entries(r.layers)) {
     const constant = new Set(spec.constant ?? []);
     const stored = spec.images.flatMap((image, j) => (constant.has(image) ? [] : [j]));
-    layers[name] = { images: spec.images, scale: spec.scale, bias: spec.bias, stored };
+    // Relume's manifest: the relight layer's weights come from relume.basis; the other layers are plain.
+    const rule = name === 'relight' ? r.basis : null;
+    layers[name] = { rule, images: spec.images, scale: spec.scale, bias: spec.bias, stored };
   }
   const levels = r.levels.map((l) => level(l.level, l.width, l.height, r.tile_size, l.tiles));
   return {
@@ -54,20 +61,29 @@ export function openlimeFace(base, info, dzi, file = 'info.json') {
   const images = Array.from({ length: Math.ceil(nplanes / 3) }, (_, j) => `plane_${j}`);
   const scale = s.slice(0, nplanes);
   const bias = b.slice(0, nplanes).map((v, p) => -v * s[p]);
-  // Relight's pyramids start at the level that fits one tile, not at 1x1 px.
-  const finest = Math.max(0, Math.ceil(Math.log2(Math.max(info.width, info.height) / dzi.tileSize)));
-  const levels = [];
-  for (let n = 0; n <= finest; n++) {
-    const f = 2 ** (finest - n);
-    levels.push(level(n, Math.ceil(info.width / f), Math.ceil(info.height / f), dzi.tileSize, null));
-  }
+  const levels = openlimeLevels(info.width, info.height, dzi.tileSize)
+    .map(([width, height], n) => level(n, width, height, dzi.tileSize, null));
   return {
     base, width: info.width, height: info.height, format: info.format ?? dzi.format,
     basis, storage: basis.startsWith('hsh') ? range(nplanes / 3) : PTM_STORAGE,
     colorspace: info.colorspace ?? 'rgb', thetaMax: OPENLIME_THETA_MAX,
     tileSize: dzi.tileSize, overlap: dzi.overlap, levels,
-    layers: { relight: { images, scale, bias, stored: range(images.length) } },
+    layers: { relight: { rule: basis, images, scale, bias, stored: range(images.length) } },
   };
+}
+
+/**
+ * [[width, height], ...] of a Relight/OpenLIME pyramid's levels, coarse first:
+ * they start at the level that fits one tile (not at 1x1 px) and halve,
+ * rounding up, from full size. builder/relume/face/manifest.py's openlime_levels is
+ * the same rule (tests/js/constants.test.mjs checks its cases).
+ */
+export function openlimeLevels(width, height, tileSize) {
+  const finest = Math.max(0, Math.ceil(Math.log2(Math.max(width, height) / tileSize)));
+  return range(finest + 1).map((n) => {
+    const f = 2 ** (finest - n);
+    return [Math.ceil(width / f), Math.ceil(height / f)];
+  });
 }
 
 function openlimeBasis(info) {
