@@ -133,7 +133,8 @@ def _parser():
     b.add_argument("--mask", help="'auto' (default), 'none', or a mask image (non-zero = object)")
     b.add_argument("--tile-size", type=int, help=f"tile size in px (default {Options.tile_size})")
     b.add_argument("--encoding", choices=ENCODINGS,
-                   help=f"how the images encode light (default {Options.encoding}: from their metadata; for the normals)")
+                   help=f"how the images encode light, for the normals (default {Options.encoding}: "
+                        "from their metadata)")
     b.add_argument("--non-finite", choices=NON_FINITE,
                    help=f"NaN or infinite pixels of float images: stop with an error (default {Options.non_finite}), "
                         "or set them to 0 and say so")
@@ -154,7 +155,8 @@ def _parser():
     e.add_argument("face", help="a face folder, or a .rti or .ptm file")
     e.add_argument("-o", "--output", required=True, help="FILE.rti (HSH faces) or FILE.ptm (ptm, lptm faces)")
     e.add_argument("--jpeg", action="store_true", help="JPEG-compressed .ptm planes (PTM_FORMAT_JPEG_RGB/LRGB)")
-    e.add_argument("--quality", type=int, default=JPEG_QUALITY, help=f"JPEG quality with --jpeg (default {JPEG_QUALITY})")
+    e.add_argument("--quality", type=int, default=JPEG_QUALITY,
+                   help=f"JPEG quality with --jpeg (default {JPEG_QUALITY})")
     e.set_defaults(run=_export)
 
     i = sub.add_parser("info", help="what a face (or a .rti or .ptm file) holds")
@@ -284,7 +286,8 @@ def _render(args):
         from .face.manifest import read_face
         from .face.render import render
 
-        params = dict(zip(MODES["specular"].params, args.specular)) if args.specular and args.mode == "specular" else None
+        given = args.specular if args.mode == "specular" else None
+        params = dict(zip(MODES["specular"].params, given)) if given else None
         rgba = render(read_face(args.face), light, args.level, args.mode, params)
     write_image(args.output, rgba)
     print(f"{args.output}: {rgba.shape[1]}x{rgba.shape[0]}")

@@ -163,7 +163,8 @@ def image_bytes(pixels, ext, quality=JPEG_QUALITY, full_chroma=True):
 
 
 def decoded_grey(data):
-    """(H, W) uint8 of a greyscale image held in memory (a JPEG stream in a .ptm file), or None if it does not decode."""
+    """(H, W) uint8 of a greyscale image held in memory (a .ptm file's JPEG
+    stream), or None if it does not decode."""
     return cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_GRAYSCALE)
 
 

@@ -4,7 +4,8 @@ package (or installing it elsewhere) changes one line."""
 
 import os
 
-ROOT = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))  # builder/relume/core
+HERE = os.path.dirname(os.path.abspath(__file__))  # builder/relume/core
+ROOT = os.path.realpath(os.path.join(HERE, "..", "..", ".."))
 BUILDER = os.path.join(ROOT, "builder")  # the folder holding the package
 WEB = os.path.join(ROOT, "web")
 CONTENT = os.path.join(ROOT, "kiosk-content")

@@ -3,10 +3,10 @@
 ``Coefficients`` is what the readers of fitted input (``formats``: a
 ``.rti``, a ``.ptm``, a face written by Relight/OpenLIME or by Relume) give,
 what ``relume build`` tiles as it is, what ``relume render`` relights such a
-file with, and what ``relume export`` writes out. The planes are 8-bit, in the order and the
-units of a Relume face: for 'rgb' bases plane 3j + c is colour c of stored
-term j, for 'lrgb' planes 0-2 are the pixel's colour and 3 + j its stored
-luminance terms; values are on a 0-1 scale.
+file with, and what ``relume export`` writes out. The planes are 8-bit, in
+the order and the units of a Relume face: for 'rgb' bases plane 3j + c is
+colour c of stored term j, for 'lrgb' planes 0-2 are the pixel's colour and
+3 + j its stored luminance terms; values are on a 0-1 scale.
 """
 
 from dataclasses import dataclass

@@ -5,8 +5,10 @@ channel; ``relight`` applies them to dequantised planes. ``shader_uniforms``
 folds them into the dequantisation, as the viewer does before each frame
 (web/viewer/light.js), and ``shade`` is the fragment shader's arithmetic
 (web/shaders/relight.frag) on those uniforms: texels (bytes / 255) times
-(weight * scale), plus the summed (weight * bias). ``relume render`` reads a
-level back from its tiles, shades it, clamps and rounds it to 8 bit.
+(weight * scale), plus the summed (weight * bias). ``relume render`` reads
+the layers a mode names (``modes``) back from their tiles at one level,
+evaluates each by its rule (relit for a layer with a basis, dequantised for
+the others), lets the mode combine them, and clamps and rounds to 8 bit.
 """
 
 import numpy as np
