@@ -6,29 +6,12 @@
 // app schedules after its end (an idle reset, a countdown tick, an address
 // update, a tile fetch), fails the test.
 
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { rmSync } from 'node:fs';
-import { join } from 'node:path';
 
-import { launch, makeCollection, relume, serve, tempDir } from './harness.mjs';
+import { testSite } from './harness.mjs';
 
-let work;
-let browser;
-let server;
-
-before(async () => {
-  work = tempDir('relume-destroy-');
-  relume('site', makeCollection(join(work, 'content')), '--out', join(work, 'site'));
-  browser = await launch();
-  server = await serve(join(work, 'site'));
-});
-
-after(async () => {
-  await browser?.close();
-  server?.stop();
-  rmSync(work, { recursive: true, force: true });
-});
+const site = testSite('relume-destroy-');
 
 const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 
@@ -66,7 +49,7 @@ function countTimers() {
 
 /** The site's page with the app not started (main.js answered empty), timers counted. */
 async function openUnstarted(query, hash) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+  const context = await site.browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
@@ -74,7 +57,7 @@ async function openUnstarted(query, hash) {
   page.on('request', (r) => requests.push(r.url()));
   await page.route('**/kiosk/main.js', (route) => route.fulfill({ contentType: 'text/javascript', body: '' }));
   await page.addInitScript(countTimers);
-  await page.goto(`${server.url}${query}${hash}`);
+  await page.goto(`${site.server.url}${query}${hash}`);
   const cdp = await context.newCDPSession(page);
   return { context, page, cdp, errors, requests };
 }

@@ -2,14 +2,15 @@
 // playwright-core (WebGL2 on SwiftShader), and `relume serve` in a child process.
 
 import { spawn, spawnSync } from 'node:child_process';
-import { mkdtempSync } from 'node:fs';
+import { after, before } from 'node:test';
+import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 
 import { chromium } from 'playwright-core';
 
 export const ROOT = new URL('../../', import.meta.url).pathname;
-const PYTHON = process.env.RELUME_PYTHON ?? join(ROOT, '.venv/bin/python');
+export const PYTHON = process.env.RELUME_PYTHON ?? join(ROOT, '.venv/bin/python');
 
 export function launch() {
   return chromium.launch({
@@ -80,4 +81,26 @@ export async function canvasPixels(page) {
   const row = width * 4;
   for (let y = 0; y < height; y++) flipped.set(data.slice((height - 1 - y) * row, (height - y) * row), y * row);
   return { width, height, data: flipped };
+}
+
+
+/**
+ * The test collection built by `relume site`, served, and a browser, for the
+ * tests of one file: made before they run and removed after. Returns an
+ * object whose `work`, `browser` and `server` ({url, stop}) are set by then.
+ */
+export function testSite(prefix) {
+  const site = {};
+  before(async () => {
+    site.work = tempDir(prefix);
+    relume('site', makeCollection(join(site.work, 'content')), '--out', join(site.work, 'site'));
+    site.browser = await launch();
+    site.server = await serve(join(site.work, 'site'));
+  });
+  after(async () => {
+    await site.browser?.close();
+    site.server?.stop();
+    rmSync(site.work, { recursive: true, force: true });
+  });
+  return site;
 }

@@ -1,37 +1,20 @@
 // The kiosk and website in Debian's Chromium, on the test collection
 // (tests/fixtures/collection) built by `relume site`.
 
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { rmSync } from 'node:fs';
-import { join } from 'node:path';
 
-import { launch, makeCollection, relume, serve, tempDir } from './harness.mjs';
+import { testSite } from './harness.mjs';
 
-let work;
-let browser;
-let server;
-
-before(async () => {
-  work = tempDir('relume-kiosk-');
-  relume('site', makeCollection(join(work, 'content')), '--out', join(work, 'site'));
-  browser = await launch();
-  server = await serve(join(work, 'site'));
-});
-
-after(async () => {
-  await browser?.close();
-  server?.stop();
-  rmSync(work, { recursive: true, force: true });
-});
+const site = testSite('relume-kiosk-');
 
 async function open(query = '', hash = '', options = {}) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, ...options });
+  const context = await site.browser.newContext({ viewport: { width: 1280, height: 800 }, ...options });
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   const csp = await watchCsp(page);
-  await page.goto(`${server.url}${query}${hash}`);
+  await page.goto(`${site.server.url}${query}${hash}`);
   await page.waitForFunction(() => window.relume);
   return { context, page, errors, csp };
 }
@@ -100,10 +83,10 @@ test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> l
 });
 
 test('the face page opens a face of the site within the CSP', async () => {
-  const context = await browser.newContext({ viewport: { width: 400, height: 400 } });
+  const context = await site.browser.newContext({ viewport: { width: 400, height: 400 } });
   const page = await context.newPage();
   const csp = await watchCsp(page);
-  await page.goto(`${server.url}face.html?face=faces/alpha-reverse/info.json`);
+  await page.goto(`${site.server.url}face.html?face=faces/alpha-reverse/info.json`);
   await page.waitForFunction(() => window.viewer?.face);
   await page.evaluate(() => window.viewer.whenIdle());
   assert.equal(await page.getAttribute('meta[http-equiv=Content-Security-Policy]', 'content'), POLICY);

@@ -7,7 +7,7 @@ import { spawnSync } from 'node:child_process';
 import { readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
-import { ROOT, launch, serve, tempDir } from './harness.mjs';
+import { PYTHON, launch, serve, tempDir } from './harness.mjs';
 
 let work;
 let browser;
@@ -31,7 +31,7 @@ before(async () => {
   writeFileSync(join(work, 'drawing.svg'), SVG);
   writeFileSync(join(work, 'gallery.html'), '<!doctype html><img src="drawing.svg" width="64" height="64">');
   writeFileSync(join(work, 'player.html'), '<!doctype html><video src="clip.webm" preload="auto" muted></video>');
-  const made = spawnSync(join(ROOT, '.venv/bin/python'), ['-c', VIDEO, join(work, 'clip.webm')], { encoding: 'utf8' });
+  const made = spawnSync(PYTHON, ['-c', VIDEO, join(work, 'clip.webm')], { encoding: 'utf8' });
   if (made.status !== 0) throw new Error(made.stderr);
   browser = await launch();
   server = await serve(work);
