@@ -126,7 +126,7 @@ def test_a_corrupt_or_missing_tile_is_named(tmp_path, stack):
     assert relume("build", stack, "--out", face, "--tile-size", "32", "--format", "png").returncode == 0
     tile = face / "plane_3_files" / "7" / "1_1.png"
     tile.write_bytes(b"not a png")
-    assert_refused(relume("render", face, "--light", "0", "0", "1", "-o", tmp_path / "x.png"), "1_1.png", "decode")
+    assert_refused(relume("render", face, "--light", "0", "0", "1", "-o", tmp_path / "x.png"), "1_1.png", "cannot decode tile (")
     tile.unlink()
     assert_refused(relume("render", face, "--light", "0", "0", "1", "-o", tmp_path / "x.png"), "1_1.png", "missing")
     assert not (tmp_path / "x.png").exists()

@@ -95,7 +95,7 @@ def read_tile(path):
     try:
         return read_image(path, 3, np.uint8)[..., :3]
     except InputError as e:
-        raise InputError(path, "cannot decode tile" + (" (corrupt data)" if "corrupt" in e.message else "")) from None
+        raise InputError(path, e.message.replace("image", "tile", 1)) from None  # "cannot decode tile (why)"
 
 
 class RowReader:
