@@ -84,6 +84,13 @@ def test_auto_lowers_the_jpeg_quality_while_the_target_holds(small_stack, tmp_pa
     assert size(tmp_path / "auto.face") < size(tmp_path / "fixed.face")
 
 
+def test_auto_lowers_the_quality_from_the_one_given(small_stack, tmp_path):
+    result = relume("build", small_stack, "--out", tmp_path / "f.face", "--basis", "auto", "--target-psnr", 20,
+                    "--jpeg-quality", 85)
+    assert result.returncode == 0, result.stderr
+    assert manifest(tmp_path / "f.face")["relume"]["tile_quality"] <= 85
+
+
 def test_coarser_jpeg_costs_more_plane_error(tmp_path):
     from relume.make.build import jpeg_plane_rms
 

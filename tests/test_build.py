@@ -10,7 +10,8 @@ from relume.core.bases import get_basis
 from relume.make.build import Options, build
 from relume.face.manifest import read_face
 from relume.face.render import relight, render, render_float
-from relume.fit.stack import open_stack, read_image
+from relume.core.imageio import read_image
+from relume.fit.stack import open_stack
 from relume.synth.stack import SynthOptions, synth
 
 
@@ -236,3 +237,27 @@ def test_the_revision_is_a_digest_of_the_tiles(tmp_path, small_stack):
     tile = next((tmp_path / "a" / "plane_0_files").rglob("*.jpg"))
     tile.write_bytes(tile.read_bytes() + b"\0")
     assert revision(str(tmp_path / "a")) != first
+
+
+def test_halved_chroma_tiles_are_smaller_and_relight_the_same(tmp_path, small_stack):
+    faces = {}
+    for chroma in ("4:4:4", "4:2:0"):
+        out = tmp_path / chroma.replace(":", "")
+        info = build(str(small_stack), str(out), Options(basis="hsh2", tile_size=32, format="jpg", jpeg_chroma=chroma))
+        assert info["relume"]["tile_chroma"] == chroma
+        faces[chroma] = (read_face(str(out)), sum(f.stat().st_size for f in out.rglob("*.jpg")))
+    (full, full_bytes), (halved, halved_bytes) = faces["4:4:4"], faces["4:2:0"]
+    assert halved_bytes < 0.95 * full_bytes
+    light = (0.3, 0.2, 0.93)
+    a, b = render(full, light)[..., :3] / 255, render(halved, light)[..., :3] / 255
+    assert 35 < psnr(a, b) < 200  # a little colour detail is lost, the relit coin is the same
+
+
+def test_a_wrong_jpeg_choice_is_refused_before_reading(tmp_path, small_stack):
+    from relume.core.errors import InputError
+
+    with pytest.raises(InputError, match="chroma"):
+        build(str(small_stack), str(tmp_path / "f"), Options(jpeg_chroma="4:1:1"))
+    with pytest.raises(InputError, match="JPEG quality"):
+        build(str(small_stack), str(tmp_path / "f"), Options(jpeg_quality=0))
+    assert not (tmp_path / "f").exists()

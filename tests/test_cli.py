@@ -95,6 +95,7 @@ def test_a_failed_rebuild_keeps_the_old_face(tmp_path, stack):
     (["build", "nowhere/stack.lp"], ["nowhere/stack.lp", "no such file"]),
     (["build", "{stack}", "--basis", "hsh9"], ["--basis", "hsh9"]),
     (["build", "{stack}", "--tile-size", "100"], ["--tile-size"]),
+    (["build", "{stack}", "--jpeg-quality", "101"], ["JPEG quality", "1-100"]),
     (["build", "{stack}", "--mask", "{stack}/truth/missing.png"], ["missing.png"]),
     (["render", "{stack}", "--light", "0", "0", "1", "-o", "{tmp}/x.png"], ["not a face"]),
     (["info", "{tmp}"], ["not a face"]),
@@ -151,7 +152,7 @@ def test_build_render_info_as_a_user(tmp_path, stack):
     out = tmp_path / "lit.png"
     result = relume("render", tmp_path / "face", "--light", "0.5", "0", "0.87", "-o", out, "--level", "6")
     assert result.returncode == 0, result.stderr
-    from relume.fit.stack import read_image
+    from relume.core.imageio import read_image
     assert read_image(str(out)).shape == (48, 48, 4)
     info = relume("info", tmp_path / "face")
     assert info.returncode == 0

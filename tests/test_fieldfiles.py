@@ -17,7 +17,7 @@ from conftest import assert_refused, relume
 from relume.core.bases import get_basis
 from relume.formats import open_coefficients
 from relume.face.render import relight, render_coefficients
-from relume.fit.stack import read_image
+from relume.core.imageio import read_image
 
 
 def ptm_header(fmt, width, height, scale, bias, extra=""):

@@ -217,7 +217,7 @@ def copy_photos(captures, tmp_path):
 
 def test_a_grey_patch_white_balances_a_colour_cast(captures, tmp_path):
     from relume.core.encoding import from_linear, to_linear
-    from relume.fit.stack import read_image
+    from relume.core.imageio import read_image
 
     folder = copy_photos(captures, tmp_path)
     for path in folder.iterdir():  # a warm cast, as under tungsten light

@@ -85,7 +85,8 @@ def test_neuralrti_icon_builds_and_leave_one_out_is_close(tmp_path):
     from relume.bench.metrics import psnr
     from relume.core.lights import write_lp
     from relume.face.render import relight
-    from relume.fit.stack import open_stack, read_image
+    from relume.core.imageio import read_image
+    from relume.fit.stack import open_stack
     src = shared("neuralrti-icon")
     full = open_stack(src)
     held = 17

@@ -112,7 +112,7 @@ def _parser():
     from .face.deepzoom import FORMATS
     from .fit.stack import NON_FINITE
     from .formats.ptmfile import JPEG_QUALITY
-    from .make.build import Options
+    from .make.build import CHROMA, Options
     from .synth.capture import SPHERE_STYLES, CaptureOptions
     from .synth.stack import SynthOptions
 
@@ -132,6 +132,12 @@ def _parser():
                    help=f"tile image format (default {Options.format}: jpg, or lossless webp for hsh4)")
     b.add_argument("--mask", help="'auto' (default), 'none', or a mask image (non-zero = object)")
     b.add_argument("--tile-size", type=int, help=f"tile size in px (default {Options.tile_size})")
+    b.add_argument("--jpeg-quality", type=int, metavar="Q",
+                   help=f"JPEG tiles' quality, 1-100 (default {Options.jpeg_quality}; --basis auto lowers it "
+                        "while its target holds)")
+    b.add_argument("--jpeg-chroma", choices=CHROMA,
+                   help=f"JPEG tiles' chroma: full, or halved each way (default {Options.jpeg_chroma}; "
+                        "relume bench --only storage measures both)")
     b.add_argument("--encoding", choices=ENCODINGS,
                    help=f"how the images encode light, for the normals (default {Options.encoding}: "
                         "from their metadata)")

@@ -183,10 +183,10 @@ def write_image(path, pixels, quality=JPEG_QUALITY, full_chroma=True):
     write_file(path, [data])
 
 
-def write_tile(path, pixels, fmt, quality=JPEG_QUALITY):
+def write_tile(path, pixels, fmt, quality=JPEG_QUALITY, full_chroma=True):
     """Write (h, w, 3) uint8 pixels as one tile inside a folder being built
     (the folder is swapped in whole: the tile itself needs no atomic rename)."""
-    data = image_bytes(pixels, fmt, quality)
+    data = image_bytes(pixels, fmt, quality, full_chroma)
     with open(path, "wb") as f:
         f.write(data)
 

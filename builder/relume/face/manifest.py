@@ -112,7 +112,7 @@ def face_manifest(basis, width, height, lights, theta_max, layers, levels, tiles
     layers: {name: {images, scale, bias (per plane), constant (images not
         stored), encoding (words, optional)}}; the relight layer's rule is ``basis``.
     levels: [{level, width, height, present: (rows, cols) bool}], coarse first.
-    tiles: {format, size, overlap, quality}.
+    tiles: {format, size, overlap, quality, chroma (JPEG only, else None)}.
     measured: what the build recorded (mask, basis_choice, fit, quantisation, stack).
     """
     relight = layers["relight"]
@@ -139,6 +139,7 @@ def face_manifest(basis, width, height, lights, theta_max, layers, levels, tiles
             "theta_max": theta_max, "dequantise": DEQUANTISE,
             "tile_size": tiles["size"], "overlap": tiles["overlap"], "layout": "deepzoom, level 0 is 1x1 px",
             "tile_quality": tiles["quality"],
+            **({"tile_chroma": tiles["chroma"]} if tiles.get("chroma") else {}),
             "levels": [{"level": l["level"], "width": l["width"], "height": l["height"],
                         "tiles": encode_tiles(l["present"])} for l in levels],
             "layers": out_layers,

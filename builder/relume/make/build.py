@@ -35,7 +35,8 @@ from .sources import FittedSource, StackSource
 
 DEFAULT_BASIS = "hsh3"
 SAMPLES = 2**14  # pixels sampled to choose the quantisation ranges
-AUTO_QUALITIES = (95, 90, 85, 80, 75)  # JPEG qualities 'auto' tries below the default, finest first
+AUTO_QUALITIES = (95, 90, 85, 80, 75)  # JPEG qualities 'auto' tries below the given one, finest first
+CHROMA = ("4:4:4", "4:2:0")
 
 
 @dataclass(frozen=True)
@@ -48,6 +49,7 @@ class Options:
     encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
     target_psnr: float = 40.0  # dB at leave-one-out lights, for basis 'auto'
     jpeg_quality: int = JPEG_QUALITY  # 'auto' bases lower it while the target holds
+    jpeg_chroma: str = "4:4:4"  # JPEG tiles' chroma: '4:4:4' (full) or '4:2:0' (halved each way)
     non_finite: str = "error"  # NaN or infinite samples of a float stack: 'error' or 'zero'
 
 
@@ -61,6 +63,10 @@ def build(source, out, options=Options(), timings=None):
     """
     if options.format not in ("auto",) + FORMATS:
         raise InputError(out, f"unknown tile format {options.format!r} (known: auto, {', '.join(FORMATS)})")
+    if not 1 <= options.jpeg_quality <= 100:
+        raise InputError(out, f"JPEG quality must be 1-100, not {options.jpeg_quality}")
+    if options.jpeg_chroma not in CHROMA:
+        raise InputError(out, f"unknown JPEG chroma {options.jpeg_chroma!r} (known: {', '.join(CHROMA)})")
     if is_fitted(source):
         return _build_fitted(source, out, options, timings)
     if options.basis not in ("auto", None):
@@ -293,7 +299,7 @@ def _write_row(pool, folder, number, level, row, have, images, scale, bias, opti
         tile = quantise(rows[:, x0:x1], scale, bias)
         for name, first in images:
             write_tile(tile_path(folder, name, number, col, row, options.format), tile[..., first : first + 3],
-                       options.format, options.jpeg_quality)
+                       options.format, options.jpeg_quality, options.jpeg_chroma == "4:4:4")
 
     for done in [pool.submit(write, col) for col in np.flatnonzero(have)]:
         done.result()
@@ -306,8 +312,9 @@ def _auto_quality(level, mask, scale, bias, basis, lights, choice, options, work
     tiles = _sample_tiles(level, mask, options.tile_size)
     fit_mse = 10 ** (-choice["loo_psnr"][basis.name] / 10)
     chosen, predicted = None, None
-    for quality in (JPEG_QUALITY, *AUTO_QUALITIES):
-        rms = jpeg_plane_rms(tiles, scale[:nrelight], bias[:nrelight], quality, work)
+    full_chroma = options.jpeg_chroma == "4:4:4"
+    for quality in (options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality)):
+        rms = jpeg_plane_rms(tiles, scale[:nrelight], bias[:nrelight], quality, work, full_chroma)
         tiles_db = _relit_psnr(basis, lights, rms)
         total = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
         if chosen is not None and total < options.target_psnr + BUILD_MARGIN_DB:
@@ -328,8 +335,9 @@ def _sample_tiles(level, mask, size, count=4):
     return out
 
 
-def jpeg_plane_rms(tiles, scale, bias, quality, work):
-    """(planes,) RMS error of each plane after 8-bit quantisation and JPEG at ``quality``."""
+def jpeg_plane_rms(tiles, scale, bias, quality, work, full_chroma=True):
+    """(planes,) RMS error of each plane after 8-bit quantisation and JPEG at ``quality``
+    (with full chroma, or halved each way)."""
     squared, count = np.zeros(len(scale)), 0
     path = os.path.join(work, "quality.jpg")
     for tile in tiles:
@@ -337,7 +345,7 @@ def jpeg_plane_rms(tiles, scale, bias, quality, work):
         data = quantise(values, scale, bias)
         back = np.empty_like(data)
         for first in range(0, len(scale), 3):
-            write_tile(path, data[..., first : first + 3], "jpg", quality)
+            write_tile(path, data[..., first : first + 3], "jpg", quality, full_chroma)
             back[..., first : first + 3] = read_tile(path)
         error = dequantise(back, scale, bias) - values
         squared += (error.astype(np.float64) ** 2).sum(axis=(0, 1))
@@ -363,7 +371,8 @@ def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, option
         "stack": stack,
     }
     tiles = {"format": options.format, "size": options.tile_size, "overlap": OVERLAP,
-             "quality": options.jpeg_quality if options.format == "jpg" else "lossless"}
+             "quality": options.jpeg_quality if options.format == "jpg" else "lossless",
+             "chroma": options.jpeg_chroma if options.format == "jpg" else None}
     return face_manifest(basis, source.width, source.height, source.lights, source.theta_max, planes, levels, tiles,
                          measured)
 
