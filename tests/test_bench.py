@@ -43,3 +43,17 @@ def test_a_section_runs_and_prints_its_table(tmp_path):
     assert "### files" in result.stdout and "| hsh3 | .rti HSH, 9 terms |" in result.stdout
     assert "### mask" not in result.stdout
     assert "### files" in (tmp_path / "bench.md").read_text()
+
+
+def test_the_local_reference_interpolates_the_captured_lights():
+    import numpy as np
+
+    from relume.bench.reference import NEAREST, local_rbf
+    from relume.core.lights import light_directions
+
+    lights = light_directions(30, "dome")
+    near, weights = local_rbf(lights, lights[7], 1.0)
+    assert len(near) == NEAREST and near[0] == 7
+    np.testing.assert_allclose(weights, np.eye(NEAREST)[0], atol=1e-6)  # a captured light gives its own image
+    _, between = local_rbf(lights, (lights[7] + lights[near[1]]) / 2, 1.0)
+    assert between[:2].min() > 0.2  # halfway between two lights, both count
