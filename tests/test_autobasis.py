@@ -9,6 +9,7 @@ import pytest
 from relume.fit.autobasis import BUILD_MARGIN_DB, CANDIDATES, loo_psnr
 from relume.core.bases import get_basis
 from relume.fit.solve import solver
+from relume.make.build import TILE_QUALITY
 from relume.core.lights import light_directions
 
 from conftest import relume
@@ -73,9 +74,9 @@ def test_auto_lowers_the_jpeg_quality_while_the_target_holds(small_stack, tmp_pa
     fixed = relume("build", small_stack, "--out", tmp_path / "fixed.face", "--basis", r["basis"])
     assert fixed.returncode == 0, fixed.stderr
     choice = r["basis_choice"]
-    assert r["tile_quality"] == choice["jpeg_quality"] < 98
+    assert r["tile_quality"] == choice["jpeg_quality"] < TILE_QUALITY
     assert choice["predicted_psnr"] >= 20 + BUILD_MARGIN_DB
-    assert manifest(tmp_path / "fixed.face")["relume"]["tile_quality"] == 98
+    assert manifest(tmp_path / "fixed.face")["relume"]["tile_quality"] == TILE_QUALITY
 
     def size(face):
         return sum(f.stat().st_size for f in face.rglob("*.jpg"))

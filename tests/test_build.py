@@ -245,9 +245,12 @@ def test_halved_chroma_tiles_are_smaller_and_relight_the_same(tmp_path, small_st
         out = tmp_path / chroma.replace(":", "")
         info = build(str(small_stack), str(out), Options(basis="hsh2", tile_size=32, format="jpg", jpeg_chroma=chroma))
         assert info["relume"]["tile_chroma"] == chroma
-        faces[chroma] = (read_face(str(out)), sum(f.stat().st_size for f in out.rglob("*.jpg")))
+        faces[chroma] = (read_face(str(out)), {f.relative_to(out): f.stat().st_size for f in out.rglob("*.jpg")})
     (full, full_bytes), (halved, halved_bytes) = faces["4:4:4"], faces["4:2:0"]
-    assert halved_bytes < 0.95 * full_bytes
+    relight = [name for name in full_bytes if name.parts[0].startswith("plane_")]
+    assert sum(halved_bytes[n] for n in relight) < 0.95 * sum(full_bytes[n] for n in relight)
+    derived = [name for name in full_bytes if name not in relight]  # normals and albedo keep full chroma
+    assert derived and all(halved_bytes[n] == full_bytes[n] for n in derived)
     light = (0.3, 0.2, 0.93)
     a, b = render(full, light)[..., :3] / 255, render(halved, light)[..., :3] / 255
     assert 35 < psnr(a, b) < 200  # a little colour detail is lost, the relit coin is the same

@@ -136,8 +136,8 @@ def _parser():
                    help=f"JPEG tiles' quality, 1-100 (default {Options.jpeg_quality}; --basis auto lowers it "
                         "while its target holds)")
     b.add_argument("--jpeg-chroma", choices=CHROMA,
-                   help=f"JPEG tiles' chroma: full, or halved each way (default {Options.jpeg_chroma}; "
-                        "relume bench --only storage measures both)")
+                   help=f"the relight JPEG tiles' chroma: full, or halved each way (default {Options.jpeg_chroma}: "
+                        "halved for RGB bases, full for lptm; relume bench --only storage measures both)")
     b.add_argument("--encoding", choices=ENCODINGS,
                    help=f"how the images encode light, for the normals (default {Options.encoding}: "
                         "from their metadata)")

@@ -9,7 +9,7 @@ from .accuracy import built_row
 from .common import Section, synth_case, synthrti_cases, table
 
 QUALITIES = (98, 95, 90)
-REFERENCE = (98, "4:4:4")  # today's default: every row is measured against it
+REFERENCE = (98, "4:4:4")  # the finest choice: every row is measured against it
 
 
 def storage(ctx):
@@ -26,7 +26,7 @@ def storage(ctx):
         for basis in (("hsh3",) if quick else ("hsh3", "ptm", "lptm")):
             measured = {}
             for quality in QUALITIES:
-                for chroma in CHROMA:
+                for chroma in CHROMA[1:]:  # not 'auto': both, measured
                     options = Options(basis=basis, format="jpg", jpeg_quality=quality, jpeg_chroma=chroma)
                     measured[quality, chroma] = built_row(stack_dir, test_dir, options, work)
             reference = measured[REFERENCE]

@@ -20,7 +20,7 @@ from threadpoolctl import threadpool_limits
 from ..core.atomic import folder_beside
 from ..core.bases import get_basis
 from ..core.errors import InputError
-from ..core.imageio import JPEG_QUALITY, read_tile, write_tile
+from ..core.imageio import read_tile, write_tile
 from ..core.progress import bar, warn
 from ..face.deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, revision, tile_box, tile_path
 from ..face.manifest import MANIFEST, face_manifest, write_manifest
@@ -36,7 +36,13 @@ from .sources import FittedSource, StackSource
 DEFAULT_BASIS = "hsh3"
 SAMPLES = 2**14  # pixels sampled to choose the quantisation ranges
 AUTO_QUALITIES = (95, 90, 85, 80, 75)  # JPEG qualities 'auto' tries below the given one, finest first
-CHROMA = ("4:4:4", "4:2:0")
+CHROMA = ("auto", "4:4:4", "4:2:0")
+# Measured (relume bench --only storage, SynthRTI and synth coins): halved
+# chroma costs RGB bases at most 0.07 dB at held-out lights for 0.68-0.96x
+# the bytes; quality 95 would save more but takes a 256 px synthetic coin past
+# the 0.3 dB bar against the float fit. An LRGB face keeps full chroma (its
+# channels are different terms: halving them cost up to 0.86 dB).
+TILE_QUALITY = 98
 
 
 @dataclass(frozen=True)
@@ -48,8 +54,8 @@ class Options:
     band_rows: int = None
     encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
     target_psnr: float = 40.0  # dB at leave-one-out lights, for basis 'auto'
-    jpeg_quality: int = JPEG_QUALITY  # 'auto' bases lower it while the target holds
-    jpeg_chroma: str = "4:4:4"  # JPEG tiles' chroma: '4:4:4' (full) or '4:2:0' (halved each way)
+    jpeg_quality: int = TILE_QUALITY  # 'auto' bases lower it while the target holds
+    jpeg_chroma: str = "auto"  # of the relight tiles: 'auto' (see tile_chroma), '4:4:4' or '4:2:0' (halved each way)
     non_finite: str = "error"  # NaN or infinite samples of a float stack: 'error' or 'zero'
 
 
@@ -75,7 +81,7 @@ def build(source, out, options=Options(), timings=None):
     given_mask = _given_mask(options.mask, stack)
     _check_destination(out)
     basis, choice = _chosen_basis(stack, given_mask, options)
-    options = replace(options, basis=basis.name, format=tile_format(basis, options.format))
+    options = _resolved(options, basis)
     solve = solver(basis.weights(stack.lights), basis.name)
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
@@ -90,7 +96,7 @@ def _build_fitted(path, out, options, timings):
                                f"drop --basis (or pass --basis {basis.name})")
     given_mask = _given_mask(options.mask, coefficients)
     _check_destination(out)
-    options = replace(options, basis=basis.name, format=tile_format(basis, options.format))
+    options = _resolved(options, basis)
     return _build_with(FittedSource(coefficients), out, given_mask, options, timings)
 
 
@@ -101,9 +107,23 @@ def _build_with(source, out, given_mask, options, timings, choice=None):
         return _build_into(tmp, source, given_mask, options, _Clock(timings), choice)
 
 
+def _resolved(options, basis):
+    """Options with the basis, tile format and chroma decided."""
+    return replace(options, basis=basis.name, format=tile_format(basis, options.format),
+                   jpeg_chroma=tile_chroma(basis, options.jpeg_chroma))
+
+
+def tile_chroma(basis, requested="auto"):
+    """The relight tiles' JPEG chroma: halved for RGB bases (a tile's three
+    channels are one term's colour), full for LRGB (they are three terms)."""
+    if requested != "auto":
+        return requested
+    return "4:4:4" if basis.colorspace == "lrgb" else "4:2:0"
+
+
 def tile_format(basis, requested="auto"):
-    """The tile format: JPEG (quality 98, 4:4:4) keeps bases of up to 9 terms
-    within 0.1-0.2 dB of the float fit; the 16-term HSH amplifies its error
+    """The tile format: JPEG (``TILE_QUALITY``, ``tile_chroma``) keeps bases of up to 9 terms
+    within 0.1-0.3 dB of the float fit; the 16-term HSH amplifies its error
     past 0.3 dB on noisy stacks (measured), so 'auto' gives it lossless WebP."""
     if requested != "auto":
         return requested
@@ -269,9 +289,12 @@ def _stored_images(layers):
 
 
 def _write_levels(folder, levels, masks, layers, scale, bias, options):
-    """Quantise every level and write its present tiles; returns level records."""
-    images = _stored_images(layers)
-    for name, _ in images:
+    """Quantise every level and write its present tiles; returns level records.
+    The relight tiles take the chosen chroma; normals and albedo keep full chroma."""
+    halved = options.jpeg_chroma == "4:2:0"
+    images = [(name, first, not (halved and name in layers["relight"]["images"]))
+              for name, first in _stored_images(layers)]
+    for name, _, _ in images:
         for number in range(len(levels)):
             os.makedirs(os.path.join(folder, f"{name}_files", str(number)))
     records = []
@@ -297,9 +320,9 @@ def _write_row(pool, folder, number, level, row, have, images, scale, bias, opti
     def write(col):
         x0, _, x1, _ = tile_box(col, row, level.width, level.height, size, OVERLAP)
         tile = quantise(rows[:, x0:x1], scale, bias)
-        for name, first in images:
+        for name, first, full_chroma in images:
             write_tile(tile_path(folder, name, number, col, row, options.format), tile[..., first : first + 3],
-                       options.format, options.jpeg_quality, options.jpeg_chroma == "4:4:4")
+                       options.format, options.jpeg_quality, full_chroma)
 
     for done in [pool.submit(write, col) for col in np.flatnonzero(have)]:
         done.result()
