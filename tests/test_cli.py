@@ -1,5 +1,6 @@
 """The command line as a user runs it: exit status, one-line errors, nothing written."""
 
+import json
 import os
 import shutil
 
@@ -157,6 +158,11 @@ def test_build_render_info_as_a_user(tmp_path, stack):
     info = relume("info", tmp_path / "face")
     assert info.returncode == 0
     assert "96 x 96" in info.stdout and "ptm" in info.stdout and "tiles" in info.stdout
+    assert "quality 98, chroma 4:2:0" in info.stdout
+    summary = json.loads(relume("info", tmp_path / "face", "--json").stdout)
+    layers = summary["layer_bytes"]
+    assert set(layers) == {"relight", "normals", "albedo"} and all(v > 0 for v in layers.values())
+    assert sum(layers.values()) < summary["bytes"]  # beside them: the manifest
 
 
 def test_ill_conditioned_light_set_warns_once_and_records_it(tmp_path):

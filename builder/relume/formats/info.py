@@ -3,6 +3,7 @@ basis, levels, tiles, bytes, and the error its quantisation implies."""
 
 import json
 import math
+import os
 
 from ..face.manifest import disk_bytes, read_face
 from . import is_tiled, open_coefficients
@@ -40,10 +41,13 @@ def print_info(face):
     print(f"basis     {face.basis.name} ({face.basis.family}, {face.basis.colorspace}, {face.basis.terms} terms), "
           f"theta clamp {math.degrees(face.theta_max):.2f} deg")
     print(f"levels    {summary['levels']} ({', '.join(f'{w}x{h}' for w, h in summary['level_sizes'][-3:])} ...)")
+    encoding = "".join(f", {word} {summary[k]}" for k, word in (("tile_quality", "quality"), ("tile_chroma", "chroma"))
+                       if summary.get(k))
     print(f"tiles     {summary['tiles']} of {summary['tile_slots']} stored ({face.tile_size} px, overlap "
-          f"{face.overlap}, {face.format})")
+          f"{face.overlap}, {face.format}{encoding})")
     print(f"layers    {', '.join(f'{k} ({len(v.images)} images)' for k, v in face.layers.items())}")
-    print(f"bytes     {summary['bytes']:,} ({summary['bits_per_pixel']:.2f} bits per full-resolution pixel)")
+    print(f"bytes     {summary['bytes']:,} ({summary['bits_per_pixel']:.2f} bits per full-resolution pixel; "
+          + ", ".join(f"{k} {v:,}" for k, v in summary["layer_bytes"].items()) + ")")
     choice = face.info.get("relume", {}).get("basis_choice", {})
     if "target_psnr" in choice:
         tried = ", ".join(f"{k} {v} dB" for k, v in choice["loo_psnr"].items())
@@ -66,10 +70,21 @@ def face_summary(face):
         "theta_max": face.theta_max, "levels": len(face.levels),
         "level_sizes": [(l.width, l.height) for l in face.levels], "tiles": tiles, "tile_slots": slots,
         "layers": {k: v.images for k, v in face.layers.items()}, "bytes": total,
+        "layer_bytes": {k: _layer_bytes(face, v) for k, v in face.layers.items()},
+        "tile_quality": r.get("tile_quality"), "tile_chroma": r.get("tile_chroma"),
         "bits_per_pixel": 8 * total / (face.width * face.height),
         "relit_psnr_estimate": r.get("quantisation", {}).get("relit_psnr_estimate"),
         "warnings": r.get("fit", {}).get("warnings", []),
     }
+
+
+def _layer_bytes(face, layer):
+    """Bytes on disk of a layer's pyramids (tiles and descriptors): what a viewer showing it may fetch."""
+    total = 0
+    for image in layer.images:
+        for path in (os.path.join(face.path, f"{image}_files"), os.path.join(face.path, f"{image}.dzi")):
+            total += disk_bytes(path) if os.path.exists(path) else 0
+    return total
 
 
 def summary_line(info):
