@@ -9,6 +9,7 @@ import pytest
 from conftest import assert_refused, relume, shared
 from relume.core.bases import get_basis
 from relume.bench.accuracy import accuracy_row
+from relume.bench.metrics import psnr
 from relume.face.manifest import read_face
 from relume.face.render import render
 from relume.core.imageio import read_tile
@@ -82,7 +83,6 @@ def test_synthetic_built_face_is_within_0_3_db_of_the_float_fit(tmp_path, bits, 
 def test_neuralrti_icon_builds_and_leave_one_out_is_close(tmp_path):
     """Fit without one image, relight at its light, compare with the photograph."""
     from relume.bench.common import float_fit
-    from relume.bench.metrics import psnr
     from relume.core.lights import write_lp
     from relume.face.render import relight
     from relume.core.imageio import read_image
@@ -112,3 +112,36 @@ def test_a_mode_the_openlime_face_has_no_layer_for_is_refused_in_one_line(tmp_pa
     layer = "normals" if mode == "specular" else mode
     assert_refused(result, face, f"no {layer} layer", f"--mode {mode}")
     assert not out.exists()
+
+
+def test_the_openlime_ptm_sample_relights_as_openlime_evaluates_it(tmp_path):
+    """OpenLIME's PTM rule, written out here from its viewer: colour = sum_j base_j * (texel_j - bias) * scale,
+    base = [1, lu, lv, lu^2, lu lv, lv^2] over the plane images in file order."""
+    import cv2
+
+    path = shared("openlime-ptm-sample")
+    with open(os.path.join(path, "info.json")) as f:
+        material = json.load(f)["materials"][0]
+    light = np.array([0.3, 0.4, np.sqrt(1 - 0.25)])
+    out = tmp_path / "relit.png"
+    assert relume("render", path, "--light", *light, "-o", out).returncode == 0
+    lu, lv = light[:2]
+    base = [1, lu, lv, lu * lu, lu * lv, lv * lv]
+    scale, bias = np.array(material["scale"]), np.array(material["bias"])
+    expected = 0
+    for j, weight in enumerate(base):
+        texel = cv2.imread(os.path.join(path, f"plane_{j}.jpg"))[..., ::-1].astype(np.float64) / 255
+        expected = expected + weight * (texel - bias[3 * j : 3 * j + 3]) * scale[3 * j : 3 * j + 3]
+    relit = cv2.imread(str(out))[..., ::-1].astype(np.float64) / 255
+    assert psnr(relit, np.clip(expected, 0, 1)) > 45
+
+
+def test_the_openlime_ptm_sample_builds_into_a_face_that_relights_the_same(tmp_path):
+    path = shared("openlime-ptm-sample")
+    assert relume("build", path, "--out", tmp_path / "ptm.face").returncode == 0
+    light = (-0.4, 0.2, 0.89)
+    for source, name in ((path, "file.png"), (tmp_path / "ptm.face", "face.png")):
+        assert relume("render", source, "--light", *light, "-o", tmp_path / name).returncode == 0
+    from relume.core.imageio import read_image
+    a, b = read_image(str(tmp_path / "file.png"))[..., :3], read_image(str(tmp_path / "face.png"))[..., :3]
+    assert psnr(a, b) > 40
