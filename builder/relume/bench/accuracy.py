@@ -17,7 +17,7 @@ from ..face.render import relight, render_float
 from ..fit.solve import fit_band, solver
 from ..fit.stack import bands, open_stack
 from ..make.build import Options, build, tile_format
-from .common import BASES, Section, decode_only, float_fit, held_out, synth_case, synthrti_cases, table, truth_mask
+from .common import BASES, Section, decode_only, float_fit, held_out, held_out_cases, table, truth_mask
 from .metrics import held_out_psnr, psnr, ssim
 
 
@@ -80,11 +80,8 @@ def built_row(stack_dir, test_dir, options, work):
 def accuracy(ctx):
     """Held-out PSNR per case and basis: float64 fit against the built face; each build's
     {stack, basis, format, db, bpp, seconds} goes to ``ctx.points`` (for the plots)."""
-    data, quick, work, points = ctx.data, ctx.quick, ctx.work, ctx.points
-    cases = synthrti_cases(data, 2 if quick else None)
-    for bits in (8, 16):
-        cases += synth_case(work, f"relume synth {bits}-bit", size=256 if quick else 512, lights=49, bits=bits,
-                            test_lights=12)
+    quick, work, points = ctx.quick, ctx.work, ctx.points
+    cases = held_out_cases(ctx, 2, bits=(8, 16))
     rows = []
     for name, stack_dir, test_dir in cases:
         decode = decode_only(stack_dir)

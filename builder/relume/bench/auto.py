@@ -8,14 +8,13 @@ from ..core.bases import get_basis
 from ..fit.stack import open_stack
 from ..make.build import Options
 from .accuracy import built_row
-from .common import Section, synth_case, synthrti_cases, table
+from .common import Section, held_out_cases, synth_case, synthrti_cases, table
 
 
 def auto(ctx):
     """Bytes saved by --basis auto at 40 and 35 dB against the default hsh3, and what it costs in dB."""
-    data, quick, work = ctx.data, ctx.quick, ctx.work
-    cases = synthrti_cases(data, 3 if quick else None)
-    cases += synth_case(work, "relume synth 8-bit", size=256 if quick else 512, lights=49, test_lights=12)
+    work = ctx.work
+    cases = held_out_cases(ctx, 3)
     rows = []
     for name, stack_dir, test_dir in cases:
         fixed = {b: built_row(stack_dir, test_dir, Options(basis=b), work) for b in ("hsh3", "hsh4")}

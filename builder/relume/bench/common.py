@@ -69,6 +69,17 @@ def synthrti_cases(data, count=None):
             for m in sorted(os.listdir(root))[:count]]
 
 
+def held_out_cases(ctx, materials, bits=(8,)):
+    """[(name, stack, Test folder)] with held-out lights: the SynthRTI materials
+    (``materials`` of them with --quick, all without) and a ``relume synth``
+    coin per bit depth (256 px with --quick, else 512; 49 lights, 12 held out)."""
+    cases = synthrti_cases(ctx.data, materials if ctx.quick else None)
+    for depth in bits:
+        cases += synth_case(ctx.work, f"relume synth {depth}-bit", size=256 if ctx.quick else 512, lights=49,
+                            bits=depth, test_lights=12)
+    return cases
+
+
 def synth_case(work, name, **options):
     """[(name, stack folder, Test folder)] of one ``relume synth`` stack made in ``work``."""
     folder = os.path.join(work, name.replace(" ", "-"))

@@ -13,7 +13,7 @@ from ..core.bases import get_basis
 from ..core.imageio import decoded_type
 from ..face.render import relight
 from ..fit.stack import bands, open_stack
-from .common import BASES, Section, float_fit, held_out, synth_case, synthrti_cases, table, truth_mask
+from .common import BASES, Section, float_fit, held_out, held_out_cases, table, truth_mask
 from .metrics import held_out_psnr, psnr
 
 
@@ -61,12 +61,11 @@ def stack_images(stack):
 
 
 def reference(ctx):
-    """Held-out PSNR of every basis (float64 fit) against Gaussian RBF interpolation of the images."""
+    """Held-out PSNR of every basis (float64 fit) against the two interpolations of the captured images."""
     from ..fit.autobasis import loo_psnr
 
-    data, quick, work = ctx.data, ctx.quick, ctx.work
-    cases = synthrti_cases(data, 2 if quick else None)
-    cases += synth_case(work, "relume synth 8-bit", size=256 if quick else 512, lights=49, test_lights=12)
+    data, quick = ctx.data, ctx.quick
+    cases = held_out_cases(ctx, 2)
     rows = []
     for name, stack_dir, test_dir in cases:
         stack = open_stack(stack_dir)

@@ -6,7 +6,7 @@ import sys
 
 from ..make.build import CHROMA, Options
 from .accuracy import built_row
-from .common import Section, synth_case, synthrti_cases, table
+from .common import Section, held_out_cases, table
 
 QUALITIES = (98, 95, 90)
 REFERENCE = (98, "4:4:4")  # the finest choice: every row is measured against it
@@ -16,11 +16,8 @@ def storage(ctx):
     """Held-out PSNR and bits per pixel of JPEG tiles at each quality and
     chroma, per stack and basis, against quality 98 with full chroma; then
     the mean and worst change per basis and choice."""
-    data, quick, work = ctx.data, ctx.quick, ctx.work
-    cases = synthrti_cases(data, 2 if quick else None)
-    for bits in ((8,) if quick else (8, 16)):
-        cases += synth_case(work, f"relume synth {bits}-bit", size=256 if quick else 512, lights=49, bits=bits,
-                            test_lights=12)
+    quick, work = ctx.quick, ctx.work
+    cases = held_out_cases(ctx, 2, bits=(8,) if quick else (8, 16))
     rows, changes = [], {}
     for name, stack_dir, test_dir in cases:
         for basis in (("hsh3",) if quick else ("hsh3", "ptm", "lptm")):
