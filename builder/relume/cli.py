@@ -106,7 +106,7 @@ def _quiet_libraries():
 
 def _parser():
     from .capture.prepare import PrepareOptions
-    from .core.bases import BASES
+    from .core.bases import BASIS_NAMES
     from .core.encoding import ENCODINGS
     from .core.lights import LIGHT_SETS
     from .face.deepzoom import FORMATS
@@ -123,9 +123,13 @@ def _parser():
     b.add_argument("stack", help=".lp light file or a folder holding exactly one; or fitted input: "
                                  "a .rti or .ptm file, or a face folder (Relume's, Relight's)")
     b.add_argument("--out", help="face folder (default: STACK's folder name + '.face')")
-    b.add_argument("--basis", choices=["auto", *BASES],
-                   help="a basis (default hsh3; fitted input keeps its own), or 'auto': the smallest that "
-                        "meets --target-psnr at leave-one-out lights")
+    b.add_argument("--basis", choices=["auto", *BASIS_NAMES],
+                   help="a basis (default hsh3; fitted input keeps its own): hemispherical harmonics, PTM, "
+                        "the data-driven rbf or bln (principal components, Relight's default), or 'auto': the "
+                        "smallest that meets --target-psnr at leave-one-out lights")
+    b.add_argument("--planes", type=int, metavar="N",
+                   help="components of --basis rbf or bln, a multiple of 3 up to 18 (default: the fewest that "
+                        "hold the stack's profiles to 45 dB)")
     b.add_argument("--target-psnr", type=float, metavar="DB",
                    help=f"for --basis auto (default {Options.target_psnr:g} dB)")
     b.add_argument("--format", choices=("auto",) + FORMATS,

@@ -10,6 +10,11 @@ Conventions (shared/design.md): lights are unit vectors, x right, y up, z
 toward the camera. HSH uses theta = acos(lz) clamped to THETA_MAX and
 phi = atan2(ly, lx) wrapped to [0, 2 pi). PTM is the ``.ptm`` file order
 L = a0 lu^2 + a1 lv^2 + a2 lu lv + a3 lu + a4 lv + a5.
+
+Every basis also answers ``plane_weights`` and ``plane_offsets``: the light
+as a (3, planes) matrix over the stored planes and a constant colour, which
+is all the shader and ``render`` take. A data-driven basis (``TableBasis``:
+``rbf``, ``bln``) is such a rule read from a table in the manifest.
 """
 
 from dataclasses import dataclass
@@ -53,6 +58,26 @@ class Basis:
         """How many RGB images (three planes each) one level of the face takes."""
         return self.terms // 3 + 1 if self.colorspace == "lrgb" else self.terms
 
+    def plane_weights(self, lights, theta_max=THETA_MAX):
+        """(N, 3, planes) weights over the stored planes: output channel c =
+        sum_p W[c, p] * plane_p. For 'lrgb' the luminance weights sit in every
+        row over planes 3.. and the colour planes 0-2 get zero: the caller
+        multiplies by the colour."""
+        w = self.weights(lights, theta_max)[:, list(self.storage)]
+        n = len(w)
+        if self.colorspace == "lrgb":
+            out = np.zeros((n, 3, 3 + self.terms))
+            out[:, :, 3:] = w[:, None]
+            return out
+        out = np.zeros((n, 3, 3 * self.terms))
+        for c in range(3):
+            out[:, c, c::3] = w
+        return out
+
+    def plane_offsets(self, lights):
+        """(N, 3) constant colour added to the weighted planes: none for a polynomial basis."""
+        return np.zeros((len(np.atleast_2d(lights)), 3))
+
 
 def _ptm_storage():
     # OpenLIME evaluates PTM as [1, lu, lv, lu^2, lu lv, lv^2].
@@ -64,6 +89,115 @@ BASES = {
     "ptm": Basis("ptm", "ptm", "rgb", 6, _ptm_storage()),
     "lptm": Basis("lptm", "ptm", "lrgb", 6, _ptm_storage()),
 }
+
+
+# OpenLIME drops the normalised RBF weights at or below this and renormalises the rest.
+RBF_CUT = 0.001
+TABLE_FAMILIES = {"rbf": "rbf", "bln": "bilinear"}
+# Every name ``relume build --basis`` takes: the polynomials and the data-driven ones.
+BASIS_NAMES = (*BASES, *TABLE_FAMILIES)
+
+
+@dataclass(frozen=True, eq=False)
+class TableBasis:
+    """A data-driven weight rule (Relight's ``rbf`` and ``bilinear``, colour
+    space 'mrgb'): a table of per-node plane weights, interpolated at the light.
+
+    name: 'rbf': the nodes are ``lights`` (the captured ones), weighted
+        exp(-|l - l_i|^2 / sigma^2) over 3D distance, normalised, those at or
+        under RBF_CUT dropped and the rest renormalised (OpenLIME's rule).
+        'bln': the nodes are a ``resolution`` x ``resolution`` grid over the
+        hemisphere's octahedral map (node x + y * resolution), interpolated
+        bilinearly.
+    table: (M, planes + 1, 3) float64: per node, row 0 the constant colour
+        and row 1 + p the RGB weight of plane p.
+    """
+
+    name: str
+    table: np.ndarray
+    lights: np.ndarray = None
+    sigma: float = None
+    resolution: int = None
+    colorspace: str = "mrgb"
+
+    @property
+    def family(self):
+        return TABLE_FAMILIES[self.name]
+
+    @property
+    def terms(self):
+        return self.table.shape[1] - 1
+
+    @property
+    def storage(self):
+        return tuple(range(self.terms))
+
+    @property
+    def images(self):
+        return -(-self.terms // 3)
+
+    def node_weights(self, lights):
+        """(N, M) interpolation weights of the table's nodes at (N, 3) lights."""
+        lights = np.atleast_2d(np.asarray(lights, np.float64))
+        if self.name == "rbf":
+            return rbf_node_weights(self.lights, lights, self.sigma)
+        return bilinear_node_weights(lights, self.resolution)
+
+    def at(self, lights):
+        """(N, planes + 1, 3) the table interpolated at (N, 3) lights."""
+        return np.einsum("nm,mpc->npc", self.node_weights(lights), self.table)
+
+    def plane_weights(self, lights, theta_max=None):
+        table = self.at(lights)[:, 1:]  # (N, planes, 3)
+        out = np.zeros((len(table), 3, 3 * self.images))
+        out[:, :, : self.terms] = table.transpose(0, 2, 1)
+        return out
+
+    def plane_offsets(self, lights):
+        return self.at(lights)[:, 0]
+
+
+def rbf_node_weights(nodes, lights, sigma):
+    """(N, M) OpenLIME's RBF weights of (M, 3) ``nodes`` at (N, 3) lights.
+
+    Distances are shifted by the nearest node's before the exponential, which
+    leaves the normalised weights as they are and keeps a far light from
+    underflowing to 0 / 0."""
+    d2 = ((lights[:, None, :] - nodes[None]) ** 2).sum(-1)
+    w = np.exp(-(d2 - d2.min(axis=1, keepdims=True)) / sigma**2)
+    w /= w.sum(axis=1, keepdims=True)
+    w = np.where(w > RBF_CUT, w, 0.0)
+    return w / w.sum(axis=1, keepdims=True)
+
+
+def octahedral(lights, resolution):
+    """(N, 2) grid coordinates in [0, resolution - 1] of (N, 3) lights on the
+    octahedral map rotated 45 degrees, as Relight resamples its bilinear basis."""
+    s = np.abs(lights).sum(axis=1)
+    x = (lights[:, 0] + lights[:, 1]) / s
+    y = (lights[:, 1] - lights[:, 0]) / s
+    return np.stack([(x + 1) / 2, (y + 1) / 2], axis=1) * (resolution - 1)
+
+
+def octahedral_nodes(resolution):
+    """(resolution^2, 3) unit light of every grid node (node x + y * resolution)."""
+    g = np.arange(resolution) / (resolution - 1) * 2 - 1
+    y, x = np.meshgrid(g, g, indexing="ij")
+    lx, ly = ((x - y) / 2).ravel(), ((x + y) / 2).ravel()
+    lights = np.stack([lx, ly, np.maximum(0.0, 1 - np.abs(lx) - np.abs(ly))], axis=1)
+    return lights / np.linalg.norm(lights, axis=1, keepdims=True)
+
+
+def bilinear_node_weights(lights, resolution):
+    """(N, resolution^2) bilinear weights of the grid nodes around each light."""
+    xy = octahedral(lights, resolution)
+    cell = np.clip(np.floor(xy), 0, resolution - 2).astype(int)
+    dx, dy = (xy - cell).T
+    out = np.zeros((len(lights), resolution * resolution))
+    rows = np.arange(len(lights))
+    for ox, oy, w in ((0, 0, (1 - dx) * (1 - dy)), (1, 0, dx * (1 - dy)), (0, 1, (1 - dx) * dy), (1, 1, dx * dy)):
+        np.add.at(out, (rows, cell[:, 0] + ox + (cell[:, 1] + oy) * resolution), w)
+    return out
 
 
 def get_basis(name):

@@ -17,7 +17,7 @@ import os
 import numpy as np
 
 from .. import __version__
-from ..core.bases import BASES, get_basis
+from ..core.bases import BASES, TableBasis, get_basis
 from ..core.errors import InputError
 from .deepzoom import read_dzi, tile_path
 
@@ -124,7 +124,7 @@ def face_manifest(basis, width, height, lights, theta_max, layers, levels, tiles
         if layer.get("encoding"):
             spec["encoding"] = layer["encoding"]
         if name == "relight":
-            spec["rule"] = basis.name
+            spec["rule"] = rule_spec(basis)
         if layer.get("constant"):
             spec["constant"] = list(layer["constant"])
         out_layers[name] = spec
@@ -132,7 +132,7 @@ def face_manifest(basis, width, height, lights, theta_max, layers, levels, tiles
         "width": width, "height": height, "format": tiles["format"],
         "type": basis.family, "colorspace": basis.colorspace, "nplanes": nplanes,
         "lights": [round(float(v), 6) for v in np.asarray(lights).ravel()],
-        "materials": [openlime_material(relight["scale"], relight["bias"])],
+        **openlime_table(basis, openlime_material(relight["scale"], relight["bias"])),
         "relume": {
             "version": 1, "builder": f"relume {__version__}",
             "basis": basis.name, "terms": basis.terms, "storage": list(basis.storage),
@@ -146,6 +146,62 @@ def face_manifest(basis, width, height, lights, theta_max, layers, levels, tiles
             **measured,
         },
     }
+
+
+def rule_spec(basis):
+    """A layer's weight rule as the manifest holds it: a polynomial basis by
+    name, a data-driven one (``TableBasis``) in full."""
+    if not isinstance(basis, TableBasis):
+        return basis.name
+    spec = {"name": basis.name, "colorspace": basis.colorspace, "table": np.round(basis.table, 7).tolist()}
+    if basis.name == "rbf":
+        spec.update(sigma=basis.sigma, lights=np.round(basis.lights, 6).tolist())
+    else:
+        spec["resolution"] = basis.resolution
+    return spec
+
+
+def rule_basis(spec):
+    """The basis of a manifest's rule (``rule_spec``'s inverse)."""
+    if isinstance(spec, str):
+        return get_basis(spec)
+    table = np.array(spec["table"], np.float64)
+    if table.ndim != 3 or table.shape[2] != 3:
+        raise ValueError(f"rule table has shape {table.shape}, expected (nodes, planes + 1, 3)")
+    if spec["name"] == "rbf":
+        lights = np.array(spec["lights"], np.float64).reshape(-1, 3)
+        if len(lights) != len(table):
+            raise ValueError(f"rule has {len(lights)} lights for {len(table)} table rows")
+        return TableBasis("rbf", table, lights=lights, sigma=float(spec["sigma"]))
+    if spec["name"] == "bln":
+        resolution = int(spec["resolution"])
+        if resolution < 2 or len(table) != resolution**2:
+            raise ValueError(f"rule has {len(table)} table rows for a {resolution}x{resolution} grid")
+        return TableBasis("bln", table, resolution=resolution)
+    raise ValueError(f"unknown rule {spec['name']!r}")
+
+
+def openlime_table(basis, material):
+    """Relight's ``materials`` and, for a data-driven basis, its table:
+    ``basis`` as bytes, plane (mean first) by node by channel, the mean as
+    byte / 255 and plane p as (byte - 127) / materials[0].range[p];
+    ``sigma`` (and the top level's ``lights``) for rbf, ``resolution`` for bilinear."""
+    if not isinstance(basis, TableBasis):
+        return {"materials": [material]}
+    table = basis.table.transpose(1, 0, 2)  # (planes + 1, nodes, 3)
+    peak = np.abs(table[1:]).max(axis=(1, 2))
+    ranges = _four_digits_down(127 / np.where(peak > 0, peak, 1))
+    data = np.concatenate([table[:1] * 255, 127 + table[1:] * ranges[:, None, None]])
+    out = {"materials": [{**material, "range": ranges.tolist()}],
+           "basis": np.clip(np.rint(data), 0, 255).astype(int).ravel().tolist()}
+    out.update({"sigma": basis.sigma} if basis.name == "rbf" else {"resolution": basis.resolution})
+    return out
+
+
+def _four_digits_down(values):
+    """Each value rounded down to four significant digits (a short number that still fits)."""
+    step = 10.0 ** (np.floor(np.log10(values)) - 3)
+    return np.floor(values / step) * step
 
 
 def write_manifest(folder, info):
@@ -189,11 +245,12 @@ def _relume_face(folder, info):
     r = info["relume"]
     layers = {
         name: Layer(name, list(spec["images"]), np.array(spec["scale"], np.float64), np.array(spec["bias"], np.float64),
-                    list(spec.get("constant", [])), get_basis(spec["rule"]) if "rule" in spec else None)
+                    list(spec.get("constant", [])), rule_basis(spec["rule"]) if "rule" in spec else None)
         for name, spec in r["layers"].items()
     }
     levels = [Level(l["level"], l["width"], l["height"], decode_tiles(l["tiles"])) for l in r["levels"]]
-    return Face(folder, info["width"], info["height"], get_basis(r["basis"]), r["theta_max"], r["tile_size"],
+    basis = layers["relight"].basis if isinstance(layers["relight"].basis, TableBasis) else get_basis(r["basis"])
+    return Face(folder, info["width"], info["height"], basis, r["theta_max"], r["tile_size"],
                 r["overlap"], info["format"], levels, layers, info)
 
 

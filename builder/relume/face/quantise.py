@@ -65,9 +65,7 @@ def image_steps(basis, scale, theta_max, lights=None):
     gives them."""
     if lights is None:
         lights = light_directions(200, "dome", min_elevation=5)
-    weights = np.abs(basis.weights(lights, theta_max)[:, list(basis.storage)]).max(axis=0)
+    weights = np.abs(basis.plane_weights(lights, theta_max)).max(axis=(0, 1))  # (planes,)
     if basis.colorspace == "lrgb":
-        per_plane = np.concatenate([np.ones(3), weights]) * np.asarray(scale) * 255
-    else:
-        per_plane = np.repeat(weights, 3) * np.asarray(scale) * 255
-    return per_plane.reshape(-1, 3).max(axis=1)
+        weights[:3] = 1  # the colour scales every value
+    return (weights * np.asarray(scale) * 255).reshape(-1, 3).max(axis=1)

@@ -21,27 +21,21 @@ from .modes import get_mode, mode_params
 
 
 def plane_weights(basis, light, theta_max=THETA_MAX):
-    """(3, P) weights over the stored relight planes for one light.
+    """(3, P) weights over the stored relight planes for one light
+    (``Basis.plane_weights``): output channel c = sum_p W[c, p] * plane_p,
+    plus ``plane_offset``; for 'lrgb', times the colour planes 0..2."""
+    return basis.plane_weights(np.asarray(light, np.float64)[None], theta_max)[0]
 
-    For 'rgb' bases, output channel c = sum_p W[c, p] * plane_p. For 'lrgb'
-    the luminance weights sit in every row over planes 3..P and the colour
-    planes 0..2 get zero: the caller multiplies by the colour (``relight``).
-    """
-    w = basis.weights(np.asarray(light, np.float64)[None], theta_max)[0][list(basis.storage)]
-    if basis.colorspace == "lrgb":
-        out = np.zeros((3, 3 + basis.terms))
-        out[:, 3:] = w
-        return out
-    out = np.zeros((3, 3 * basis.terms))
-    for c in range(3):
-        out[c, c::3] = w
-    return out
+
+def plane_offset(basis, light):
+    """(3,) constant colour of one light (a data-driven basis' mean; else 0)."""
+    return basis.plane_offsets(np.asarray(light, np.float64)[None])[0]
 
 
 def relight(planes, basis, light, theta_max=THETA_MAX):
     """(H, W, 3) float32 relit image from (H, W, P) coefficient planes (unclamped)."""
     weights = plane_weights(basis, light, theta_max).astype(np.float32)
-    out = planes @ weights.T
+    out = planes @ weights.T + plane_offset(basis, light).astype(np.float32)
     if basis.colorspace == "lrgb":
         out = out * planes[..., :3]
     return out
@@ -141,7 +135,7 @@ def shader_uniforms(basis, scale, bias, light, theta_max):
     w = plane_weights(basis, light, theta_max)  # (3 outputs, P planes)
     ws = w * np.asarray(scale)
     matrices = ws.reshape(3, -1, 3).transpose(1, 2, 0)
-    return matrices.astype(np.float32), (w @ np.asarray(bias)).astype(np.float32)
+    return matrices.astype(np.float32), (w @ np.asarray(bias) + plane_offset(basis, light)).astype(np.float32)
 
 
 def shade(texels, scale, bias, basis, light, theta_max):

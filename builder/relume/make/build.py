@@ -18,7 +18,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from ..core.atomic import folder_beside
-from ..core.bases import get_basis
+from ..core.bases import TABLE_FAMILIES, get_basis
 from ..core.errors import InputError
 from ..core.imageio import read_tile, write_tile
 from ..core.progress import bar, warn
@@ -28,6 +28,7 @@ from ..face.pyramid import Planes, build_levels, mask_levels
 from ..face.quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
 from ..fit.autobasis import BUILD_MARGIN_DB, choose_basis
 from ..fit.mask import auto_mask, file_mask
+from ..fit.pca import data_basis
 from ..fit.solve import LUMA, solver
 from ..fit.stack import open_stack
 from ..formats import is_fitted, open_coefficients
@@ -48,6 +49,7 @@ TILE_QUALITY = 98
 @dataclass(frozen=True)
 class Options:
     basis: str = None  # None: hsh3 for a stack, the input's own for fitted input
+    planes: int = None  # of a data-driven basis (rbf, bln); None: chosen from the stack (fit.pca)
     format: str = "auto"  # 'auto' (see tile_format), 'jpg', 'png' or 'webp'
     mask: str = None  # a mask image, 'auto', or 'none'
     tile_size: int = TILE_SIZE
@@ -77,12 +79,14 @@ def build(source, out, options=Options(), timings=None):
         return _build_fitted(source, out, options, timings)
     if options.basis not in ("auto", None):
         _basis(source, options.basis)  # an unknown name fails before any reading
+    if options.planes is not None and options.basis not in TABLE_FAMILIES:
+        raise InputError(source, f"--planes is for the data-driven bases ({', '.join(TABLE_FAMILIES)}), "
+                                 f"not {options.basis or DEFAULT_BASIS}")
     stack = open_stack(source, options.encoding, options.non_finite)
     given_mask = _given_mask(options.mask, stack)
     _check_destination(out)
-    basis, choice = _chosen_basis(stack, given_mask, options)
+    basis, solve, choice = _fitted_rule(stack, given_mask, options)
     options = _resolved(options, basis)
-    solve = solver(basis.weights(stack.lights), basis.name)
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
     return _build_with(StackSource(stack, basis, solve, options.band_rows), out, given_mask, options, timings, choice)
@@ -115,10 +119,11 @@ def _resolved(options, basis):
 
 def tile_chroma(basis, requested="auto"):
     """The relight tiles' JPEG chroma: halved for RGB bases (a tile's three
-    channels are one term's colour), full for LRGB (they are three terms)."""
+    channels are one term's colour), full for LRGB and the data-driven
+    bases (they are three terms, or three components)."""
     if requested != "auto":
         return requested
-    return "4:4:4" if basis.colorspace == "lrgb" else "4:2:0"
+    return "4:2:0" if basis.colorspace == "rgb" else "4:4:4"
 
 
 def tile_format(basis, requested="auto"):
@@ -127,14 +132,27 @@ def tile_format(basis, requested="auto"):
     past 0.3 dB on noisy stacks (measured), so 'auto' gives it lossless WebP."""
     if requested != "auto":
         return requested
-    return "webp" if basis.terms >= 16 else "jpg"
+    return "webp" if basis.family == "hsh" and basis.terms >= 16 else "jpg"
 
 
 def _basis(stack_path, name):
+    if name in TABLE_FAMILIES:
+        return name
     try:
         return get_basis(name)
     except KeyError as e:
         raise InputError(stack_path, e.args[0])
+
+
+def _fitted_rule(stack, given_mask, options):
+    """(basis, its solve: a Solver or a pca.Projection, how it was chosen or None)."""
+    if options.basis in TABLE_FAMILIES:
+        try:
+            return data_basis(stack, options.basis, options.planes)
+        except ValueError as e:
+            raise InputError(stack.lp_path, str(e))
+    basis, choice = _chosen_basis(stack, given_mask, options)
+    return basis, solver(basis.weights(stack.lights), basis.name), choice
 
 
 def _chosen_basis(stack, given_mask, options):
@@ -194,7 +212,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     clock.lap("mask, quantisation ranges")
     levels = build_levels(planes, work)
     masks = mask_levels(mask)
-    if choice and options.format == "jpg":
+    if choice and "target_psnr" in choice and options.format == "jpg":
         options = replace(options, jpeg_quality=_auto_quality(levels[-1], masks[-1], scale, bias, basis,
                                                               source.lights, choice, options, work))
     clock.lap("pyramid")
@@ -406,10 +424,10 @@ def _relit_psnr(basis, lights, rms):
     The relit value is a weighted sum of planes, so independent plane errors
     add in variance with the squared weights.
     """
-    w = basis.weights(lights)[:, list(basis.storage)]
+    w = basis.plane_weights(lights)  # (N, 3, planes)
     if basis.colorspace == "lrgb":
-        var = (w**2) @ (rms[3:] ** 2)
+        var = (w[:, 0, 3:] ** 2) @ (rms[3:] ** 2)
     else:
-        var = np.stack([(w**2) @ (rms[c::3] ** 2) for c in range(3)], axis=1).mean(axis=1)
+        var = ((w**2) @ (rms**2)).mean(axis=1)
     mse = float(np.mean(var))
     return round(-10 * math.log10(mse), 2) if mse > 0 else None

@@ -19,8 +19,8 @@ from ..core.imageio import decoded_type
 from ..core.lights import light_directions
 from ..core.scratch import Scratch
 from ..face.coefficients import BAND_ROWS
-from ..face.render import plane_weights
 from ..fit.derive import band_surface, colour_albedo
+from ..fit.pca import Projection, project_band
 from ..fit.solve import LUMA, fit_band
 from ..fit.stack import band_rows, bands
 
@@ -56,7 +56,10 @@ class StackSource:
     def _fit(self, pool, band):
         n, h, w, _ = band.shape
         rows = self.scratch.get("planes", (h, w, 3 * self.basis.images + 6), np.float32)
-        fitted = pool.submit(lambda: fit_band(band, self.peak, self.basis, self.solve, out=rows)[1])
+        if isinstance(self.solve, Projection):
+            fitted = pool.submit(lambda: project_band(band, self.peak, self.solve, rows.shape[-1] - 6, out=rows)[1])
+        else:
+            fitted = pool.submit(lambda: fit_band(band, self.peak, self.basis, self.solve, out=rows)[1])
         normal, albedo_y = band_surface(band, self.peak, self.encoding, self.lights, self.scratch)
         rows[..., -6:-3] = normal
         colour = fitted.result()
@@ -66,8 +69,9 @@ class StackSource:
     def records(self):
         """(fit, stack) records for the manifest."""
         s, solve = self.stack, self.solve
-        fit = {"lights": s.count, "condition": _finite(solve.condition), "regularisation": solve.regularisation,
-               "warnings": solve.warnings}
+        fit = {"lights": s.count, "warnings": list(solve.warnings)}
+        if not isinstance(solve, Projection):
+            fit.update(condition=_finite(solve.condition), regularisation=solve.regularisation)
         return fit, {"images": s.count, "pixel_format": s.bits, "channels": s.channels, "encoding": s.encoding}
 
 
@@ -87,7 +91,8 @@ class FittedSource:
         self.lights = light_directions(VIRTUAL_LIGHTS) if self.virtual else coefficients.lights
         self.band_count = math.ceil(self.height / BAND_ROWS)
         self.scratch = Scratch()
-        self._luminance, self._mean = _weights(self.basis, self.lights, self.theta_max)
+        self._luminance, self._offsets, self._mean, self._mean_offset = _weights(self.basis, self.lights,
+                                                                                 self.theta_max)
 
     def bands(self):
         for y0, y1, planes in self.coefficients.bands(BAND_ROWS):
@@ -96,10 +101,10 @@ class FittedSource:
     def _rows(self, planes):
         h, w, p = planes.shape
         if self.basis.colorspace == "lrgb":
-            colour = planes[..., :3] * (planes[..., 3:] @ self._mean)[..., None]
+            colour = planes[..., :3] * (planes[..., 3:] @ self._mean[0, 3:])[..., None]
         else:
-            colour = planes.reshape(h, w, -1, 3).transpose(0, 1, 3, 2) @ self._mean
-        luminance = np.maximum(planes @ self._luminance, 0).transpose(2, 0, 1)[..., None]  # (N, h, W, 1)
+            colour = planes @ self._mean.T + self._mean_offset
+        luminance = np.maximum(planes @ self._luminance + self._offsets, 0).transpose(2, 0, 1)[..., None]  # (N, h, W, 1)
         normal, albedo_y = band_surface(np.ascontiguousarray(luminance), 1.0, self.encoding, self.lights,
                                         self.scratch)
         rows = np.concatenate([planes, normal, colour_albedo(albedo_y, colour, self.encoding)], axis=-1)
@@ -114,13 +119,15 @@ class FittedSource:
 
 
 def _weights(basis, lights, theta_max):
-    """(planes, N) weights giving each light's luminance, and the (terms,)
-    weights of the mean over the lights."""
-    per_light = np.stack([plane_weights(basis, light, theta_max) for light in lights])  # (N, 3, P)
-    luminance = np.einsum("c,ncp->pn", LUMA.astype(np.float64), per_light)
+    """(planes, N) weights and (N,) offsets giving each light's luminance,
+    and the (3, planes) weights and (3,) offset of the mean over the lights."""
+    per_light = basis.plane_weights(lights, theta_max)  # (N, 3, P)
+    offsets = basis.plane_offsets(lights)  # (N, 3)
+    luma = LUMA.astype(np.float64)
     # the luma of Relume's LRGB colour is 1, so its luminance terms need no colour
-    mean = per_light[:, 0, 3:].mean(axis=0) if basis.colorspace == "lrgb" else per_light[:, 0, 0::3].mean(axis=0)
-    return luminance.astype(np.float32), mean.astype(np.float32)
+    luminance = np.einsum("c,ncp->pn", luma, per_light)
+    return (luminance.astype(np.float32), (offsets @ luma).astype(np.float32),
+            per_light.mean(axis=0).astype(np.float32), offsets.mean(axis=0).astype(np.float32))
 
 
 def _finite(value):

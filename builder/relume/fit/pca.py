@@ -1,0 +1,153 @@
+"""The data-driven bases ``rbf`` and ``bln``: principal components of the
+per-pixel appearance profiles, and their weights at a new light interpolated
+from the captured ones (Relight's default basis, in OpenLIME's rule).
+
+A pixel's profile is its colour under every light, a vector of 3N values
+(light i, channel c at 3i + c). The components come from a grid sample of
+the stack read in bands (``autobasis.sample_stack``: memory is that sample,
+whatever the stack's size); a face then stores, per pixel, its profile's
+coordinates on the first P of them, which is linear in the photographs, so
+the pyramid stays exact. P is the fewest components that hold the
+profiles to TRUNCATION_DB (exact, from the covariance's eigenvalues); the
+interpolation's width scales with the spacing of the captured lights.
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from ..core.bases import TableBasis, octahedral_nodes, rbf_node_weights
+from ..core.imageio import decoded_type
+from .autobasis import sample_stack
+from .solve import CHUNK
+
+PLANES = (3, 6, 9, 12, 15, 18)  # candidates: whole RGB images
+# Components are kept until the profiles on them are this close to the
+# captured ones (PSNR at the captured lights): about what 8-bit tiles hold.
+TRUNCATION_DB = 45.0
+# The kernel's width, in mean distances between neighbouring lights.
+# Leave-one-out over the captured lights cannot choose it: for this
+# normalised kernel its error grows steadily with the width, favouring the
+# nearest light alone, while held-out lights are best at widths of 0.7-1.4
+# (SynthRTI, all eight materials, 9 planes). 0.7 has the best sum, 0.5-2.7
+# dB under each material's best and 0.5 and 0.8 dB under it on the two
+# glossiest.
+WIDTH = 0.7
+RESOLUTION = 8  # the bilinear grid, as Relight writes it
+
+
+@dataclass
+class Projection:
+    """How a pixel's samples become its coefficient planes.
+
+    matrix: (3, P, N) float32 per channel c: coefficient p =
+        sum_{i, c} matrix[c, p, i] * sample[i, c] / peak + offset[p].
+    offset: (P,) float32.
+    """
+
+    matrix: np.ndarray
+    offset: np.ndarray
+    warnings: tuple = ()
+
+
+def data_basis(stack, name="rbf", planes=None):
+    """(TableBasis, Projection, record for the manifest) of a stack.
+
+    name: 'rbf' or 'bln'. planes: force that many components (one of
+    PLANES), else the fewest that keep the sampled profiles to TRUNCATION_DB.
+    """
+    samples, _ = sample_stack(stack)
+    profiles = _profiles(samples)
+    mean = profiles.mean(axis=0)
+    centred = profiles - mean
+    values, vectors = np.linalg.eigh(centred.T @ centred)
+    values, vectors = values[::-1], vectors[:, ::-1]
+    scores = projection_psnr(values, *profiles.shape)
+    count = chosen_planes(scores, planes)
+    lights = np.round(stack.lights, 6)
+    sigma = WIDTH * mean_spacing(lights)
+    table = _table(mean, vectors[:, :count])
+    if name == "bln":
+        nodes = octahedral_nodes(RESOLUTION)
+        basis = TableBasis("bln", np.einsum("gm,mpc->gpc", rbf_node_weights(lights, nodes, sigma), table),
+                           resolution=RESOLUTION)
+    else:
+        basis = TableBasis("rbf", table, lights=lights, sigma=sigma)
+    record = {"requested": name, "planes": count, "forced": planes is not None, "sigma": round(sigma, 6),
+              "projection_psnr": {str(p): round(v, 2) for p, v in scores.items()}}
+    return basis, _projection(vectors[:, :count], mean, stack), record
+
+
+def _profiles(samples):
+    """(pixels, 3N) float64 profiles of (N, h, w, C) samples (grey repeats to RGB)."""
+    n = samples.shape[0]
+    rgb = np.repeat(samples, 3, axis=-1) if samples.shape[-1] == 1 else samples
+    return rgb.reshape(n, -1, 3).transpose(1, 0, 2).reshape(-1, 3 * n)
+
+
+def _table(mean, vectors):
+    """(N, P + 1, 3): per light, its mean colour and each component's RGB."""
+    n = len(mean) // 3
+    return np.concatenate([mean.reshape(n, 1, 3), vectors.T.reshape(-1, n, 3).transpose(1, 0, 2)], axis=1)
+
+
+def _projection(vectors, mean, stack):
+    peak = decoded_type(stack.bits)[1]
+    n = len(mean) // 3
+    matrix = vectors.T.reshape(-1, n, 3).transpose(2, 0, 1) / peak  # (3, P, N)
+    return Projection(np.ascontiguousarray(matrix, np.float32), (-vectors.T @ mean).astype(np.float32))
+
+
+def mean_spacing(lights):
+    """Mean distance from each light to its nearest neighbour (3D)."""
+    d = np.linalg.norm(lights[:, None] - lights[None], axis=-1)
+    np.fill_diagonal(d, np.inf)
+    return float(d.min(axis=1).mean())
+
+
+def projection_psnr(values, pixels, dims):
+    """{P: PSNR dB} of the sampled profiles kept on their first P components,
+    from the covariance's eigenvalues (largest first)."""
+    total = pixels * dims
+    return {p: -10 * math.log10(max(float(values[p:].sum()), 1e-12 * total) / total) for p in PLANES}
+
+
+def chosen_planes(scores, planes=None):
+    """P: forced (one of PLANES), or the fewest that keep the profiles to TRUNCATION_DB."""
+    if planes is not None:
+        if planes not in PLANES:
+            raise ValueError(f"planes must be one of {', '.join(map(str, PLANES))}, not {planes}")
+        return planes
+    return next((p for p in PLANES if scores[p] >= TRUNCATION_DB), PLANES[-1])
+
+
+def project_band(band, peak, projection, planes, out=None):
+    """Coefficient planes of one band, as ``solve.fit_band`` returns them.
+
+    band: (N, h, W, C) native samples, ``peak`` their full scale (that of
+    the stack the projection was made for). Returns (h, W, planes) float32 (the
+    components, then zeros up to ``planes``) written into ``out`` when given,
+    and the mean colour over the lights (h, W, 3) on a 0-1 scale.
+    """
+    n, h, w, c = band.shape
+    matrix, offset = projection.matrix, projection.offset
+    count = len(offset)
+    if out is None:
+        out = np.empty((h, w, planes), np.float32)
+    rows = out.reshape(h * w, -1)
+    rows[:, count:planes] = 0
+    mean = np.empty((h * w, 3), np.float32)
+    pixels = band.reshape(n, h * w, c)
+    grey = matrix.sum(axis=0) if c == 1 else None
+    average = np.full((1, n), 1.0 / (n * peak), np.float32)
+    for p0 in range(0, h * w, CHUNK):
+        p1 = min(h * w, p0 + CHUNK)
+        samples = pixels[:, p0:p1].astype(np.float32)
+        if c == 1:
+            coefficients = grey @ samples[..., 0]
+        else:
+            coefficients = sum(matrix[k] @ samples[..., k] for k in range(3))
+        rows[p0:p1, :count] = coefficients.T + offset
+        mean[p0:p1] = (average @ samples.reshape(n, -1)).reshape(-1, c)  # grey broadcasts to RGB
+    return out[..., :planes], mean.reshape(h, w, 3)
