@@ -112,7 +112,7 @@ def _parser():
     from .face.deepzoom import FORMATS
     from .fit.stack import NON_FINITE
     from .formats.ptmfile import JPEG_QUALITY
-    from .make.build import CHROMA, Options
+    from .make.build import CHROMA, TABLE_QUALITY, TILE_QUALITY, Options
     from .synth.capture import SPHERE_STYLES, CaptureOptions
     from .synth.stack import SynthOptions
 
@@ -137,11 +137,11 @@ def _parser():
     b.add_argument("--mask", help="'auto' (default), 'none', or a mask image (non-zero = object)")
     b.add_argument("--tile-size", type=int, help=f"tile size in px (default {Options.tile_size})")
     b.add_argument("--jpeg-quality", type=int, metavar="Q",
-                   help=f"JPEG tiles' quality, 1-100 (default {Options.jpeg_quality}; --basis auto lowers it "
-                        "while its target holds)")
+                   help=f"JPEG tiles' quality, 1-100 (default {TILE_QUALITY}, {TABLE_QUALITY} for rbf and bln; "
+                        "--basis auto lowers it while its target holds)")
     b.add_argument("--jpeg-chroma", choices=CHROMA,
                    help=f"the relight JPEG tiles' chroma: full, or halved each way (default {Options.jpeg_chroma}: "
-                        "halved for RGB bases, full for lptm; relume bench --only storage measures both)")
+                        "halved for RGB bases, full for lptm, rbf and bln; relume bench --only storage measures both)")
     b.add_argument("--encoding", choices=ENCODINGS,
                    help=f"how the images encode light, for the normals (default {Options.encoding}: "
                         "from their metadata)")

@@ -135,7 +135,7 @@ def write_plots(points, folder):
         return []
     os.makedirs(folder, exist_ok=True)
     written = []
-    markers = dict(zip(BASES, "o^sDvP"))
+    markers = dict(zip((*BASES, "rbf", "bln"), "o^sDvP*X"))
     shown = [p for p in points if p["format"] == "auto"]  # the default tile format of each basis
     stacks = list(dict.fromkeys(p["stack"] for p in shown))
     colours = dict(zip(stacks, plt.cm.tab10.colors))

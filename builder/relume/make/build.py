@@ -18,7 +18,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from ..core.atomic import folder_beside
-from ..core.bases import TABLE_FAMILIES, get_basis
+from ..core.bases import TABLE_FAMILIES, TableBasis, get_basis
 from ..core.errors import InputError
 from ..core.imageio import read_tile, write_tile
 from ..core.progress import bar, warn
@@ -44,6 +44,11 @@ CHROMA = ("auto", "4:4:4", "4:2:0")
 # the 0.3 dB bar against the float fit. An LRGB face keeps full chroma (its
 # channels are different terms: halving them cost up to 0.86 dB).
 TILE_QUALITY = 98
+# The data-driven bases' components take quality 95 with full chroma: against
+# 98 it cost 0.00-0.01 dB on SynthRTI material5 and 6 and 0.14-0.23 dB on a
+# 512 px synthetic coin, for 0.60-0.66x the relight bytes; 90 cost that coin
+# up to 0.67 dB, and halved chroma 1.3-2.3 dB.
+TABLE_QUALITY = 95
 
 
 @dataclass(frozen=True)
@@ -56,7 +61,7 @@ class Options:
     band_rows: int = None
     encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
     target_psnr: float = 40.0  # dB at leave-one-out lights, for basis 'auto'
-    jpeg_quality: int = TILE_QUALITY  # 'auto' bases lower it while the target holds
+    jpeg_quality: int = None  # None: TILE_QUALITY, TABLE_QUALITY for rbf and bln; 'auto' lowers it while the target holds
     jpeg_chroma: str = "auto"  # of the relight tiles: 'auto' (see tile_chroma), '4:4:4' or '4:2:0' (halved each way)
     non_finite: str = "error"  # NaN or infinite samples of a float stack: 'error' or 'zero'
 
@@ -71,7 +76,7 @@ def build(source, out, options=Options(), timings=None):
     """
     if options.format not in ("auto",) + FORMATS:
         raise InputError(out, f"unknown tile format {options.format!r} (known: auto, {', '.join(FORMATS)})")
-    if not 1 <= options.jpeg_quality <= 100:
+    if options.jpeg_quality is not None and not 1 <= options.jpeg_quality <= 100:
         raise InputError(out, f"JPEG quality must be 1-100, not {options.jpeg_quality}")
     if options.jpeg_chroma not in CHROMA:
         raise InputError(out, f"unknown JPEG chroma {options.jpeg_chroma!r} (known: {', '.join(CHROMA)})")
@@ -114,7 +119,8 @@ def _build_with(source, out, given_mask, options, timings, choice=None):
 def _resolved(options, basis):
     """Options with the basis, tile format and chroma decided."""
     return replace(options, basis=basis.name, format=tile_format(basis, options.format),
-                   jpeg_chroma=tile_chroma(basis, options.jpeg_chroma))
+                   jpeg_chroma=tile_chroma(basis, options.jpeg_chroma),
+                   jpeg_quality=options.jpeg_quality or (TABLE_QUALITY if isinstance(basis, TableBasis) else TILE_QUALITY))
 
 
 def tile_chroma(basis, requested="auto"):

@@ -14,7 +14,7 @@ import re
 
 from lxml import etree
 
-from ..core.bases import BASES
+from ..core.bases import BASIS_NAMES
 from ..core.errors import InputError
 from ..core.paths import SCHEMA
 from ..formats import is_fitted, open_input
@@ -291,8 +291,8 @@ def _face_source(coin, face, folder, problem):
     if basis is not None and kind != "stack":
         problem(source, f"basis= is for stacks: a {kind} source keeps the basis it was fitted with", "basis")
         return None
-    if basis is not None and basis not in BASES:
-        problem(source, f"unknown basis {basis!r} (known: {', '.join(BASES)})", "basis")
+    if basis is not None and basis not in BASIS_NAMES:
+        problem(source, f"unknown basis {basis!r} (known: {', '.join(BASIS_NAMES)})", "basis")
         return None
     if kind != "face" and not (os.path.isfile(path) or os.path.isdir(path)):
         problem(source, f"{kind}={source.get(kind)!r}: no such file or folder", kind)
