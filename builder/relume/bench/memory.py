@@ -12,14 +12,16 @@ from .common import Section, decode_only, table
 
 
 def memory(ctx):
-    """Peak resident memory of ``relume build`` in a child process."""
+    """Peak resident memory of ``relume build`` in a child process, for hsh3 and rbf."""
     quick, work = ctx.quick, ctx.work
     count, size = (30, 1024) if quick else (100, 2048)
     folder = os.path.join(work, "memory")
     synth(folder, SynthOptions(size=size, lights=count, format="jpg", shadows=False, test_lights=1, noise=0))
-    seconds, peak = measured_build(folder, os.path.join(work, "memory.face"))
-    return table(("stack", "peak RSS MiB", "build s"), [(f"{count} x {size}x{size} JPEG", f"{peak:.0f}",
-                                                         f"{seconds:.1f}")])
+    rows = []
+    for basis in ("hsh3", "rbf"):
+        seconds, peak = measured_build(folder, os.path.join(work, "memory.face"), basis)
+        rows.append((f"{count} x {size}x{size} JPEG", basis, f"{peak:.0f}", f"{seconds:.1f}"))
+    return table(("stack", "basis", "peak RSS MiB", "build s"), rows)
 
 
 def measured_build(stack_dir, out, basis="hsh3"):

@@ -59,9 +59,10 @@ def data_basis(stack, name="rbf", planes=None):
     """
     samples, _ = sample_stack(stack)
     profiles = _profiles(samples)
+    del samples
     mean = profiles.mean(axis=0)
-    centred = profiles - mean
-    values, vectors = np.linalg.eigh(centred.T @ centred)
+    # the covariance without a centred copy of the sample (it is N times 3 wide)
+    values, vectors = np.linalg.eigh(profiles.T @ profiles - len(profiles) * np.outer(mean, mean))
     values, vectors = values[::-1], vectors[:, ::-1]
     scores = projection_psnr(values, *profiles.shape)
     count = chosen_planes(scores, planes)
