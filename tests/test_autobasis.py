@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from relume.fit.autobasis import BUILD_MARGIN_DB, CANDIDATES, loo_psnr
+from relume.fit.autobasis import BUILD_MARGIN_DB, CANDIDATES, RBF_BELOW_DB, SLACK_DB, loo_psnr
 from relume.core.bases import get_basis
 from relume.fit.solve import solver
 from relume.make.build import TILE_QUALITY
 from relume.core.lights import light_directions
 
-from conftest import relume
+from conftest import relume, shared
 
 
 @pytest.mark.parametrize("name", ["hsh2", "hsh3", "ptm"])
@@ -40,9 +40,9 @@ def manifest(face):
 
 def test_auto_picks_the_first_basis_that_meets_the_target(small_stack, tmp_path):
     loose = relume("build", small_stack, "--out", tmp_path / "loose.face", "--basis", "auto", "--target-psnr", 20)
-    strict = relume("build", small_stack, "--out", tmp_path / "strict.face", "--basis", "auto", "--target-psnr", 30)
+    strict = relume("build", small_stack, "--out", tmp_path / "strict.face", "--basis", "auto", "--target-psnr", 28)
     assert loose.returncode == 0 and strict.returncode == 0, loose.stderr + strict.stderr
-    for face, target in ((tmp_path / "loose.face", 20), (tmp_path / "strict.face", 30)):
+    for face, target in ((tmp_path / "loose.face", 20), (tmp_path / "strict.face", 28)):
         r = manifest(face)["relume"]
         choice = r["basis_choice"]
         assert choice["target_psnr"] == target and choice["met"]
@@ -51,7 +51,7 @@ def test_auto_picks_the_first_basis_that_meets_the_target(small_stack, tmp_path)
         assert choice["loo_psnr"][r["basis"]] >= target + BUILD_MARGIN_DB
         assert all(v < target + BUILD_MARGIN_DB for v in list(choice["loo_psnr"].values())[:-1])
     info = relume("info", tmp_path / "strict.face").stdout
-    assert "auto      target 30.0 dB at leave-one-out lights (met)" in info
+    assert "auto      target 28.0 dB at leave-one-out lights (met)" in info
     order = list(CANDIDATES)
     assert order.index(manifest(tmp_path / "loose.face")["relume"]["basis"]) <= \
         order.index(manifest(tmp_path / "strict.face")["relume"]["basis"])
@@ -102,3 +102,39 @@ def test_coarser_jpeg_costs_more_plane_error(tmp_path):
     errors = [jpeg_plane_rms([tile.astype(np.float32)], scale, bias, q, str(tmp_path)).mean() for q in (98, 90, 75)]
     assert errors[0] < errors[1] < errors[2]
     assert errors[0] >= 2.4 / 255 / np.sqrt(12) * 0.9  # never below the 8-bit step itself
+
+
+def held_out_psnr_of(face, material):
+    from relume.bench.common import held_out
+    from relume.bench.metrics import held_out_psnr
+    from relume.face.manifest import read_face
+    from relume.face.render import render_float
+
+    lights, truth = held_out(shared("synthrti-single-object1", material, "Test"))
+    opened = read_face(str(face))
+    return held_out_psnr(lambda l: render_float(opened, l)[0], lights, truth, None)
+
+
+@pytest.mark.parametrize("material", ["material1", "material5"])
+def test_auto_aims_at_what_the_stack_allows(material, tmp_path):
+    """Matte: a polynomial, at the coarsest JPEG that keeps its accuracy; glossy: rbf. Never below hsh3."""
+    stack = shared("synthrti-single-object1", material, "Dome")
+    for name, extra in (("auto", ()), ("hsh3", ("--basis", "hsh3"))):
+        result = relume("build", stack, "--out", tmp_path / name, *(("--basis", "auto") if name == "auto" else extra))
+        assert result.returncode == 0, result.stderr
+    r = manifest(tmp_path / "auto")["relume"]
+    choice = r["basis_choice"]
+    best = max(choice["loo_psnr"].values())
+    if best < RBF_BELOW_DB:
+        assert r["basis"] == "rbf"
+    else:
+        assert choice["loo_psnr"][r["basis"]] >= best - SLACK_DB
+        assert r["tile_quality"] < TILE_QUALITY  # the polynomial's error leaves room for coarser tiles
+    assert material == "material5" or r["basis"] != "rbf"
+    assert held_out_psnr_of(tmp_path / "auto", material) >= held_out_psnr_of(tmp_path / "hsh3", material) - 0.05
+
+    def size(face):
+        return sum(f.stat().st_size for f in face.rglob("*") if f.is_file())
+
+    assert size(tmp_path / "auto") < 0.6 * size(tmp_path / "hsh3")
+    assert "auto      " in relume("info", tmp_path / "auto").stdout

@@ -131,7 +131,8 @@ def _parser():
                    help="components of --basis rbf or bln, a multiple of 3 up to 18 (default: the fewest that "
                         "hold the stack's profiles to 45 dB)")
     b.add_argument("--target-psnr", type=float, metavar="DB",
-                   help=f"for --basis auto (default {Options.target_psnr:g} dB)")
+                   help="for --basis auto: the smallest basis that reaches DB at leave-one-out lights (default: "
+                        "none, the smallest within a fraction of a dB of the best, or rbf where all fall short)")
     b.add_argument("--format", choices=("auto",) + FORMATS,
                    help=f"tile image format (default {Options.format}: jpg, or lossless webp for hsh4)")
     b.add_argument("--mask", help="'auto' (default), 'none', or a mask image (non-zero = object)")

@@ -12,20 +12,20 @@ from .common import Section, held_out_cases, synth_case, synthrti_cases, table
 
 
 def auto(ctx):
-    """Bytes saved by --basis auto at 40 and 35 dB against the default hsh3, and what it costs in dB."""
+    """--basis auto with its relative target and at 40 dB against the default hsh3: basis, dB, bytes, build time."""
     work = ctx.work
-    cases = held_out_cases(ctx, 3)
     rows = []
-    for name, stack_dir, test_dir in cases:
-        fixed = {b: built_row(stack_dir, test_dir, Options(basis=b), work) for b in ("hsh3", "hsh4")}
-        row = [name] + [f"{r.db:.2f} / {r.bpp:.1f}" for r in fixed.values()]
-        for target in (40, 35):
+    for name, stack_dir, test_dir in held_out_cases(ctx, 3):
+        hsh3 = built_row(stack_dir, test_dir, Options(basis="hsh3"), work)
+        row = [name, f"{hsh3.db:.2f} / {hsh3.bpp:.1f}"]
+        for target in (None, 40):
             r = built_row(stack_dir, test_dir, Options(basis="auto", target_psnr=target), work)
-            row += [r.basis, f"{r.db:.2f} / {r.bpp:.1f}"] + [_saving(r.bpp, f.bpp) for f in fixed.values()]
+            row += [r.basis, f"{r.db:.2f} / {r.bpp:.1f}", f"{r.db - hsh3.db:+.2f}", _saving(r.bpp, hsh3.bpp),
+                    f"{r.seconds / hsh3.seconds:.2f}"]
         rows.append(row)
-    header = ["stack", "hsh3 dB / bits/px", "hsh4 dB / bits/px"]
-    for target in (40, 35):
-        header += [f"auto {target}: basis", "dB / bits/px", "bytes vs hsh3", "bytes vs hsh4"]
+    header = ["stack", "hsh3 dB / bits/px"]
+    for target in ("relative", "40 dB"):
+        header += [f"auto {target}: basis", "dB / bits/px", "dB vs hsh3", "bytes vs hsh3", "time vs hsh3"]
     return table(header, rows)
 
 
@@ -77,5 +77,5 @@ def tile_auto(ctx):
                      "fewer images per tile"), rows))
 
 
-AUTO = Section("auto", auto, "bytes that --basis auto saves at 40 and 35 dB against hsh3 and hsh4, and its dB")
+AUTO = Section("auto", auto, "--basis auto (relative, and at 40 dB) against hsh3: basis, dB, bytes, build time")
 TILES = Section("tiles", tile_auto, "whether choosing the basis per tile would pay against the per-face choice")

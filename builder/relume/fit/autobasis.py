@@ -1,5 +1,9 @@
-"""``--basis auto``: the smallest basis whose relit images meet a target PSNR
-at leave-one-out lights.
+"""``--basis auto``: the basis a stack allows, judged at leave-one-out lights.
+
+By default the target is relative: the smallest polynomial basis within
+SLACK_DB of the best one, or the data-driven ``rbf`` where even the best
+polynomial stays under RBF_BELOW_DB (highlights and shadows it smooths
+away). With a target PSNR given, the smallest basis that meets it.
 
 For a linear least-squares fit, leaving light i out changes its prediction by
 exactly the residual over (1 - h_i), h the diagonal of the hat matrix
@@ -18,28 +22,43 @@ from .mask import auto_mask
 from .solve import LUMA, colour_ratio, solver
 from .stack import bands
 
-# Fewest stored images (bytes) first.
-CANDIDATES = ("hsh1", "lptm", "hsh2", "ptm", "hsh3", "hsh4")
+# Fewest stored images (bytes) first. Not hsh4: its planes need lossless
+# tiles (README, tile formats), which cost more than they gain.
+CANDIDATES = ("hsh1", "lptm", "hsh2", "ptm", "hsh3")
 # Building (8-bit planes, tiles) costs at most ~0.1 dB (docs/benchmarks.md): aim a little higher.
 BUILD_MARGIN_DB = 0.2
+# A smaller basis is as good as the best when this close to it.
+SLACK_DB = 0.25
+# Measured (relume bench --only bases): rbf beat hsh3 at held-out lights on
+# every stack whose best polynomial scored under 30 dB here (SynthRTI
+# materials 2, 5, 6 and a shadowed synthetic coin: +1.8 to +8.0 dB) and lost
+# to it on every one above 36 but material4 (materials 1, 3, 7, 8).
+RBF_BELOW_DB = 33.0
 SAMPLE = 2**14  # pixels
 
 
-def choose_basis(stack, target_db, mask=None, candidates=CANDIDATES):
-    """(basis name, {name: leave-one-out PSNR dB}) for a stack.
+def choose_basis(stack, target_db=None, mask=None, candidates=CANDIDATES):
+    """(basis name, {candidate: leave-one-out PSNR dB}, samples) for a stack.
 
-    The first candidate whose leave-one-out PSNR on the object reaches
-    target + BUILD_MARGIN_DB, else the best one. ``mask``: (H, W) bool, or
-    None for the automatic mask.
+    target_db None: the first candidate within SLACK_DB of the best, or
+    'rbf' when the best is under RBF_BELOW_DB. Else the first candidate
+    whose leave-one-out PSNR on the object reaches target + BUILD_MARGIN_DB,
+    or the best one. ``mask``: (H, W) bool, or None for the automatic mask.
+    samples: the stack's sample (``sample_stack``), for ``pca.data_basis``.
     """
     samples, stride = sample_stack(stack)
     inside = sample_mask(samples, mask, stride)
     scores = {}
     for name in candidates:
         scores[name] = round(loo_psnr(samples[:, inside], get_basis(name), stack.lights), 2)
-        if scores[name] >= target_db + BUILD_MARGIN_DB:
-            return name, scores
-    return max(scores, key=scores.get), scores
+        if target_db is not None and scores[name] >= target_db + BUILD_MARGIN_DB:
+            return name, scores, samples
+    best = max(scores.values())
+    if target_db is not None:
+        return max(scores, key=scores.get), scores, samples
+    if best < RBF_BELOW_DB:
+        return "rbf", scores, samples
+    return next(n for n in candidates if scores[n] >= best - SLACK_DB), scores, samples
 
 
 def sample_stack(stack):

@@ -51,13 +51,15 @@ class Projection:
     warnings: tuple = ()
 
 
-def data_basis(stack, name="rbf", planes=None):
+def data_basis(stack, name="rbf", planes=None, samples=None):
     """(TableBasis, Projection, record for the manifest) of a stack.
 
     name: 'rbf' or 'bln'. planes: force that many components (one of
     PLANES), else the fewest that keep the sampled profiles to TRUNCATION_DB.
+    samples: the stack's ``sample_stack`` when already read.
     """
-    samples, _ = sample_stack(stack)
+    if samples is None:
+        samples = sample_stack(stack)[0]
     profiles = _profiles(samples)
     del samples
     mean = profiles.mean(axis=0)

@@ -49,10 +49,13 @@ def print_info(face):
     print(f"bytes     {summary['bytes']:,} ({summary['bits_per_pixel']:.2f} bits per full-resolution pixel; "
           + ", ".join(f"{k} {v:,}" for k, v in summary["layer_bytes"].items()) + ")")
     choice = face.info.get("relume", {}).get("basis_choice", {})
+    tried = ", ".join(f"{k} {v} dB" for k, v in choice.get("loo_psnr", {}).items())
     if "target_psnr" in choice:
-        tried = ", ".join(f"{k} {v} dB" for k, v in choice["loo_psnr"].items())
         print(f"auto      target {choice['target_psnr']} dB at leave-one-out lights "
               f"({'met' if choice['met'] else 'not met'}): {tried}")
+    elif choice.get("target") == "relative":
+        print(f"auto      {choice['chosen']}: the smallest within {choice['slack_db']} dB of the best at leave-one-out "
+              f"lights, or rbf where all are under {choice['rbf_below_db']} dB: {tried}")
     q = summary.get("relit_psnr_estimate")
     print(f"error     {'8-bit quantisation ~%.1f dB PSNR at the captured lights' % q if q else 'not recorded'}")
     for w in summary.get("warnings", []):

@@ -26,7 +26,7 @@ from ..face.deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present,
 from ..face.manifest import MANIFEST, face_manifest, write_manifest
 from ..face.pyramid import Planes, build_levels, mask_levels
 from ..face.quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
-from ..fit.autobasis import BUILD_MARGIN_DB, choose_basis
+from ..fit.autobasis import BUILD_MARGIN_DB, RBF_BELOW_DB, SLACK_DB, choose_basis
 from ..fit.mask import auto_mask, file_mask
 from ..fit.pca import data_basis
 from ..fit.solve import LUMA, solver
@@ -49,6 +49,9 @@ TILE_QUALITY = 98
 # 512 px synthetic coin, for 0.60-0.66x the relight bytes; 90 cost that coin
 # up to 0.67 dB, and halved chroma 1.3-2.3 dB.
 TABLE_QUALITY = 95
+# With a relative target, 'auto' lowers the JPEG quality while the relit
+# error it predicts stays within this of the fit's own.
+QUALITY_SLACK_DB = 0.1
 
 
 @dataclass(frozen=True)
@@ -60,7 +63,7 @@ class Options:
     tile_size: int = TILE_SIZE
     band_rows: int = None
     encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
-    target_psnr: float = 40.0  # dB at leave-one-out lights, for basis 'auto'
+    target_psnr: float = None  # dB at leave-one-out lights, for basis 'auto'; None: what the stack allows
     jpeg_quality: int = None  # None: TILE_QUALITY, TABLE_QUALITY for rbf and bln; 'auto' lowers it while the target holds
     jpeg_chroma: str = "auto"  # of the relight tiles: 'auto' (see tile_chroma), '4:4:4' or '4:2:0' (halved each way)
     non_finite: str = "error"  # NaN or infinite samples of a float stack: 'error' or 'zero'
@@ -151,28 +154,34 @@ def _basis(stack_path, name):
 
 
 def _fitted_rule(stack, given_mask, options):
-    """(basis, its solve: a Solver or a pca.Projection, how it was chosen or None)."""
-    if options.basis in TABLE_FAMILIES:
+    """(basis, its solve: a Solver or a pca.Projection, how it was chosen or None):
+    the named basis (hsh3 when none is), or what 'auto' chose."""
+    name, choice, samples = options.basis or DEFAULT_BASIS, None, None
+    if name == "auto":
+        name, choice, samples = _auto_choice(stack, given_mask, options)
+    if name in TABLE_FAMILIES:
         try:
-            return data_basis(stack, options.basis, options.planes)
+            basis, projection, record = data_basis(stack, name, options.planes, samples)
         except ValueError as e:
             raise InputError(stack.lp_path, str(e))
-    basis, choice = _chosen_basis(stack, given_mask, options)
+        return basis, projection, {**(choice or {}), **record}
+    basis = get_basis(name)
     return basis, solver(basis.weights(stack.lights), basis.name), choice
 
 
-def _chosen_basis(stack, given_mask, options):
-    """(Basis, how it was chosen or None): the named basis (hsh3 when none
-    is), or for 'auto' the smallest that meets the target at leave-one-out lights."""
-    if options.basis != "auto":
-        return get_basis(options.basis or DEFAULT_BASIS), None
-    name, scores = choose_basis(stack, options.target_psnr, given_mask)
-    met = scores[name] >= options.target_psnr + BUILD_MARGIN_DB
+def _auto_choice(stack, given_mask, options):
+    """(basis name, the choice's record, the sample it was judged on) for 'auto'."""
+    target = options.target_psnr
+    name, scores, samples = choose_basis(stack, target, given_mask)
+    if target is None:
+        return name, {"target": "relative", "slack_db": SLACK_DB, "rbf_below_db": RBF_BELOW_DB,
+                      "loo_psnr": scores, "chosen": name}, samples
+    met = scores[name] >= target + BUILD_MARGIN_DB
     if not met:
-        warn(f"{stack.lp_path}: no basis reaches {options.target_psnr} dB (plus {BUILD_MARGIN_DB} dB for building) "
+        warn(f"{stack.lp_path}: no basis reaches {target} dB (plus {BUILD_MARGIN_DB} dB for building) "
              f"at leave-one-out lights; using {name} ({scores[name]} dB)")
-    return get_basis(name), {"target_psnr": options.target_psnr, "margin_db": BUILD_MARGIN_DB,
-                             "loo_psnr": scores, "met": met}
+    return name, {"target_psnr": target, "margin_db": BUILD_MARGIN_DB, "loo_psnr": scores, "met": met,
+                  "chosen": name}, samples
 
 
 def _given_mask(option, stack):
@@ -218,7 +227,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     clock.lap("mask, quantisation ranges")
     levels = build_levels(planes, work)
     masks = mask_levels(mask)
-    if choice and "target_psnr" in choice and options.format == "jpg":
+    if choice and basis.name in choice.get("loo_psnr", {}) and options.format == "jpg":
         options = replace(options, jpeg_quality=_auto_quality(levels[-1], masks[-1], scale, bias, basis,
                                                               source.lights, choice, options, work))
     clock.lap("pyramid")
@@ -354,17 +363,20 @@ def _write_row(pool, folder, number, level, row, have, images, scale, bias, opti
 
 def _auto_quality(level, mask, scale, bias, basis, lights, choice, options, work):
     """The coarsest JPEG quality at which the relit error (the fit's, at
-    leave-one-out lights, plus the tiles') still meets the target; noted in ``choice``."""
+    leave-one-out lights, plus the tiles') still meets the target, or with a
+    relative target stays within QUALITY_SLACK_DB of the fit's; noted in ``choice``."""
     nrelight = 3 * basis.images
     tiles = _sample_tiles(level, mask, options.tile_size)
-    fit_mse = 10 ** (-choice["loo_psnr"][basis.name] / 10)
+    loo = choice["loo_psnr"][basis.name]
+    fit_mse = 10 ** (-loo / 10)
+    floor = loo - QUALITY_SLACK_DB if options.target_psnr is None else options.target_psnr + BUILD_MARGIN_DB
     chosen, predicted = None, None
     full_chroma = options.jpeg_chroma == "4:4:4"
     for quality in (options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality)):
         rms = jpeg_plane_rms(tiles, scale[:nrelight], bias[:nrelight], quality, work, full_chroma)
         tiles_db = _relit_psnr(basis, lights, rms)
         total = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
-        if chosen is not None and total < options.target_psnr + BUILD_MARGIN_DB:
+        if chosen is not None and total < floor:
             break
         chosen, predicted = quality, total
     choice["jpeg_quality"], choice["predicted_psnr"] = chosen, round(predicted, 2)
