@@ -51,7 +51,7 @@ def small_face(small_stack, tmp_path_factory):
     from relume.make.build import Options, build
 
     out = tmp_path_factory.mktemp("face") / "coin.face"
-    build(str(small_stack), str(out), Options(tile_size=32, format="png"))
+    build(str(small_stack), str(out), Options(basis="hsh3", tile_size=32, format="png"))
     return out
 
 

@@ -9,7 +9,7 @@ import pytest
 from relume.fit.autobasis import BUILD_MARGIN_DB, CANDIDATES, RBF_BELOW_DB, SLACK_DB, loo_psnr
 from relume.core.bases import get_basis
 from relume.fit.solve import solver
-from relume.make.build import TILE_QUALITY
+from relume.make.quality import TILE_QUALITY
 from relume.core.lights import light_directions
 
 from conftest import relume, shared
@@ -93,7 +93,7 @@ def test_auto_lowers_the_quality_from_the_one_given(small_stack, tmp_path):
 
 
 def test_coarser_jpeg_costs_more_plane_error(tmp_path):
-    from relume.make.build import jpeg_plane_rms
+    from relume.make.quality import jpeg_plane_rms
 
     rng = np.random.default_rng(2)
     yy, xx = np.mgrid[0:64, 0:64] / 64

@@ -205,7 +205,8 @@ def test_demo_builds_the_demo_collection_into_a_site(tmp_path):
     assert "6 faces (6 built, 0 reused)" in result.stdout and "demo content" in result.stdout
     site = tmp_path / "demo" / "site"
     from relume.face.manifest import read_face
-    assert read_face(str(site / "faces" / "aurelia-obverse")).basis.name == "hsh3"
+    # built by default: --basis auto, with the target the stack allows
+    assert read_face(str(site / "faces" / "aurelia-obverse")).info["relume"]["basis_choice"]["target"] == "relative"
     assert (site / "index.html").is_file() and (site / "thumbs" / "stater-reverse.png").is_file()
     again = relume("demo", "--out", tmp_path / "demo", "--no-serve")
     assert "6 faces (0 built, 6 reused)" in again.stdout, again.stdout

@@ -125,7 +125,7 @@ def test_non_finite_pixels_set_to_zero_when_asked_are_reported(tmp_path):
 ])
 def test_ill_conditioned_light_sets_warn_once_and_are_recorded(tmp_path, lights, why):
     lights = lights / np.linalg.norm(lights, axis=1, keepdims=True)
-    result = build(write_stack(tmp_path / "c", lambertian(lights), lights), tmp_path / "c.face")
+    result = build(write_stack(tmp_path / "c", lambertian(lights), lights), tmp_path / "c.face", "--basis", "hsh3")
     warnings = [l for l in result.stderr.splitlines() if "ill-conditioned" in l]
     assert len(warnings) == 1 and why in warnings[0] and "Tikhonov" in warnings[0]
     with open(tmp_path / "c.face" / "info.json") as f:

@@ -112,7 +112,8 @@ def _parser():
     from .face.deepzoom import FORMATS
     from .fit.stack import NON_FINITE
     from .formats.ptmfile import JPEG_QUALITY
-    from .make.build import CHROMA, TABLE_QUALITY, TILE_QUALITY, Options
+    from .make.build import Options
+    from .make.quality import CHROMA, TABLE_QUALITY, TILE_QUALITY
     from .synth.capture import SPHERE_STYLES, CaptureOptions
     from .synth.stack import SynthOptions
 

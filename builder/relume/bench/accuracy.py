@@ -16,7 +16,8 @@ from ..face.manifest import disk_bytes, read_face
 from ..face.render import relight, render_float
 from ..fit.solve import fit_band, solver
 from ..fit.stack import bands, open_stack
-from ..make.build import Options, build, tile_format
+from ..make.build import Options, build
+from ..make.quality import tile_format
 from .common import BASES, Section, decode_only, float_fit, held_out, held_out_cases, table, truth_mask
 from .metrics import held_out_psnr, psnr, ssim
 

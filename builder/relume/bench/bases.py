@@ -30,5 +30,4 @@ def bases(ctx):
                   "time vs hsh3"), rows)
 
 
-BASES_SECTION = Section("bases", bases, "every basis built by default (rbf, bln beside the polynomials): "
-                                        "held-out PSNR against bytes and build time")
+BASES_SECTION = Section("bases", bases, "every basis, rbf and bln too, built by default: held-out PSNR, bytes, time")

@@ -4,7 +4,8 @@ chroma, per basis: what each choice saves and what it costs at held-out lights."
 import statistics
 import sys
 
-from ..make.build import CHROMA, Options
+from ..make.build import Options
+from ..make.quality import CHROMA
 from .accuracy import built_row
 from .common import Section, held_out_cases, table
 

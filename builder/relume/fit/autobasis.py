@@ -89,7 +89,7 @@ def loo_psnr(samples, basis, lights, held=None):
     if basis.colorspace == "lrgb":
         y = samples @ LUMA.astype(np.float64) if c == 3 else samples[..., 0]
         residual = (y - hat @ y) / keep
-        colour = colour_ratio(samples.mean(axis=0), fallback=1.0) if c == 3 else 1.0
+        colour = colour_ratio(samples.mean(axis=0), fallback=1.0) if c == 3 else np.ones((p, 1))
         predicted = (y - residual)[..., None] * colour[None]
         error = samples - predicted
     else:

@@ -18,9 +18,9 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from ..core.atomic import folder_beside
-from ..core.bases import TABLE_FAMILIES, TableBasis, get_basis
+from ..core.bases import TABLE_FAMILIES, get_basis
 from ..core.errors import InputError
-from ..core.imageio import read_tile, write_tile
+from ..core.imageio import write_tile
 from ..core.progress import bar, warn
 from ..face.deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, revision, tile_box, tile_path
 from ..face.manifest import MANIFEST, face_manifest, write_manifest
@@ -32,26 +32,13 @@ from ..fit.pca import data_basis
 from ..fit.solve import LUMA, solver
 from ..fit.stack import open_stack
 from ..formats import is_fitted, open_coefficients
+from .quality import CHROMA, auto_quality, relit_psnr, tile_chroma, tile_format, tile_quality
 from .sources import FittedSource, StackSource
 
-DEFAULT_BASIS = "hsh3"
+# Measured (relume bench --only auto): on every stack of the benchmark auto is
+# within 0.02 dB of hsh3 or better (up to +8 dB, choosing rbf) in 0.36-0.81x the bytes.
+DEFAULT_BASIS = "auto"
 SAMPLES = 2**14  # pixels sampled to choose the quantisation ranges
-AUTO_QUALITIES = (95, 90, 85, 80, 75)  # JPEG qualities 'auto' tries below the given one, finest first
-CHROMA = ("auto", "4:4:4", "4:2:0")
-# Measured (relume bench --only storage, SynthRTI and synth coins): halved
-# chroma costs RGB bases at most 0.07 dB at held-out lights for 0.68-0.96x
-# the bytes; quality 95 would save more but takes a 256 px synthetic coin past
-# the 0.3 dB bar against the float fit. An LRGB face keeps full chroma (its
-# channels are different terms: halving them cost up to 0.86 dB).
-TILE_QUALITY = 98
-# The data-driven bases' components take quality 95 with full chroma: against
-# 98 it cost 0.00-0.01 dB on SynthRTI material5 and 6 and 0.14-0.23 dB on a
-# 512 px synthetic coin, for 0.60-0.66x the relight bytes; 90 cost that coin
-# up to 0.67 dB, and halved chroma 1.3-2.3 dB.
-TABLE_QUALITY = 95
-# With a relative target, 'auto' lowers the JPEG quality while the relit
-# error it predicts stays within this of the fit's own.
-QUALITY_SLACK_DB = 0.1
 
 
 @dataclass(frozen=True)
@@ -123,25 +110,7 @@ def _resolved(options, basis):
     """Options with the basis, tile format and chroma decided."""
     return replace(options, basis=basis.name, format=tile_format(basis, options.format),
                    jpeg_chroma=tile_chroma(basis, options.jpeg_chroma),
-                   jpeg_quality=options.jpeg_quality or (TABLE_QUALITY if isinstance(basis, TableBasis) else TILE_QUALITY))
-
-
-def tile_chroma(basis, requested="auto"):
-    """The relight tiles' JPEG chroma: halved for RGB bases (a tile's three
-    channels are one term's colour), full for LRGB and the data-driven
-    bases (they are three terms, or three components)."""
-    if requested != "auto":
-        return requested
-    return "4:2:0" if basis.colorspace == "rgb" else "4:4:4"
-
-
-def tile_format(basis, requested="auto"):
-    """The tile format: JPEG (``TILE_QUALITY``, ``tile_chroma``) keeps bases of up to 9 terms
-    within 0.1-0.3 dB of the float fit; the 16-term HSH amplifies its error
-    past 0.3 dB on noisy stacks (measured), so 'auto' gives it lossless WebP."""
-    if requested != "auto":
-        return requested
-    return "webp" if basis.family == "hsh" and basis.terms >= 16 else "jpg"
+                   jpeg_quality=tile_quality(basis, options.jpeg_quality))
 
 
 def _basis(stack_path, name):
@@ -228,7 +197,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     levels = build_levels(planes, work)
     masks = mask_levels(mask)
     if choice and basis.name in choice.get("loo_psnr", {}) and options.format == "jpg":
-        options = replace(options, jpeg_quality=_auto_quality(levels[-1], masks[-1], scale, bias, basis,
+        options = replace(options, jpeg_quality=auto_quality(levels[-1], masks[-1], scale, bias, basis,
                                                               source.lights, choice, options, work))
     clock.lap("pyramid")
     level_info = _write_levels(folder, levels, masks, layers, scale, bias, options)
@@ -361,57 +330,6 @@ def _write_row(pool, folder, number, level, row, have, images, scale, bias, opti
         done.result()
 
 
-def _auto_quality(level, mask, scale, bias, basis, lights, choice, options, work):
-    """The coarsest JPEG quality at which the relit error (the fit's, at
-    leave-one-out lights, plus the tiles') still meets the target, or with a
-    relative target stays within QUALITY_SLACK_DB of the fit's; noted in ``choice``."""
-    nrelight = 3 * basis.images
-    tiles = _sample_tiles(level, mask, options.tile_size)
-    loo = choice["loo_psnr"][basis.name]
-    fit_mse = 10 ** (-loo / 10)
-    floor = loo - QUALITY_SLACK_DB if options.target_psnr is None else options.target_psnr + BUILD_MARGIN_DB
-    chosen, predicted = None, None
-    full_chroma = options.jpeg_chroma == "4:4:4"
-    for quality in (options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality)):
-        rms = jpeg_plane_rms(tiles, scale[:nrelight], bias[:nrelight], quality, work, full_chroma)
-        tiles_db = _relit_psnr(basis, lights, rms)
-        total = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
-        if chosen is not None and total < floor:
-            break
-        chosen, predicted = quality, total
-    choice["jpeg_quality"], choice["predicted_psnr"] = chosen, round(predicted, 2)
-    return chosen
-
-
-def _sample_tiles(level, mask, size, count=4):
-    """Up to ``count`` full-resolution tiles (h, w, planes) float32, those most covered by the object."""
-    have = present(mask, size, 0)
-    cover = [(mask[r * size:(r + 1) * size, c * size:(c + 1) * size].mean(), r, c) for r, c in zip(*np.nonzero(have))]
-    out = []
-    for _, r, c in sorted(cover, reverse=True)[:count]:
-        rows = level.read(r * size, min(level.height, (r + 1) * size))
-        out.append(np.array(rows[:, c * size:(c + 1) * size]))
-    return out
-
-
-def jpeg_plane_rms(tiles, scale, bias, quality, work, full_chroma=True):
-    """(planes,) RMS error of each plane after 8-bit quantisation and JPEG at ``quality``
-    (with full chroma, or halved each way)."""
-    squared, count = np.zeros(len(scale)), 0
-    path = os.path.join(work, "quality.jpg")
-    for tile in tiles:
-        values = tile[..., : len(scale)]
-        data = quantise(values, scale, bias)
-        back = np.empty_like(data)
-        for first in range(0, len(scale), 3):
-            write_tile(path, data[..., first : first + 3], "jpg", quality, full_chroma)
-            back[..., first : first + 3] = read_tile(path)
-        error = dequantise(back, scale, bias) - values
-        squared += (error.astype(np.float64) ** 2).sum(axis=(0, 1))
-        count += values.shape[0] * values.shape[1]
-    return np.sqrt(squared / max(count, 1))
-
-
 def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, options, choice):
     basis = source.basis
     nrelight = 3 * basis.images
@@ -426,7 +344,7 @@ def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, option
         "basis_choice": choice or {"requested": basis.name},
         "fit": fit,
         "quantisation": {"rms": [float(v) for v in rms],
-                         "relit_psnr_estimate": _relit_psnr(basis, source.lights, rms[:nrelight])},
+                         "relit_psnr_estimate": relit_psnr(basis, source.lights, rms[:nrelight])},
         "stack": stack,
     }
     tiles = {"format": options.format, "size": options.tile_size, "overlap": OVERLAP,
@@ -434,18 +352,3 @@ def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, option
              "chroma": options.jpeg_chroma if options.format == "jpg" else None}
     return face_manifest(basis, source.width, source.height, source.lights, source.theta_max, planes, levels, tiles,
                          measured)
-
-
-def _relit_psnr(basis, lights, rms):
-    """Expected PSNR (dB, peak 1) of the 8-bit step at the captured lights.
-
-    The relit value is a weighted sum of planes, so independent plane errors
-    add in variance with the squared weights.
-    """
-    w = basis.plane_weights(lights)  # (N, 3, planes)
-    if basis.colorspace == "lrgb":
-        var = (w[:, 0, 3:] ** 2) @ (rms[3:] ** 2)
-    else:
-        var = ((w**2) @ (rms**2)).mean(axis=1)
-    mse = float(np.mean(var))
-    return round(-10 * math.log10(mse), 2) if mse > 0 else None

@@ -45,7 +45,7 @@ class FaceSource:
     stack: str = None  # absolute path of a .lp file or a folder with one
     fitted: str = None  # absolute path of a .rti or .ptm file, or a Relight folder
     face: str = None  # absolute path of a built face
-    basis: str = None  # None: the default (hsh3) for a stack
+    basis: str = None  # None: the default (auto) for a stack
 
     @property
     def name(self):

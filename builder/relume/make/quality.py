@@ -1,0 +1,121 @@
+"""What a face's tiles cost: their format, JPEG quality and chroma, and the
+relit error that quantising and compressing the planes adds (predicted from
+the planes' own error carried through the basis weights)."""
+
+import math
+import os
+
+import numpy as np
+
+from ..core.bases import TableBasis
+from ..core.imageio import read_tile, write_tile
+from ..face.deepzoom import present
+from ..face.quantise import dequantise, quantise
+from ..fit.autobasis import BUILD_MARGIN_DB
+
+AUTO_QUALITIES = (95, 90, 85, 80, 75)  # JPEG qualities 'auto' tries below the given one, finest first
+CHROMA = ("auto", "4:4:4", "4:2:0")
+# Measured (relume bench --only storage, SynthRTI and synth coins): halved
+# chroma costs RGB bases at most 0.07 dB at held-out lights for 0.68-0.96x
+# the bytes; quality 95 would save more but takes a 256 px synthetic coin past
+# the 0.3 dB bar against the float fit. An LRGB face keeps full chroma (its
+# channels are different terms: halving them cost up to 0.86 dB).
+TILE_QUALITY = 98
+# The data-driven bases' components take quality 95 with full chroma: against
+# 98 it cost 0.00-0.01 dB on SynthRTI material5 and 6 and 0.14-0.23 dB on a
+# 512 px synthetic coin, for 0.60-0.66x the relight bytes; 90 cost that coin
+# up to 0.67 dB, and halved chroma 1.3-2.3 dB.
+TABLE_QUALITY = 95
+# With a relative target, 'auto' lowers the JPEG quality while the relit
+# error it predicts stays within this of the fit's own.
+QUALITY_SLACK_DB = 0.1
+
+
+def tile_quality(basis, requested=None):
+    """The JPEG quality: the one asked for, else TABLE_QUALITY for the
+    data-driven bases and TILE_QUALITY for the polynomials."""
+    return requested or (TABLE_QUALITY if isinstance(basis, TableBasis) else TILE_QUALITY)
+
+
+def tile_chroma(basis, requested="auto"):
+    """The relight tiles' JPEG chroma: halved for RGB bases (a tile's three
+    channels are one term's colour), full for LRGB and the data-driven
+    bases (they are three terms, or three components)."""
+    if requested != "auto":
+        return requested
+    return "4:2:0" if basis.colorspace == "rgb" else "4:4:4"
+
+
+def tile_format(basis, requested="auto"):
+    """The tile format: JPEG (``TILE_QUALITY``, ``tile_chroma``) keeps bases of up to 9 terms
+    within 0.1-0.3 dB of the float fit; the 16-term HSH amplifies its error
+    past 0.3 dB on noisy stacks (measured), so 'auto' gives it lossless WebP."""
+    if requested != "auto":
+        return requested
+    return "webp" if basis.family == "hsh" and basis.terms >= 16 else "jpg"
+
+
+def auto_quality(level, mask, scale, bias, basis, lights, choice, options, work):
+    """The coarsest JPEG quality at which the relit error (the fit's, at
+    leave-one-out lights, plus the tiles') still meets the target, or with a
+    relative target stays within QUALITY_SLACK_DB of the fit's; noted in ``choice``."""
+    nrelight = 3 * basis.images
+    tiles = _sample_tiles(level, mask, options.tile_size)
+    loo = choice["loo_psnr"][basis.name]
+    fit_mse = 10 ** (-loo / 10)
+    floor = loo - QUALITY_SLACK_DB if options.target_psnr is None else options.target_psnr + BUILD_MARGIN_DB
+    chosen, predicted = None, None
+    full_chroma = options.jpeg_chroma == "4:4:4"
+    for quality in (options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality)):
+        rms = jpeg_plane_rms(tiles, scale[:nrelight], bias[:nrelight], quality, work, full_chroma)
+        tiles_db = relit_psnr(basis, lights, rms)
+        total = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
+        if chosen is not None and total < floor:
+            break
+        chosen, predicted = quality, total
+    choice["jpeg_quality"], choice["predicted_psnr"] = chosen, round(predicted, 2)
+    return chosen
+
+
+def _sample_tiles(level, mask, size, count=4):
+    """Up to ``count`` full-resolution tiles (h, w, planes) float32, those most covered by the object."""
+    have = present(mask, size, 0)
+    cover = [(mask[r * size:(r + 1) * size, c * size:(c + 1) * size].mean(), r, c) for r, c in zip(*np.nonzero(have))]
+    out = []
+    for _, r, c in sorted(cover, reverse=True)[:count]:
+        rows = level.read(r * size, min(level.height, (r + 1) * size))
+        out.append(np.array(rows[:, c * size:(c + 1) * size]))
+    return out
+
+
+def jpeg_plane_rms(tiles, scale, bias, quality, work, full_chroma=True):
+    """(planes,) RMS error of each plane after 8-bit quantisation and JPEG at ``quality``
+    (with full chroma, or halved each way)."""
+    squared, count = np.zeros(len(scale)), 0
+    path = os.path.join(work, "quality.jpg")
+    for tile in tiles:
+        values = tile[..., : len(scale)]
+        data = quantise(values, scale, bias)
+        back = np.empty_like(data)
+        for first in range(0, len(scale), 3):
+            write_tile(path, data[..., first : first + 3], "jpg", quality, full_chroma)
+            back[..., first : first + 3] = read_tile(path)
+        error = dequantise(back, scale, bias) - values
+        squared += (error.astype(np.float64) ** 2).sum(axis=(0, 1))
+        count += values.shape[0] * values.shape[1]
+    return np.sqrt(squared / max(count, 1))
+
+
+def relit_psnr(basis, lights, rms):
+    """Expected PSNR (dB, peak 1) of the 8-bit step at the captured lights.
+
+    The relit value is a weighted sum of planes, so independent plane errors
+    add in variance with the squared weights.
+    """
+    w = basis.plane_weights(lights)  # (N, 3, planes)
+    if basis.colorspace == "lrgb":
+        var = (w[:, 0, 3:] ** 2) @ (rms[3:] ** 2)
+    else:
+        var = ((w**2) @ (rms**2)).mean(axis=1)
+    mse = float(np.mean(var))
+    return round(-10 * math.log10(mse), 2) if mse > 0 else None
