@@ -17,6 +17,7 @@ naming the file.
 
 from dataclasses import dataclass, field
 import os
+import tempfile
 
 import cv2
 import numpy as np
@@ -96,6 +97,19 @@ def read_tile(path):
         return read_image(path, 3, np.uint8)[..., :3]
     except InputError as e:
         raise InputError(path, e.message.replace("image", "tile", 1)) from None  # "cannot decode tile (why)"
+
+
+def decode_tile(data, where, fmt):
+    """(h, w, 3) uint8 pixels of one tile held in memory (a tile of a tarzoom
+    file), decoded by the same reader as ``read_tile`` (through a scratch
+    file: OpenImageIO's Python binding reads files only); InputError naming ``where``."""
+    with tempfile.NamedTemporaryFile(suffix=f".{fmt}") as f:
+        f.write(data)
+        f.flush()
+        try:
+            return read_image(f.name, 3, np.uint8)[..., :3]
+        except InputError as e:
+            raise InputError(where, e.message.replace("image", "tile", 1)) from None
 
 
 class RowReader:

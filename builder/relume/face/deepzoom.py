@@ -5,6 +5,9 @@ Layout per image: ``NAME.dzi`` and ``NAME_files/LEVEL/COL_ROW.EXT``, level 0
 being 1x1 pixel (the Deep Zoom standard). Each tile carries ``overlap``
 pixels of its neighbours on every inner side, so bilinear filtering across a
 seam reads the same texels as it would inside one texture.
+
+``DeepZoomTiles`` is how a face's tiles are read in this layout (and
+``tarzoom.TarzoomTiles`` in Relight's other one).
 """
 
 import hashlib
@@ -15,6 +18,7 @@ import re
 import numpy as np
 
 from ..core.errors import InputError
+from ..core.imageio import read_tile
 
 TILE_SIZE = 256
 OVERLAP = 1
@@ -65,6 +69,34 @@ def revision(face):
 
 def tile_path(face, image, level, col, row, fmt):
     return os.path.join(face, f"{image}_files", str(level), f"{col}_{row}.{fmt}")
+
+
+class DeepZoomTiles:
+    """The tiles of a face's plane images in the Deep Zoom layout, in files."""
+
+    layout = "deepzoom"
+
+    def __init__(self, folder, fmt):
+        self.folder, self.format = folder, fmt
+
+    def read(self, image, level, col, row):
+        """(h, w, 3) uint8 pixels of one tile; InputError naming its file."""
+        return read_tile(self.where(image, level, col, row))
+
+    def where(self, image, level, col, row):
+        return tile_path(self.folder, image, level, col, row, self.format)
+
+    def image_bytes(self, image):
+        """Bytes of one plane image's tiles and descriptor (what a viewer fetches for it)."""
+        paths = [os.path.join(self.folder, f"{image}_files"), os.path.join(self.folder, f"{image}.dzi")]
+        return sum(disk_bytes(p) for p in paths if os.path.exists(p))
+
+
+def disk_bytes(path):
+    """Bytes on disk of a file, or of every file in a folder (a face)."""
+    if not os.path.isdir(path):
+        return os.path.getsize(path)
+    return sum(os.path.getsize(os.path.join(root, f)) for root, _, files in os.walk(path) for f in files)
 
 
 def dzi_xml(width, height, fmt, size=TILE_SIZE, overlap=OVERLAP):

@@ -19,7 +19,9 @@ import numpy as np
 from .. import __version__
 from ..core.bases import BASES, TableBasis, get_basis
 from ..core.errors import InputError
-from .deepzoom import read_dzi, tile_path
+from .deepzoom import DeepZoomTiles, disk_bytes, read_dzi, tile_path  # disk_bytes: for formats.info and bench
+from .relighttable import openlime_table, relight_planes, table_basis
+from .tarzoom import TarzoomTiles, is_tarzoom
 
 DEQUANTISE = "value = byte / 255 * scale + bias"
 # OpenLIME's viewer clamps HSH zenith at pi/2 - 0.15; a face it wrote is shown
@@ -72,6 +74,11 @@ class Face:
     levels: list  # coarse first
     layers: dict
     info: dict
+    tiles: object = None  # how its tiles are read: deepzoom.DeepZoomTiles or tarzoom.TarzoomTiles
+
+    def __post_init__(self):
+        if self.tiles is None:
+            self.tiles = DeepZoomTiles(self.path, self.format)
 
     def level(self, number=None):
         """The Level numbered ``number`` (default: full resolution)."""
@@ -97,13 +104,6 @@ def encode_tiles(present):
 
 def decode_tiles(rows):
     return np.array([[ch == "1" for ch in row] for row in rows], bool).reshape(len(rows), -1)
-
-
-def disk_bytes(path):
-    """Bytes on disk of a file, or of every file in a folder (a face)."""
-    if not os.path.isdir(path):
-        return os.path.getsize(path)
-    return sum(os.path.getsize(os.path.join(root, f)) for root, _, files in os.walk(path) for f in files)
 
 
 def face_manifest(basis, width, height, lights, theta_max, layers, levels, tiles, measured):
@@ -181,29 +181,6 @@ def rule_basis(spec):
     raise ValueError(f"unknown rule {spec['name']!r}")
 
 
-def openlime_table(basis, material):
-    """Relight's ``materials`` and, for a data-driven basis, its table:
-    ``basis`` as bytes, plane (mean first) by node by channel, the mean as
-    byte / 255 and plane p as (byte - 127) / materials[0].range[p];
-    ``sigma`` (and the top level's ``lights``) for rbf, ``resolution`` for bilinear."""
-    if not isinstance(basis, TableBasis):
-        return {"materials": [material]}
-    table = basis.table.transpose(1, 0, 2)  # (planes + 1, nodes, 3)
-    peak = np.abs(table[1:]).max(axis=(1, 2))
-    ranges = _four_digits_down(127 / np.where(peak > 0, peak, 1))
-    data = np.concatenate([table[:1] * 255, 127 + table[1:] * ranges[:, None, None]])
-    out = {"materials": [{**material, "range": ranges.tolist()}],
-           "basis": np.clip(np.rint(data), 0, 255).astype(int).ravel().tolist()}
-    out.update({"sigma": basis.sigma} if basis.name == "rbf" else {"resolution": basis.resolution})
-    return out
-
-
-def _four_digits_down(values):
-    """Each value rounded down to four significant digits (a short number that still fits)."""
-    step = 10.0 ** (np.floor(np.log10(values)) - 3)
-    return np.floor(values / step) * step
-
-
 def write_manifest(folder, info):
     with open(os.path.join(folder, MANIFEST), "w", encoding="utf-8") as f:
         json.dump(info, f, indent=1)
@@ -256,11 +233,24 @@ def _relume_face(folder, info):
 
 def _openlime_face(folder, info):
     basis, layer = openlime_layer(info)
+    if is_tarzoom(folder):
+        return _tarzoom_face(folder, info, basis, layer)
     dzi = read_dzi(os.path.join(folder, layer.images[0] + ".dzi"))
     fmt = info.get("format", dzi["format"])
     levels = _levels_on_disk(folder, layer.images[0], info["width"], info["height"], dzi["size"], fmt)
     return Face(folder, info["width"], info["height"], basis, OPENLIME_THETA_MAX, dzi["size"], dzi["overlap"],
                 fmt, levels, {"relight": layer}, info)
+
+
+def _tarzoom_face(folder, info, basis, layer):
+    """A Relight/OpenLIME face whose tiles are in the tarzoom layout (``tarzoom``)."""
+    tiles = TarzoomTiles(folder, layer.images)
+    if (tiles.width, tiles.height) != (info["width"], info["height"]):
+        raise InputError(tiles.indexes[0]["path"], f"tarzoom index is {tiles.width}x{tiles.height}, "
+                                                   f"but info.json says {info['width']}x{info['height']}")
+    levels = [Level(n, w, h, tiles.present(n)) for n, (w, h) in enumerate(tiles.levels)]
+    return Face(folder, info["width"], info["height"], basis, OPENLIME_THETA_MAX, tiles.tile_size, tiles.overlap,
+                tiles.format, levels, {"relight": layer}, info, tiles)
 
 
 def face_lights(info):
@@ -280,24 +270,30 @@ def face_lights(info):
 def openlime_layer(info):
     """(Basis, relight Layer in Relume's dequantisation) of a Relight/OpenLIME manifest."""
     basis = _openlime_basis(info)
-    nplanes = int(info["nplanes"])
-    if nplanes != 3 * basis.images:
-        raise ValueError(f"nplanes {nplanes} does not fit {basis.name} ({3 * basis.images} planes)")
+    nplanes = relight_planes(info)
+    # a data-driven basis weighs its planes one by one; the last image's spare channels hold nothing
+    stored = basis.terms if isinstance(basis, TableBasis) else 3 * basis.images
+    if nplanes != stored:
+        raise ValueError(f"nplanes {nplanes} does not fit {basis.name} ({stored} planes)")
     material = info["materials"][0]
     s = np.array(material["scale"], np.float64)[:nplanes]
     b = np.array(material["bias"], np.float64)[:nplanes]
     if len(s) != nplanes or len(b) != nplanes:
         raise ValueError(f"materials hold {len(s)} scales and {len(b)} biases for {nplanes} planes")
-    images = [f"plane_{j}" for j in range(math.ceil(nplanes / 3))]
+    spare = 3 * basis.images - nplanes
+    s, b = np.concatenate([s, np.zeros(spare)]), np.concatenate([b, np.zeros(spare)])
+    images = [f"plane_{j}" for j in range(basis.images)]
     return basis, Layer("relight", images, s, -b * s, basis=basis)
 
 
 def _openlime_basis(info):
-    kind, colorspace, nplanes = info.get("type"), info.get("colorspace", "rgb"), int(info["nplanes"])
+    kind, colorspace = info.get("type"), info.get("colorspace", "rgb")
     if kind == "hsh" and colorspace == "rgb":
-        return get_basis(f"hsh{math.isqrt(nplanes // 3)}")
+        return get_basis(f"hsh{math.isqrt(int(info['nplanes']) // 3)}")
     if kind == "ptm":
         return BASES["lptm" if colorspace == "lrgb" else "ptm"]
+    if kind in ("rbf", "bilinear") and colorspace in ("mrgb", "mycc"):
+        return table_basis(info)
     raise ValueError(f"type {kind!r} with colorspace {colorspace!r} is not supported yet")
 
 

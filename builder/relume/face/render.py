@@ -15,8 +15,7 @@ import numpy as np
 
 from ..core.bases import BASES, THETA_MAX, vector_lights
 from ..core.errors import InputError
-from ..core.imageio import read_tile
-from .deepzoom import tile_box, tile_path
+from .deepzoom import tile_box
 from .modes import get_mode, mode_params
 
 
@@ -42,7 +41,8 @@ def relight(planes, basis, light, theta_max=THETA_MAX):
 
 
 def read_level(face, layer_name, number=None):
-    """Bytes of a layer's images at one level, assembled from tiles.
+    """Bytes of a layer's images at one level, assembled from tiles (read
+    through ``face.tiles``: Deep Zoom files or Relight's tarzoom).
 
     Returns (H, W, 3 * images) uint8 and an (H, W) bool map of the pixels
     covered by a present tile.
@@ -59,9 +59,9 @@ def read_level(face, layer_name, number=None):
         for j, image in enumerate(layer.images):
             if image in layer.constant:
                 continue  # scale 0: any byte is the constant
-            tile = read_tile(tile_path(face.path, image, level.number, col, row, face.format))
+            tile = face.tiles.read(image, level.number, col, row)
             if tile.shape[:2] != (y1 - y0, x1 - x0):
-                raise InputError(tile_path(face.path, image, level.number, col, row, face.format),
+                raise InputError(face.tiles.where(image, level.number, col, row),
                                  f"tile is {tile.shape[1]}x{tile.shape[0]}, expected {x1 - x0}x{y1 - y0}")
             out[cy0:cy1, cx0:cx1, 3 * j : 3 * j + 3] = tile[cy0 - y0 : cy1 - y0, cx0 - x0 : cx1 - x0]
         covered[cy0:cy1, cx0:cx1] = True

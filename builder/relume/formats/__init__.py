@@ -49,7 +49,7 @@ def is_fitted(path):
 
 
 def is_tiled(path):
-    """Whether ``path`` has levels and tiles to render from (a face in the Deep Zoom layout)."""
+    """Whether ``path`` has levels and tiles to render from (a face in the Deep Zoom or tarzoom layout)."""
     reader = _claimant(path)
     return reader is not None and reader.TILED
 

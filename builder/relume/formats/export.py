@@ -22,6 +22,10 @@ def export(source, output, jpeg=False, quality=JPEG_QUALITY):
     if not 1 <= quality <= 100:
         raise InputError(output, f"--quality must be 1-100, not {quality}")
     coefficients = open_coefficients(source)
+    basis = coefficients.basis
+    if basis.family not in ("hsh", "ptm"):
+        raise InputError(output, f"{coefficients.path} holds a data-driven {basis.name} ({basis.family}) basis, which "
+                                 "neither a .rti nor a .ptm file holds: build the stack again with --basis hsh3 or ptm")
     if suffix == ".rti":
         write_rti(output, coefficients)
     else:

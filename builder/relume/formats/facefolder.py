@@ -1,5 +1,6 @@
-"""A face folder in the Deep Zoom layout, Relume's or Relight/OpenLIME's,
-read back as its full-resolution Coefficients (to export, or to build again)."""
+"""A face folder, Relume's or Relight/OpenLIME's (tiles in the Deep Zoom
+layout, or in Relight's tarzoom), read back as its full-resolution
+Coefficients (to export, or to build again)."""
 
 import os
 
@@ -8,14 +9,20 @@ import numpy as np
 from ..face.coefficients import Coefficients
 from ..face.manifest import MANIFEST, face_lights, read_face
 from ..face.render import read_level
+from ..face.tarzoom import is_tarzoom
 
-NAME = "a face folder (Relume's, or Relight/OpenLIME's in the Deep Zoom layout)"
+NAME = "a face folder (Relume's, or Relight/OpenLIME's in the Deep Zoom or tarzoom layout)"
 FITTED, TILED = True, True  # coefficients, with levels and tiles to render from
 
 
 def claims(path):
     folder = os.path.dirname(path) if os.path.basename(path) == MANIFEST else path
-    return os.path.isfile(os.path.join(folder, MANIFEST)) and os.path.isfile(os.path.join(folder, "plane_0.dzi"))
+    return os.path.isfile(os.path.join(folder, MANIFEST)) and is_tiled_folder(folder)
+
+
+def is_tiled_folder(folder):
+    """Whether a folder holds a tile pyramid, Deep Zoom or tarzoom."""
+    return os.path.isfile(os.path.join(folder, "plane_0.dzi")) or is_tarzoom(folder)
 
 
 def read(path):

@@ -3,7 +3,6 @@ basis, levels, tiles, bytes, and the error its quantisation implies."""
 
 import json
 import math
-import os
 
 from ..face.manifest import disk_bytes, read_face
 from . import is_tiled, open_coefficients
@@ -38,13 +37,15 @@ def print_info(face):
     summary = face_summary(face)
     print(f"face      {face.path}")
     print(f"size      {face.width} x {face.height} px")
-    print(f"basis     {face.basis.name} ({face.basis.family}, {face.basis.colorspace}, {face.basis.terms} terms), "
+    stored = face.info.get("colorspace", face.basis.colorspace)
+    colorspace = face.basis.colorspace + ("" if stored == face.basis.colorspace else f" from the file's {stored}")
+    print(f"basis     {face.basis.name} ({face.basis.family}, {colorspace}, {face.basis.terms} terms), "
           f"theta clamp {math.degrees(face.theta_max):.2f} deg")
     print(f"levels    {summary['levels']} ({', '.join(f'{w}x{h}' for w, h in summary['level_sizes'][-3:])} ...)")
     encoding = "".join(f", {word} {summary[k]}" for k, word in (("tile_quality", "quality"), ("tile_chroma", "chroma"))
                        if summary.get(k))
-    print(f"tiles     {summary['tiles']} of {summary['tile_slots']} stored ({face.tile_size} px, overlap "
-          f"{face.overlap}, {face.format}{encoding})")
+    print(f"tiles     {summary['tiles']} of {summary['tile_slots']} stored ({summary['layout']}, {face.tile_size} px, "
+          f"overlap {face.overlap}, {face.format}{encoding})")
     print(f"layers    {', '.join(f'{k} ({len(v.images)} images)' for k, v in face.layers.items())}")
     print(f"bytes     {summary['bytes']:,} ({summary['bits_per_pixel']:.2f} bits per full-resolution pixel; "
           + ", ".join(f"{k} {v:,}" for k, v in summary["layer_bytes"].items()) + ")")
@@ -69,6 +70,7 @@ def face_summary(face):
         "path": face.path, "width": face.width, "height": face.height, "basis": face.basis.name,
         "theta_max": face.theta_max, "levels": len(face.levels),
         "level_sizes": [(l.width, l.height) for l in face.levels], "tiles": tiles, "tile_slots": slots,
+        "layout": face.tiles.layout,
         "layers": {k: v.images for k, v in face.layers.items()}, "bytes": total,
         "layer_bytes": {k: _layer_bytes(face, v) for k, v in face.layers.items()},
         "tile_quality": r.get("tile_quality"), "tile_chroma": r.get("tile_chroma"),
@@ -80,11 +82,7 @@ def face_summary(face):
 
 def _layer_bytes(face, layer):
     """Bytes on disk of a layer's pyramids (tiles and descriptors): what a viewer showing it may fetch."""
-    total = 0
-    for image in layer.images:
-        for path in (os.path.join(face.path, f"{image}_files"), os.path.join(face.path, f"{image}.dzi")):
-            total += disk_bytes(path) if os.path.exists(path) else 0
-    return total
+    return sum(face.tiles.image_bytes(image) for image in layer.images)
 
 
 def summary_line(info):

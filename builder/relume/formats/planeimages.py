@@ -9,6 +9,7 @@ from ..core.errors import InputError
 from ..core.imageio import read_image
 from ..face.coefficients import Coefficients
 from ..face.manifest import MANIFEST, OPENLIME_THETA_MAX, face_lights, manifest_fields, openlime_layer, read_manifest
+from .facefolder import is_tiled_folder
 
 NAME = "a folder of Relight plane images"
 FITTED, TILED = True, False  # coefficients, at one resolution
@@ -16,7 +17,7 @@ FITTED, TILED = True, False  # coefficients, at one resolution
 
 def claims(path):
     folder = os.path.dirname(path) if os.path.basename(path) == MANIFEST else path
-    if not os.path.isfile(os.path.join(folder, MANIFEST)) or os.path.exists(os.path.join(folder, "plane_0.dzi")):
+    if not os.path.isfile(os.path.join(folder, MANIFEST)) or is_tiled_folder(folder):
         return False
     return "relume" not in read_manifest(folder)[2]
 

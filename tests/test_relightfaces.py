@@ -1,0 +1,290 @@
+"""Relight's data-driven faces (rbf and bilinear, mrgb and mycc), in its
+tarzoom layout or in Deep Zoom, checked against OpenLIME's own evaluation.
+
+The reference here is written out from OpenLIME's viewer (src/ShaderRTI.js,
+src/LayoutTiles.js) on the tiles as they are decoded, without Relume's
+readers: tile (level, x, y) of a tarzoom file is number (tiles of the levels
+before) + y * columns + x, image j of tile i in an interleaved ``planes.tzb``
+at offsets[i * stride + j]; the basis bytes are (p * nodes + l) * 3 + k, the
+mean byte / 255 and plane p (byte - 127) / range[p - 1]; a texel is
+(byte / 255 - bias) * scale; and the render rules are MRGB, MYCC (with its
+toRgb) and, for the PTM sample, RGB.
+"""
+
+import json
+import os
+import shutil
+
+import cv2
+import numpy as np
+import pytest
+
+from conftest import assert_refused, relume, shared
+from relume.bench.metrics import psnr
+from relume.core.imageio import read_image
+
+LIGHTS = [(0.55, -0.15), (-0.2, 0.6)]  # (x, y); OpenLIME's z is sqrt(1 - x^2 - y^2)
+
+
+def decode(data):
+    return cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR | cv2.IMREAD_IGNORE_ORIENTATION)[..., ::-1]
+
+
+def tarzoom_level(folder, j, level):
+    """(H, W, 3) uint8 of plane image j at ``level``, assembled from its tarzoom tiles."""
+    interleaved = not os.path.exists(os.path.join(folder, f"plane_{j}.tzi"))
+    name = "planes" if interleaved else f"plane_{j}"
+    index = json.load(open(os.path.join(folder, f"{name}.tzi")))
+    data = open(os.path.join(folder, f"{name}.tzb"), "rb").read()
+    stride, first = (index["stride"], j) if interleaved else (1, 0)
+    size, n = index["tilesize"], index["nlevels"]
+    grids = [(-(-(index["width"] >> (n - 1 - l)) // size), -(-(index["height"] >> (n - 1 - l)) // size))
+             for l in range(n)]
+    w, h = index["width"] >> (n - 1 - level), index["height"] >> (n - 1 - level)
+    out = np.zeros((h, w, 3), np.uint8)
+    start = sum(c * r for c, r in grids[:level])
+    cols, rows = grids[level]
+    for y in range(rows):
+        for x in range(cols):
+            i = (start + y * cols + x) * stride + first
+            tile = decode(data[index["offsets"][i] : index["offsets"][i + 1]])
+            out[y * size : y * size + tile.shape[0], x * size : x * size + tile.shape[1]] = tile
+    return out
+
+
+def planes_of(folder, info, level):
+    """(H, W, njpegs * 3) float64 dequantised planes r = (texel / 255 - bias) * scale."""
+    njpegs = -(-nplanes(info) // 3)
+    if os.path.exists(os.path.join(folder, "plane_0.jpg")):
+        texels = [cv2.imread(os.path.join(folder, f"plane_{j}.jpg"))[..., ::-1] for j in range(njpegs)]
+    else:
+        texels = [tarzoom_level(folder, j, level) for j in range(njpegs)]
+    texels = np.concatenate(texels, axis=-1).astype(np.float64) / 255
+    m = info["materials"][0]
+    scale, bias = np.zeros(3 * njpegs), np.zeros(3 * njpegs)
+    scale[: nplanes(info)], bias[: nplanes(info)] = m["scale"][: nplanes(info)], m["bias"][: nplanes(info)]
+    return (texels - bias) * scale
+
+
+def nplanes(info):
+    return sum(info["yccplanes"]) if info["colorspace"] == "mycc" else info["nplanes"]
+
+
+def load_basis(info):
+    """OpenLIME's loadBasis: (nplanes + 1, ndimensions, 3) floats."""
+    n = nplanes(info)
+    dims = len(info["lights"]) // 3 if info["type"] == "rbf" else info["resolution"] ** 2
+    raw = np.array(info["basis"], np.float64).reshape(n + 1, dims, 3)
+    rng = np.array(info["materials"][0]["range"][:n])
+    return np.concatenate([raw[:1] / 255, (raw[1:] - 127) / rng[:, None, None]])
+
+
+def light_weights(info, x, y):
+    """OpenLIME's lightWeights for (x, y): base, (nplanes + 1, 3) for rbf and
+    bln (the table interpolated), (6, 3) for ptm."""
+    z = np.sqrt(max(0.0, 1 - x * x - y * y))
+    if info["type"] == "ptm":
+        return np.repeat(np.array([1, x, y, x * x, x * y, y * y])[:, None], 3, axis=1)
+    basis = load_basis(info)
+    if info["type"] == "rbf":
+        lights = np.array(info["lights"]).reshape(-1, 3)
+        w = np.exp(-((lights - [x, y, z]) ** 2).sum(1) / info["sigma"] ** 2)
+        w /= w.sum()
+        w = np.where(w > 0.001, w, 0)
+        return np.einsum("l,plk->pk", w / w.sum(), basis)
+    res = info["resolution"]
+    s = abs(x) + abs(y) + abs(z)
+    u, v = ((x + y) / s + 1) / 2 * (res - 1), ((y - x) / s + 1) / 2 * (res - 1)
+    sx, sy = min(res - 2, max(0, int(np.floor(u)))), min(res - 2, max(0, int(np.floor(v))))
+    dx, dy = u - sx, v - sy
+    node = lambda a, b: basis[:, a + b * res]  # noqa: E731
+    return ((1 - dx) * (1 - dy) * node(sx, sy) + dx * (1 - dy) * node(sx + 1, sy)
+            + (1 - dx) * dy * node(sx, sy + 1) + dx * dy * node(sx + 1, sy + 1))
+
+
+def openlime_render(info, r, base, split=None):
+    """OpenLIME's render(base) over the dequantised planes r (H, W, 3 * njpegs), clamped to [0, 1]."""
+    njpegs = r.shape[-1] // 3
+    if info["colorspace"] == "rgb":  # RGB: one weight per image, channel by channel
+        rgb = sum(base[j] * r[..., 3 * j : 3 * j + 3] for j in range(njpegs))
+    elif info["colorspace"] == "mrgb":
+        rgb = base[0] + sum(base[3 * j + 1 + c] * r[..., 3 * j + c, None] for j in range(njpegs) for c in range(3))
+    else:  # mycc: OpenLIME passes yccplanes[0] as the split and compares the image index with it
+        split = info["yccplanes"][0] if split is None else split
+        ycc = np.broadcast_to(base[0], r.shape[:2] + (3,)).copy()
+        for j in range(njpegs):
+            for c in range(3):
+                k = c if j < split else 0
+                ycc[..., k] += base[3 * j + 1 + c][k] * r[..., 3 * j + c]
+        g = ycc[..., 0] + ycc[..., 2] / 2
+        b = ycc[..., 0] - ycc[..., 2] / 2 - ycc[..., 1] / 2
+        rgb = np.stack([b + ycc[..., 1], g, b], axis=-1)
+    return np.clip(rgb, 0, 1)
+
+
+def relume_relit(tmp_path, face, x, y, level):
+    out = tmp_path / f"relit_{x}_{y}.png"
+    args = ["--level", level] if level is not None else []
+    result = relume("render", face, "--light", x, y, np.sqrt(1 - x * x - y * y), "-o", out, *args)
+    assert result.returncode == 0, result.stderr
+    return read_image(str(out))[..., :3].astype(np.float64)
+
+
+SAMPLES = {"openlime-bln-sample": 1, "openlime-ybln-sample": 1, "openlime-ptm-sample": None}
+
+
+@pytest.mark.parametrize("sample", SAMPLES)
+def test_the_openlime_samples_relight_as_openlime_evaluates_them(tmp_path, sample):
+    path, level = shared(sample), SAMPLES[sample]
+    info = json.load(open(os.path.join(path, "info.json")))
+    r = planes_of(path, info, level)
+    for x, y in LIGHTS:
+        relit = relume_relit(tmp_path, path, x, y, level)
+        expected = openlime_render(info, r, light_weights(info, x, y))
+        assert psnr(relit, expected) >= 40, (x, y)
+        # the test can fail: the light's x and y swapped, or (mycc) Relight's own split, lose far more
+        assert psnr(relit, openlime_render(info, r, light_weights(info, y, x))) < 32
+        if info["colorspace"] == "mycc":
+            assert psnr(relit, openlime_render(info, r, light_weights(info, x, y), info["yccplanes"][1])) < 32
+
+
+def deep_zoom_copy(source, target):
+    """The bln sample's tiles in Relight's Deep Zoom layout (levels numbered from the one-tile level)."""
+    target.mkdir()
+    for j in range(6):
+        index = json.load(open(os.path.join(source, f"plane_{j}.tzi")))
+        data = open(os.path.join(source, f"plane_{j}.tzb"), "rb").read()
+        i = 0
+        for level in range(index["nlevels"]):
+            side = 2**level
+            (target / f"plane_{j}_files" / str(level)).mkdir(parents=True)
+            for y in range(side):
+                for x in range(side):
+                    tile = data[index["offsets"][i] : index["offsets"][i + 1]]
+                    (target / f"plane_{j}_files" / str(level) / f"{x}_{y}.jpg").write_bytes(tile)
+                    i += 1
+        (target / f"plane_{j}.dzi").write_text('<?xml version="1.0" encoding="UTF-8"?>\n<Image xmlns='
+                                               '"http://schemas.microsoft.com/deepzoom/2008" Format="jpg" '
+                                               'Overlap="0" TileSize="256"><Size Width="1024" Height="1024"/></Image>\n')
+
+
+def test_an_rbf_face_in_deep_zoom_relights_as_openlime_evaluates_it(tmp_path):
+    """No sample holds an rbf face: this one takes the bln sample's planes, and
+    for table the bilinear table evaluated at the 49 capture lights."""
+    source = shared("openlime-bln-sample")
+    info = json.load(open(os.path.join(source, "info.json")))
+    lights = np.array(info["lights"]).reshape(-1, 3)
+    table = np.stack([light_weights(info, lx, ly) for lx, ly, _ in lights], axis=1)  # (19, 49, 3)
+    rng = np.array(info["materials"][0]["range"])
+    data = np.concatenate([table[:1] * 255, table[1:] * rng[:, None, None] + 127])
+    rbf = {**info, "type": "rbf", "sigma": 0.25, "basis": np.clip(np.rint(data), 0, 255).astype(int).ravel().tolist()}
+    del rbf["resolution"]
+    face = tmp_path / "rbf"
+    deep_zoom_copy(source, face)
+    (face / "info.json").write_text(json.dumps(rbf))
+    r = planes_of(source, info, 2)
+    for x, y in LIGHTS:
+        relit = relume_relit(tmp_path, face, x, y, 2)
+        assert psnr(relit, openlime_render(rbf, r, light_weights(rbf, x, y))) >= 40
+        assert psnr(relit, openlime_render(rbf, r, light_weights(rbf, y, x))) < 32
+    shown = relume("info", face)
+    assert shown.returncode == 0 and "rbf (rbf, mrgb, 18 terms)" in shown.stdout and "deepzoom" in shown.stdout
+
+
+@pytest.mark.parametrize("sample", ["openlime-bln-sample", "openlime-ybln-sample"])
+def test_a_relight_data_driven_face_builds_into_a_relume_face_that_relights_the_same(tmp_path, sample):
+    path = shared(sample)
+    face = tmp_path / "built.face"
+    result = relume("build", path, "--out", face)
+    assert result.returncode == 0, result.stderr
+    with open(face / "info.json") as f:
+        built = json.load(f)
+    assert built["type"] == "bilinear" and built["colorspace"] == "mrgb" and built["relume"]["basis"] == "bln"
+    for x, y in LIGHTS:
+        sample_png, face_png = tmp_path / "sample.png", tmp_path / "face.png"
+        light = (x, y, np.sqrt(1 - x * x - y * y))
+        assert relume("render", path, "--light", *light, "-o", sample_png).returncode == 0
+        assert relume("render", face, "--light", *light, "-o", face_png).returncode == 0
+        a, b = read_image(str(sample_png))[..., :3], read_image(str(face_png))[..., :3]
+        assert psnr(a, b) >= 40, (x, y)
+
+
+@pytest.mark.parametrize("sample, words", [("openlime-bln-sample", ["bln (bilinear, mrgb", "tarzoom, 256 px"]),
+                                           ("openlime-ybln-sample", ["mrgb from the file's mycc", "tarzoom, interleaved"]),
+                                           ("openlime-ptm-sample", ["ptm (ptm, rgb, 6 terms)"])])
+def test_info_on_the_openlime_samples(sample, words):
+    result = relume("info", shared(sample))
+    assert result.returncode == 0, result.stderr
+    for w in words:
+        assert w in result.stdout, result.stdout
+    as_json = relume("info", shared(sample), "--json")
+    assert as_json.returncode == 0 and json.loads(as_json.stdout)["width"] == 1024
+
+
+@pytest.fixture
+def bln(tmp_path):
+    face = tmp_path / "bln"
+    shutil.copytree(shared("openlime-bln-sample"), face)
+    for f in face.iterdir():
+        f.chmod(0o644)
+    return face
+
+
+def edit_index(face, name, change):
+    path = face / f"{name}.tzi"
+    index = json.loads(path.read_text())
+    change(index)
+    path.write_text(json.dumps(index))
+
+
+def render_refused(face, tmp_path, *words):
+    out = tmp_path / "x.png"
+    assert_refused(relume("render", face, "--light", 0, 0, 1, "-o", out), *words)
+    assert not out.exists()
+
+
+def test_an_index_past_the_end_of_its_data_is_refused_in_one_line(tmp_path, bln):
+    edit_index(bln, "plane_2", lambda index: index["offsets"].__setitem__(-1, index["offsets"][-1] + 100))
+    for command in (["info", bln], ["build", bln, "--out", tmp_path / "f"]):
+        assert_refused(relume(*command), "plane_2.tzb", "indexes tiles up to byte")
+    render_refused(bln, tmp_path, "plane_2.tzb", "indexes tiles up to byte")
+    assert not (tmp_path / "f").exists()
+
+
+def test_a_truncated_tile_is_named_with_its_level_and_place(tmp_path, bln):
+    index = json.loads((bln / "plane_1.tzi").read_text())
+    data = (bln / "plane_1.tzb").read_bytes()
+    o = index["offsets"]
+    cut = (o[6] - o[5]) // 2  # tile 5: level 2's first tile, (0, 0)
+    (bln / "plane_1.tzb").write_bytes(data[: o[5] + cut] + data[o[6] :])
+    edit_index(bln, "plane_1", lambda index: index.__setitem__("offsets", o[:6] + [v - (o[6] - o[5] - cut) for v in o[6:]]))
+    render_refused(bln, tmp_path, "plane_1.tzb (level 2, tile 0_0)", "cannot decode tile (")
+    assert relume("render", bln, "--light", 0, 0, 1, "-o", tmp_path / "y.png", "--level", 1).returncode == 0
+
+
+@pytest.mark.parametrize("text, words", [("{\n \"nlevels\": 3,\n", ["plane_0.tzi:3:", "malformed JSON"]),
+                                         ('{"nlevels": 3}', ["plane_0.tzi", "missing or has a wrong field", "width"]),
+                                         (None, ["plane_0.tzi", "offsets lists 21 values", "need 22"])])
+def test_a_malformed_index_is_refused_in_one_line(tmp_path, bln, text, words):
+    if text is None:
+        edit_index(bln, "plane_0", lambda index: index["offsets"].pop())
+    else:
+        (bln / "plane_0.tzi").write_text(text)
+    assert_refused(relume("info", bln), *words)
+    render_refused(bln, tmp_path, *words)
+
+
+def test_missing_tile_data_is_named(tmp_path, bln):
+    (bln / "plane_4.tzb").unlink()
+    render_refused(bln, tmp_path, "plane_4.tzb", "tile data is missing")
+
+
+def test_what_is_still_unsupported_says_so_in_one_line(tmp_path, bln):
+    info = json.loads((bln / "info.json").read_text())
+    (bln / "info.json").write_text(json.dumps({**info, "colorspace": "ycc"}))
+    assert_refused(relume("info", bln), "info.json", "type 'bilinear' with colorspace 'ycc' is not supported yet")
+    (bln / "info.json").write_text(json.dumps({**info, "basis": info["basis"][:-3]}))
+    assert_refused(relume("info", bln), "info.json", "basis holds 3645 numbers")
+    out = tmp_path / "x.ptm"
+    assert_refused(relume("export", shared("openlime-ybln-sample"), "-o", out), "data-driven bln (bilinear) basis")
+    assert not out.exists()
