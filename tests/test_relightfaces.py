@@ -189,6 +189,11 @@ def test_an_rbf_face_in_deep_zoom_relights_as_openlime_evaluates_it(tmp_path):
         assert psnr(relit, openlime_render(rbf, r, light_weights(rbf, y, x))) < 32
     shown = relume("info", face)
     assert shown.returncode == 0 and "rbf (rbf, mrgb, 18 terms)" in shown.stdout and "deepzoom" in shown.stdout
+    # built into a Relume face, OpenLIME's rbf nodes (the top level's lights) stay the rule's own
+    assert relume("build", face, "--out", tmp_path / "built").returncode == 0
+    built = json.loads((tmp_path / "built" / "info.json").read_text())
+    assert built["type"] == "rbf" and built["sigma"] == 0.25
+    np.testing.assert_allclose(built["lights"], rbf["lights"], atol=1e-6)
 
 
 @pytest.mark.parametrize("sample", ["openlime-bln-sample", "openlime-ybln-sample"])
