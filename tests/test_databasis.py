@@ -12,7 +12,8 @@ from conftest import assert_refused, relume, shared
 from relume.bench.common import held_out
 from relume.bench.metrics import held_out_psnr, psnr
 from relume.bench.reference import best_local, local_relit, stack_images
-from relume.face.manifest import disk_bytes, read_face
+from relume.face.deepzoom import disk_bytes
+from relume.face.manifest import read_face
 from relume.face.render import read_level, render_float
 from relume.fit.stack import open_stack
 from relume.make.build import Options, build

@@ -12,7 +12,8 @@ import numpy as np
 
 from ..core.bases import get_basis
 from ..core.imageio import decoded_type
-from ..face.manifest import disk_bytes, read_face
+from ..face.deepzoom import disk_bytes
+from ..face.manifest import read_face
 from ..face.render import relight, render_float
 from ..fit.solve import fit_band, solver
 from ..fit.stack import bands, open_stack

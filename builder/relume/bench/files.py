@@ -5,7 +5,8 @@ import time
 
 import numpy as np
 
-from ..face.manifest import disk_bytes, read_face
+from ..face.deepzoom import disk_bytes
+from ..face.manifest import read_face
 from ..make.build import Options, build
 from .common import Section, synth_case, table
 from .metrics import psnr

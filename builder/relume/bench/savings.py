@@ -4,7 +4,8 @@ images that carry nothing, saves."""
 import os
 import shutil
 
-from ..face.manifest import disk_bytes, read_face
+from ..face.deepzoom import disk_bytes
+from ..face.manifest import read_face
 from ..face.quantise import image_steps
 from ..make.build import Options, build
 from ..synth.stack import SynthOptions, synth
