@@ -17,7 +17,7 @@ import numpy as np
 
 from ..core.encoding import from_linear
 from ..core.imageio import write_image
-from ..core.lights import LIGHT_SETS, light_directions, write_lp
+from ..core.lights import light_directions, write_lp
 
 
 
