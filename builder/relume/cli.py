@@ -125,9 +125,9 @@ def _parser():
                                  "a .rti or .ptm file, or a face folder (Relume's, Relight's)")
     b.add_argument("--out", help="face folder (default: STACK's folder name + '.face')")
     b.add_argument("--basis", choices=["auto", *BASIS_NAMES],
-                   help="a basis (default hsh3; fitted input keeps its own): hemispherical harmonics, PTM, "
-                        "the data-driven rbf or bln (principal components, Relight's default), or 'auto': the "
-                        "smallest that meets --target-psnr at leave-one-out lights")
+                   help="a basis: 'auto' (the default for a stack; fitted input keeps its own) judges the "
+                        "stack at leave-one-out lights and picks a polynomial or rbf; or hemispherical harmonics, "
+                        "PTM, the data-driven rbf or bln (principal components, Relight's default)")
     b.add_argument("--planes", type=int, metavar="N",
                    help="components of --basis rbf or bln, a multiple of 3 up to 18 (default: the fewest that "
                         "hold the stack's profiles to 45 dB)")

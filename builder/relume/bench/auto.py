@@ -12,7 +12,7 @@ from .common import Section, held_out_cases, synth_case, synthrti_cases, table
 
 
 def auto(ctx):
-    """--basis auto with its relative target and at 40 dB against the default hsh3: basis, dB, bytes, build time."""
+    """--basis auto with its relative target and at 40 dB against hsh3: basis, dB, bytes, build time."""
     work = ctx.work
     rows = []
     for name, stack_dir, test_dir in held_out_cases(ctx, 3):
