@@ -61,6 +61,12 @@ def choose_basis(stack, target_db=None, mask=None, candidates=CANDIDATES):
     return next(n for n in candidates if scores[n] >= best - SLACK_DB), scores, samples
 
 
+def basis_loo_psnr(stack, basis, mask=None):
+    """Leave-one-out PSNR (dB) of one basis on the object, over the stack's sample."""
+    samples, stride = sample_stack(stack)
+    return round(loo_psnr(samples[:, sample_mask(samples, mask, stride)], basis, stack.lights), 2)
+
+
 def sample_stack(stack):
     """(N, h, w, C) float64 samples in [0, 1] on a regular grid of about SAMPLE pixels, and its stride."""
     stride = max(1, math.ceil(math.sqrt(stack.width * stack.height / SAMPLE)))

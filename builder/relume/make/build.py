@@ -26,7 +26,7 @@ from ..face.deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present,
 from ..face.manifest import MANIFEST, face_manifest, write_manifest
 from ..face.pyramid import Planes, build_levels, mask_levels
 from ..face.quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
-from ..fit.autobasis import BUILD_MARGIN_DB, RBF_BELOW_DB, SLACK_DB, choose_basis
+from ..fit.autobasis import BUILD_MARGIN_DB, RBF_BELOW_DB, SLACK_DB, basis_loo_psnr, choose_basis
 from ..fit.mask import auto_mask, file_mask
 from ..fit.pca import data_basis
 from ..fit.solve import LUMA, solver
@@ -135,7 +135,16 @@ def _fitted_rule(stack, given_mask, options):
             raise InputError(stack.lp_path, str(e))
         return basis, projection, {**(choice or {}), **record}
     basis = get_basis(name)
+    if choice is None and options.jpeg_quality is None:
+        choice = _quality_choice(stack, basis, given_mask)
     return basis, solver(basis.weights(stack.lights), basis.name), choice
+
+
+def _quality_choice(stack, basis, given_mask):
+    """For a named polynomial basis with no quality given: its leave-one-out
+    error, from which the build chooses the coarsest tiles that keep it."""
+    return {"requested": basis.name, "target": "relative",
+            "loo_psnr": {basis.name: basis_loo_psnr(stack, basis, given_mask)}}
 
 
 def _auto_choice(stack, given_mask, options):

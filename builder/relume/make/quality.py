@@ -64,17 +64,17 @@ def auto_quality(level, mask, scale, bias, basis, lights, choice, options, work)
     loo = choice["loo_psnr"][basis.name]
     fit_mse = 10 ** (-loo / 10)
     floor = loo - QUALITY_SLACK_DB if options.target_psnr is None else options.target_psnr + BUILD_MARGIN_DB
-    chosen, predicted = None, None
     full_chroma = options.jpeg_chroma == "4:4:4"
-    for quality in (options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality)):
+    tried = (options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality))
+    # coarsest first: most stacks take the first one tried, which saves the other encodings
+    for quality in reversed(tried):
         rms = jpeg_plane_rms(tiles, scale[:nrelight], bias[:nrelight], quality, work, full_chroma)
         tiles_db = relit_psnr(basis, lights, rms)
-        total = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
-        if chosen is not None and total < floor:
+        predicted = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
+        if predicted >= floor:
             break
-        chosen, predicted = quality, total
-    choice["jpeg_quality"], choice["predicted_psnr"] = chosen, round(predicted, 2)
-    return chosen
+    choice["jpeg_quality"], choice["predicted_psnr"] = quality, round(predicted, 2)
+    return quality
 
 
 def _sample_tiles(level, mask, size, count=4):
