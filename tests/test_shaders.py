@@ -33,7 +33,7 @@ def gl():
     ctx.release()
 
 
-@pytest.fixture(scope="module", params=["hsh3", "hsh4", "ptm", "lptm", "hsh1"])
+@pytest.fixture(scope="module", params=["hsh3", "hsh4", "ptm", "lptm", "hsh1", "rbf", "bln"])
 def face(request, small_stack, tmp_path_factory):
     out = tmp_path_factory.mktemp("parity") / f"{request.param}.face"
     build(str(small_stack), str(out), Options(basis=request.param, tile_size=32))

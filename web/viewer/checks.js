@@ -11,6 +11,11 @@
 export const MAX_SIDE = 2 ** 20; // px: a face past a million pixels a side is not a coin
 export const FORMATS = ['jpg', 'png', 'webp'];
 export const TERMS = { hsh1: 1, hsh2: 4, hsh3: 9, hsh4: 16, ptm: 6, lptm: 6 };
+// The data-driven bases, whose rule is a table in the manifest (tablerule.js).
+export const TABLE_RULES = ['rbf', 'bln'];
+const MAX_RELIGHT_IMAGES = 16; // the shader's MAX_IMAGES
+const MAX_NODES = 10000;
+const MAX_RESOLUTION = 64;
 const TILE_SIZE = [16, 4096];
 const MAX_OVERLAP = 16;
 const MAX_LEVELS = 32;
@@ -26,12 +31,14 @@ export function checkRelume(info, file = 'info.json') {
   const width = f.whole('width', info.width, 1, MAX_SIDE);
   const height = f.whole('height', info.height, 1, MAX_SIDE);
   f.oneOf('format', info.format, FORMATS);
-  const colorspace = f.oneOf('colorspace', info.colorspace, ['rgb', 'lrgb']);
+  const colorspace = f.oneOf('colorspace', info.colorspace, ['rgb', 'lrgb', 'mrgb']);
   const r = f.object('relume', info.relume);
-  const basis = f.oneOf('relume.basis', r.basis, Object.keys(TERMS));
-  const lrgb = basis === 'lptm';
-  if (lrgb !== (colorspace === 'lrgb')) f.fail('colorspace', `${lrgb ? 'lrgb' : 'rgb'} for basis ${basis}`, colorspace);
-  f.permutation('relume.storage', r.storage, TERMS[basis]);
+  const basis = f.oneOf('relume.basis', r.basis, [...Object.keys(TERMS), ...TABLE_RULES]);
+  const table = TABLE_RULES.includes(basis);
+  const wanted = basis === 'lptm' ? 'lrgb' : table ? 'mrgb' : 'rgb';
+  if (colorspace !== wanted) f.fail('colorspace', `${wanted} for basis ${basis}`, colorspace);
+  const terms = table ? f.whole('relume.terms', r.terms, 1, 3 * MAX_RELIGHT_IMAGES) : TERMS[basis];
+  f.permutation('relume.storage', r.storage, terms);
   f.number('relume.theta_max', r.theta_max, 0.01, Math.PI / 2);
   const tileSize = f.whole('relume.tile_size', r.tile_size, ...TILE_SIZE);
   f.whole('relume.overlap', r.overlap, 0, MAX_OVERLAP);
@@ -40,7 +47,8 @@ export function checkRelume(info, file = 'info.json') {
   f.object('relume.layers', r.layers);
   f.object('relume.layers.relight', r.layers.relight);
   for (const [name, layer] of Object.entries(r.layers)) checkLayer(f, `relume.layers.${name}`, layer);
-  const images = lrgb ? TERMS[basis] / 3 + 1 : TERMS[basis];
+  if (table) checkTableRule(f, 'relume.layers.relight.rule', r.layers.relight.rule, basis, terms);
+  const images = basis === 'lptm' ? terms / 3 + 1 : table ? Math.ceil(terms / 3) : terms;
   f.list('relume.layers.relight.images', r.layers.relight.images, images, images, `images for ${basis}`);
 }
 
@@ -105,6 +113,25 @@ function checkLayer(f, at, layer) {
   if (layer.constant !== undefined) {
     f.list(`${at}.constant`, layer.constant, 0, images.length, 'images');
     layer.constant.forEach((name, j) => f.oneOf(`${at}.constant[${j}]`, name, images, `one of ${at}.images`));
+  }
+}
+
+/** A data-driven rule: its table (nodes of terms + 1 RGB rows), and its nodes' lights (rbf) or grid (bln). */
+function checkTableRule(f, at, rule, basis, terms) {
+  f.object(at, rule);
+  f.oneOf(`${at}.name`, rule.name, [basis], `relume.basis (${basis})`);
+  const nodes = f.list(`${at}.table`, rule.table, 1, MAX_NODES, 'nodes');
+  nodes.forEach((node, m) => {
+    f.list(`${at}.table[${m}]`, node, terms + 1, terms + 1, `rows (a colour and ${terms} plane weights)`);
+    node.forEach((row, p) => f.numbers(`${at}.table[${m}][${p}]`, row, 3, 3, -MAX_COEFFICIENT, MAX_COEFFICIENT));
+  });
+  if (basis === 'rbf') {
+    f.number(`${at}.sigma`, rule.sigma, 1e-6, 10);
+    f.list(`${at}.lights`, rule.lights, nodes.length, nodes.length, 'lights (one per node)');
+    rule.lights.forEach((light, m) => f.numbers(`${at}.lights[${m}]`, light, 3, 3, -2, 2));
+  } else {
+    const resolution = f.whole(`${at}.resolution`, rule.resolution, 2, MAX_RESOLUTION);
+    if (nodes.length !== resolution ** 2) f.fail(`${at}.table`, `a list of ${resolution ** 2} nodes (resolution^2)`, nodes);
   }
 }
 

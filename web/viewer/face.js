@@ -7,12 +7,14 @@
 // lists the indices of the images that have tiles (the others carry nothing and
 // are constants: scale 0). A layer's `rule` says how a light becomes its value:
 // a basis name for the relightable layer (weights of that basis, summed over
-// its planes), null for a plain layer (normals, albedo: the dequantised
-// texel). Every field is checked first (checks.js). `revision`, when the
-// manifest has one, versions every tile URL (?v=): a server may cache tiles for
-// good, and a rebuilt face is never served stale.
+// its planes) or, for a data-driven basis (rbf, bln), its table (tablerule.js);
+// null for a plain layer (normals, albedo: the dequantised texel). Every field
+// is checked first (checks.js). `revision`, when the manifest has one,
+// versions every tile URL (?v=): a server may cache tiles for good, and a
+// rebuilt face is never served stale.
 
 import { checkOpenlime, checkRelume } from './checks.js';
+import { tableRule } from './tablerule.js';
 
 // OpenLIME's viewer clamps the HSH zenith at pi/2 - 0.15: its faces are shown so.
 export const OPENLIME_THETA_MAX = Math.PI / 2 - 0.15;
@@ -41,8 +43,10 @@ export function relumeFace(base, info, file = 'info.json') {
   for (const [name, spec] of Object.entries(r.layers)) {
     const constant = new Set(spec.constant ?? []);
     const stored = spec.images.flatMap((image, j) => (constant.has(image) ? [] : [j]));
-    // Relume's manifest: the relight layer's weights come from relume.basis; the other layers are plain.
-    const rule = name === 'relight' ? r.basis : null;
+    // Relume's manifest: the relight layer's weights come from relume.basis (a
+    // polynomial) or its rule's table (data-driven); the other layers are plain.
+    const table = typeof spec.rule === 'object' && spec.rule !== null;
+    const rule = name === 'relight' ? (table ? tableRule(spec.rule) : r.basis) : null;
     layers[name] = { rule, images: spec.images, scale: spec.scale, bias: spec.bias, stored };
   }
   const levels = r.levels.map((l) => level(l.level, l.width, l.height, r.tile_size, l.tiles));

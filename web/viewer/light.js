@@ -1,8 +1,11 @@
 // The light: basis weights for a light direction, and the per-image uniforms
 // the relight shader takes. The numbers follow builder/relume/core/bases.py (the
 // reference); tests/js/light.test.mjs checks them against its test vectors.
+// A data-driven rule (a table, rbf or bln) is evaluated in tablerule.js.
 //
 // Lights are unit vectors: x right, y up in the image, z toward the camera.
+
+import { tableUniforms } from './tablerule.js';
 
 /** Weights of every term of `basis` ('hsh1'..'hsh4', 'ptm', 'lptm') for one light. */
 export function basisWeights(basis, light, thetaMax) {
@@ -59,12 +62,14 @@ function legendre(l, m, x, sinX) {
 /**
  * Uniforms of the relight pass for one light.
  *
- * layer: {rule (its basis, as face.js gives it), scale, bias} per stored plane
- * (3 per image); face: {storage, colorspace, thetaMax}. Returns {matrices: Float32Array(9 * images), bias:
- * [r, g, b]}: output = sum_j M_j * texel_j + bias (texels in 0..1, M_j column-
- * major as GLSL wants), times the colour image for 'lrgb' (see colourUniforms).
+ * layer: {rule (its basis name, or a table rule object, as face.js gives it),
+ * scale, bias} per stored plane (3 per image); face: {storage, colorspace,
+ * thetaMax}. Returns {matrices: Float32Array(9 * images), bias: [r, g, b]}:
+ * output = sum_j M_j * texel_j + bias (texels in 0..1, M_j column-major as
+ * GLSL wants), times the colour image for 'lrgb' (see colourUniforms).
  */
 export function relightUniforms(face, layer, light) {
+  if (layer.rule && typeof layer.rule === 'object') return tableUniforms(layer, light);
   const w = basisWeights(layer.rule, light, face.thetaMax);
   const stored = face.storage.map((k) => w[k]);
   const images = layer.scale.length / 3;

@@ -147,13 +147,17 @@ def shade(texels, scale, bias, basis, light, theta_max):
     return out
 
 
+def made_up_layer(basis):
+    """(scale, bias) per stored plane of a made-up layer of ``basis``, for the test vectors."""
+    planes = 3 * basis.images
+    return 0.5 + 0.1 * np.arange(planes), -0.2 + 0.03 * np.arange(planes)
+
+
 def reference_uniforms():
     """Lights -> relight uniforms for every basis on a made-up layer, for the JS tests."""
     out = {"theta_max": THETA_MAX, "lights": vector_lights().round(12).tolist(), "bases": {}}
     for name, basis in BASES.items():
-        planes = 3 * basis.images
-        scale = 0.5 + 0.1 * np.arange(planes)
-        bias = -0.2 + 0.03 * np.arange(planes)
+        scale, bias = made_up_layer(basis)
         cases = [shader_uniforms(basis, scale, bias, light, THETA_MAX) for light in vector_lights()]
         out["bases"][name] = {
             "storage": list(basis.storage), "colorspace": basis.colorspace,

@@ -2,19 +2,23 @@
 JS tests and shader parity tests check the viewer against.
 
 ``python -m relume.face.vectors tests/vectors`` writes bases.json (light ->
-weights per basis), uniforms.json (light -> relight uniforms) and
-constants.json (the facts both sides state: clamps, storage orders, modes,
-the OpenLIME level rule); tests/test_bases.py fails when a committed file is stale.
+weights per basis), uniforms.json (light -> relight uniforms), tables.json
+(light -> node weights, constant colour and uniforms of made-up data-driven
+rules, rbf and bln, as their manifests hold them) and constants.json (the
+facts both sides state: clamps, storage orders, modes, the OpenLIME level
+rule); tests/test_bases.py fails when a committed file is stale.
 """
 
 import json
 import os
 import sys
 
-from ..core.bases import BASES, THETA_MAX, reference_vectors
-from .manifest import OPENLIME_THETA_MAX, openlime_levels
+import numpy as np
+
+from ..core.bases import BASES, THETA_MAX, TableBasis, reference_vectors, vector_lights
+from .manifest import OPENLIME_THETA_MAX, openlime_levels, rule_basis, rule_spec
 from .modes import MODES
-from .render import reference_uniforms
+from .render import made_up_layer, reference_uniforms, shader_uniforms
 
 # Sizes whose OpenLIME pyramids the JS level rule must reproduce: square,
 # wide, tall, smaller than a tile, an exact power of two, the shared sample's.
@@ -35,15 +39,62 @@ def constants():
     }
 
 
+def made_up_tables():
+    """{case: TableBasis} of small deterministic data-driven rules, read back
+    from their manifest form (so that both sides start from the same rounded
+    numbers): rbf over a 7-light dome with 4 planes (padded to 2 images),
+    smooth and narrow (the narrow one underflows at low lights unless the
+    distances are shifted), and bln on a 4 x 4 grid with 5 planes."""
+    rng = np.random.default_rng(7)
+    ring = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    dome = np.concatenate([[[0, 0, 1]], np.stack([0.55 * np.cos(ring), 0.55 * np.sin(ring), np.full(6, 0.835)], 1)])
+    dome /= np.linalg.norm(dome, axis=1, keepdims=True)
+
+    def table(nodes, planes):
+        return np.concatenate([rng.uniform(0, 1, (nodes, 1, 3)), rng.uniform(-1, 1, (nodes, planes, 3))], axis=1)
+
+    rbf = table(7, 4)
+    made = {"rbf": TableBasis("rbf", rbf, lights=dome, sigma=0.4),
+            "rbf-narrow": TableBasis("rbf", rbf, lights=dome, sigma=0.03),
+            "bln": TableBasis("bln", table(16, 5), resolution=4)}
+    return {name: rule_basis(json.loads(json.dumps(rule_spec(b)))) for name, b in made.items()}
+
+
+def table_lights():
+    """The test lights and three on the rim: two on the octahedral map's edges, one at its corner."""
+    rim = np.array([(1, 1, 0), (-1, 0, 0), (0, -1, 0)], np.float64)
+    lights = np.concatenate([vector_lights(), rim / np.linalg.norm(rim, axis=1, keepdims=True)])
+    return lights.round(12)
+
+
+def reference_tables():
+    """Lights -> node weights, constant colour and relight uniforms of every
+    ``made_up_tables`` rule on a made-up layer, for the JS tests."""
+    lights = table_lights()
+    out = {"lights": lights.tolist(), "cases": {}}
+    for name, basis in made_up_tables().items():
+        scale, bias = made_up_layer(basis)
+        uniforms = [shader_uniforms(basis, scale, bias, light, THETA_MAX) for light in lights]
+        out["cases"][name] = {
+            "rule": rule_spec(basis), "scale": scale.round(12).tolist(), "bias": bias.round(12).tolist(),
+            "node_weights": basis.node_weights(lights).round(12).tolist(),
+            "constant": basis.plane_offsets(lights).round(12).tolist(),
+            "matrices": [m.ravel().astype(float).round(6).tolist() for m, _ in uniforms],
+            "offsets": [b.astype(float).round(6).tolist() for _, b in uniforms],
+        }
+    return out
+
+
 def vectors():
     """{file name: content} of every committed vector file."""
-    return {"bases.json": reference_vectors(), "uniforms.json": reference_uniforms(), "constants.json": constants()}
+    return {"bases.json": reference_vectors(), "uniforms.json": reference_uniforms(), "tables.json": reference_tables(),
+            "constants.json": constants()}
 
 
 def write(folder):
     for name, content in vectors().items():
         with open(os.path.join(folder, name), "w") as f:
-            json.dump(content, f, indent=None if name == "uniforms.json" else 1)
+            json.dump(content, f, indent=None if name in ("uniforms.json", "tables.json") else 1)
             f.write("\n")
 
 
