@@ -72,6 +72,29 @@ test('a light set through the API draws what relume render draws', async (t) => 
   await context.close();
 });
 
+test('a data-driven face (rbf, bln) draws what relume render draws', async (t) => {
+  for (const basis of ['rbf', 'bln']) {
+    const table = join(work, `${basis}.face`);
+    relume('build', join(work, 'coin'), '--out', table, '--tile-size', TILE, '--basis', basis);
+    const tableServer = await serve(table);
+    try {
+      const { context, page, errors } = await openFacePage(browser, tableServer.url, { width: SIZE, height: SIZE });
+      assert.equal(await page.evaluate(() => window.viewer.face.layers.relight.rule.name), basis);
+      for (const light of [[0.5, 0.3, 0.81], [-0.7, -0.2, 0.69]]) {
+        await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
+        const { psnr, pixels } = await psnrAgainstRender(page, light, 'relight', { face: table, server: tableServer });
+        t.diagnostic(`${basis} light ${light}: ${psnr.toFixed(1)} dB over ${pixels} pixels`);
+        assert.ok(pixels > SIZE * SIZE * 0.9, `${pixels} pixels compared`);
+        assert.ok(psnr >= 45, `${basis}: PSNR ${psnr.toFixed(1)} dB for light ${light}`);
+      }
+      assert.deepEqual(errors, []);
+      await context.close();
+    } finally {
+      tableServer.stop();
+    }
+  }
+});
+
 test('images that carry nothing are neither stored nor fetched, and the face draws the same', async () => {
   const stack = join(work, 'still');
   relume('synth', stack, '--size', 64, '--lights', 16, '--test-lights', 1);
