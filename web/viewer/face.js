@@ -13,7 +13,7 @@
 // versions every tile URL (?v=): a server may cache tiles for good, and a
 // rebuilt face is never served stale.
 
-import { checkOpenlime, checkRelume } from './checks.js';
+import { TABLE_RULES, checkOpenlime, checkRelume } from './checks.js';
 import { tableRule } from './tablerule.js';
 
 // OpenLIME's viewer clamps the HSH zenith at pi/2 - 0.15: its faces are shown so.
@@ -45,7 +45,7 @@ export function relumeFace(base, info, file = 'info.json') {
     const stored = spec.images.flatMap((image, j) => (constant.has(image) ? [] : [j]));
     // Relume's manifest: the relight layer's weights come from relume.basis (a
     // polynomial) or its rule's table (data-driven); the other layers are plain.
-    const table = typeof spec.rule === 'object' && spec.rule !== null;
+    const table = TABLE_RULES.includes(r.basis); // its rule checked by checkRelume
     const rule = name === 'relight' ? (table ? tableRule(spec.rule) : r.basis) : null;
     layers[name] = { rule, images: spec.images, scale: spec.scale, bias: spec.bias, stored };
   }
