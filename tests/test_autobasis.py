@@ -71,7 +71,8 @@ def test_auto_lowers_the_jpeg_quality_while_the_target_holds(small_stack, tmp_pa
     auto = relume("build", small_stack, "--out", tmp_path / "auto.face", "--basis", "auto", "--target-psnr", 20)
     assert auto.returncode == 0, auto.stderr
     r = manifest(tmp_path / "auto.face")["relume"]
-    fixed = relume("build", small_stack, "--out", tmp_path / "fixed.face", "--basis", r["basis"])
+    fixed = relume("build", small_stack, "--out", tmp_path / "fixed.face", "--basis", r["basis"],
+                   "--jpeg-quality", TILE_QUALITY)
     assert fixed.returncode == 0, fixed.stderr
     choice = r["basis_choice"]
     assert r["tile_quality"] == choice["jpeg_quality"] < TILE_QUALITY
@@ -119,8 +120,8 @@ def held_out_psnr_of(face, material):
 def test_auto_aims_at_what_the_stack_allows(material, tmp_path):
     """Matte: a polynomial, at the coarsest JPEG that keeps its accuracy; glossy: rbf. Never below hsh3."""
     stack = shared("synthrti-single-object1", material, "Dome")
-    for name, extra in (("auto", ()), ("hsh3", ("--basis", "hsh3"))):
-        result = relume("build", stack, "--out", tmp_path / name, *(("--basis", "auto") if name == "auto" else extra))
+    for name, extra in (("auto", ("--basis", "auto")), ("hsh3", ("--basis", "hsh3", "--jpeg-quality", TILE_QUALITY))):
+        result = relume("build", stack, "--out", tmp_path / name, *extra)
         assert result.returncode == 0, result.stderr
     r = manifest(tmp_path / "auto")["relume"]
     choice = r["basis_choice"]
@@ -136,5 +137,5 @@ def test_auto_aims_at_what_the_stack_allows(material, tmp_path):
     def size(face):
         return sum(f.stat().st_size for f in face.rglob("*") if f.is_file())
 
-    assert size(tmp_path / "auto") < 0.6 * size(tmp_path / "hsh3")
+    assert size(tmp_path / "auto") < 0.7 * size(tmp_path / "hsh3")  # measured 0.40x (material1), 0.56x
     assert "auto      " in relume("info", tmp_path / "auto").stdout

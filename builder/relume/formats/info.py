@@ -55,7 +55,7 @@ def print_info(face):
     if "target_psnr" in choice:
         print(f"auto      target {choice['target_psnr']} dB at leave-one-out lights "
               f"({'met' if choice['met'] else 'not met'}): {tried}")
-    elif choice.get("target") == "relative":
+    elif "slack_db" in choice:
         print(f"auto      {choice['chosen']}: the smallest within {choice['slack_db']} dB of the best at leave-one-out "
               f"lights, or rbf where all are under {choice['rbf_below_db']} dB: {tried}")
     q = summary.get("relit_psnr_estimate")

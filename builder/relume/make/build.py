@@ -143,8 +143,7 @@ def _fitted_rule(stack, given_mask, options):
 def _quality_choice(stack, basis, given_mask):
     """For a named polynomial basis with no quality given: its leave-one-out
     error, from which the build chooses the coarsest tiles that keep it."""
-    return {"requested": basis.name, "target": "relative",
-            "loo_psnr": {basis.name: basis_loo_psnr(stack, basis, given_mask)}}
+    return {"requested": basis.name, "loo_psnr": {basis.name: basis_loo_psnr(stack, basis, given_mask)}}
 
 
 def _auto_choice(stack, given_mask, options):
