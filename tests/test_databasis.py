@@ -28,7 +28,8 @@ def faces(tmp_path_factory):
     out = {}
     for basis in ("rbf", "bln", "hsh3"):
         out[basis] = str(folder / basis)
-        build(stack, out[basis], Options(basis=basis))
+        # hsh3 at a fixed 98: chosen per face it drops to 75 here, where its error is the model's
+        build(stack, out[basis], Options(basis=basis, jpeg_quality=98 if basis == "hsh3" else None))
     return out
 
 
