@@ -103,7 +103,7 @@ test('images that carry nothing are neither stored nor fetched, and the face dra
     copyFileSync(join(stack, 'image001.png'), join(stack, name));
   }
   const still = join(work, 'still.face');
-  relume('build', stack, '--out', still, '--tile-size', TILE);
+  relume('build', stack, '--out', still, '--tile-size', TILE, '--basis', 'hsh3');
   const info = JSON.parse(readFileSync(join(still, 'info.json')));
   assert.deepEqual(info.relume.layers.relight.constant, Array.from({ length: 8 }, (_, j) => `plane_${j + 1}`));
   const stillServer = await serve(still);
