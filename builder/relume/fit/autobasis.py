@@ -38,27 +38,28 @@ SAMPLE = 2**14  # pixels
 
 
 def choose_basis(stack, target_db=None, mask=None, candidates=CANDIDATES):
-    """(basis name, {candidate: leave-one-out PSNR dB}, samples) for a stack.
+    """(basis name, {candidate: leave-one-out PSNR dB}, sample) for a stack.
 
     target_db None: the first candidate within SLACK_DB of the best, or
     'rbf' when the best is under RBF_BELOW_DB. Else the first candidate
     whose leave-one-out PSNR on the object reaches target + BUILD_MARGIN_DB,
     or the best one. ``mask``: (H, W) bool, or None for the automatic mask.
-    samples: the stack's sample (``sample_stack``), for ``pca.data_basis``.
+    sample: the stack's ``sample_stack`` (samples, stride), for ``pca.data_basis``.
     """
-    samples, stride = sample_stack(stack)
+    sample = sample_stack(stack)
+    samples, stride = sample
     inside = sample_mask(samples, mask, stride)
     scores = {}
     for name in candidates:
         scores[name] = round(loo_psnr(samples[:, inside], get_basis(name), stack.lights), 2)
         if target_db is not None and scores[name] >= target_db + BUILD_MARGIN_DB:
-            return name, scores, samples
+            return name, scores, sample
     best = max(scores.values())
     if target_db is not None:
-        return max(scores, key=scores.get), scores, samples
+        return max(scores, key=scores.get), scores, sample
     if best < RBF_BELOW_DB:
-        return "rbf", scores, samples
-    return next(n for n in candidates if scores[n] >= best - SLACK_DB), scores, samples
+        return "rbf", scores, sample
+    return next(n for n in candidates if scores[n] >= best - SLACK_DB), scores, sample
 
 
 def basis_loo_psnr(stack, basis, mask=None):

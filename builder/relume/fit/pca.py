@@ -19,7 +19,7 @@ import numpy as np
 
 from ..core.bases import TableBasis, octahedral_nodes, rbf_node_weights
 from ..core.imageio import decoded_type
-from .autobasis import sample_stack
+from .autobasis import sample_mask, sample_stack
 from .solve import CHUNK
 
 PLANES = (3, 6, 9, 12, 15, 18)  # candidates: whole RGB images
@@ -51,15 +51,16 @@ class Projection:
     warnings: tuple = ()
 
 
-def data_basis(stack, name="rbf", planes=None, samples=None):
+def data_basis(stack, name="rbf", planes=None, mask=None, sample=None):
     """(TableBasis, Projection, record for the manifest) of a stack.
 
     name: 'rbf' or 'bln'. planes: force that many components (one of
     PLANES), else the fewest that keep the sampled profiles to TRUNCATION_DB.
-    samples: the stack's ``sample_stack`` when already read.
+    mask: (H, W) bool of the object, or None for the automatic one (where
+    ``fit_psnr`` is measured). sample: the stack's ``sample_stack`` when already read.
     """
-    if samples is None:
-        samples = sample_stack(stack)[0]
+    samples, stride = sample if sample is not None else sample_stack(stack)
+    inside = sample_mask(samples, mask, stride).ravel()
     profiles = _profiles(samples)
     del samples
     mean = profiles.mean(axis=0)
@@ -72,13 +73,15 @@ def data_basis(stack, name="rbf", planes=None, samples=None):
     sigma = WIDTH * mean_spacing(lights)
     table = _table(mean, vectors[:, :count])
     if name == "bln":
-        nodes = octahedral_nodes(RESOLUTION)
-        basis = TableBasis("bln", np.einsum("gm,mpc->gpc", rbf_node_weights(lights, nodes, sigma), table),
-                           resolution=RESOLUTION)
+        to_grid = rbf_node_weights(lights, octahedral_nodes(RESOLUTION), sigma)  # (nodes, N)
+        basis = TableBasis("bln", np.einsum("gm,mpc->gpc", to_grid, table), resolution=RESOLUTION)
+        at_lights = basis.node_weights(lights) @ to_grid
     else:
         basis = TableBasis("rbf", table, lights=lights, sigma=sigma)
+        at_lights = basis.node_weights(lights)
     record = {"requested": name, "planes": count, "forced": planes is not None, "sigma": round(sigma, 6),
-              "projection_psnr": {str(p): round(v, 2) for p, v in scores.items()}}
+              "projection_psnr": {str(p): round(v, 2) for p, v in scores.items()},
+              "fit_psnr": round(fit_psnr(profiles[inside], at_lights, vectors[:, :count], mean), 2)}
     return basis, _projection(vectors[:, :count], mean, stack), record
 
 
@@ -100,6 +103,30 @@ def _projection(vectors, mean, stack):
     n = len(mean) // 3
     matrix = vectors.T.reshape(-1, n, 3).transpose(2, 0, 1) / peak  # (3, P, N)
     return Projection(np.ascontiguousarray(matrix, np.float32), (-vectors.T @ mean).astype(np.float32))
+
+
+def fit_psnr(profiles, weights, vectors, mean):
+    """PSNR (dB) of the face's own relighting at the captured lights over
+    (pixels, 3N) ``profiles``: each light's image from the table
+    interpolated at it, its own row among the others'. Unlike leaving the
+    light out (6.6-10 dB under the held-out lights on SynthRTI), this came
+    within -1.5 to +2.8 dB of them (SynthRTI materials 1, 2, 5, 6, 8 and a
+    synthetic coin), so it stands for the fit's error when the tiles'
+    quality is chosen.
+
+    The relit profile is A (Pi x + (I - Pi) mean), A the (N, N) ``weights``
+    that the rule gives each captured light over the captured lights (kron I3), Pi the projection on the components: its error is
+    M x + b with M = A Pi - I, b = A (I - Pi) mean, whose square summed
+    over pixels is tr(M S M') + 2 b'M s + n b'b from the profiles' moments.
+    """
+    n, dims = profiles.shape
+    second, first = profiles.T @ profiles, profiles.sum(axis=0)
+    a = np.kron(weights, np.eye(3))
+    pi = vectors @ vectors.T
+    m = a @ pi - np.eye(dims)
+    b = a @ (mean - pi @ mean)
+    sse = np.einsum("ij,jk,ik->", m, second, m) + 2 * b @ (m @ first) + n * b @ b
+    return -10 * math.log10(max(sse, 1e-20) / (n * dims))
 
 
 def mean_spacing(lights):

@@ -32,7 +32,7 @@ from ..fit.pca import data_basis
 from ..fit.solve import LUMA, solver
 from ..fit.stack import open_stack
 from ..formats import is_fitted, open_coefficients
-from .quality import CHROMA, auto_quality, relit_psnr, tile_chroma, tile_format, tile_quality
+from .quality import CHROMA, auto_quality, chooses_quality, relit_psnr, tile_chroma, tile_format, tile_quality
 from .sources import FittedSource, StackSource
 
 # Measured (relume bench --only auto): on every stack of the benchmark auto is
@@ -130,9 +130,10 @@ def _fitted_rule(stack, given_mask, options):
         name, choice, samples = _auto_choice(stack, given_mask, options)
     if name in TABLE_FAMILIES:
         try:
-            basis, projection, record = data_basis(stack, name, options.planes, samples)
+            basis, projection, record = data_basis(stack, name, options.planes, given_mask, samples)
         except ValueError as e:
             raise InputError(stack.lp_path, str(e))
+        record["quality"] = "given" if options.jpeg_quality and options.basis != "auto" else "chosen"
         return basis, projection, {**(choice or {}), **record}
     basis = get_basis(name)
     if choice is None and options.jpeg_quality is None:
@@ -204,7 +205,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     clock.lap("mask, quantisation ranges")
     levels = build_levels(planes, work)
     masks = mask_levels(mask)
-    if choice and basis.name in choice.get("loo_psnr", {}) and options.format == "jpg":
+    if options.format == "jpg" and chooses_quality(basis, choice):
         options = replace(options, jpeg_quality=auto_quality(levels[-1], masks[-1], scale, bias, basis,
                                                               source.lights, choice, options, work))
     clock.lap("pyramid")
@@ -352,7 +353,7 @@ def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, option
         "basis_choice": choice or {"requested": basis.name},
         "fit": fit,
         "quantisation": {"rms": [float(v) for v in rms],
-                         "relit_psnr_estimate": relit_psnr(basis, source.lights, rms[:nrelight])},
+                         "relit_psnr_estimate": relit_psnr(basis, source.lights, np.diag(rms[:nrelight] ** 2))},
         "stack": stack,
     }
     tiles = {"format": options.format, "size": options.tile_size, "overlap": OVERLAP,

@@ -21,10 +21,11 @@ CHROMA = ("auto", "4:4:4", "4:2:0")
 # the 0.3 dB bar against the float fit. An LRGB face keeps full chroma (its
 # channels are different terms: halving them cost up to 0.86 dB).
 TILE_QUALITY = 98
-# The data-driven bases' components take quality 95 with full chroma: against
-# 98 it cost 0.00-0.01 dB on SynthRTI material5 and 6 and 0.14-0.23 dB on a
-# 512 px synthetic coin, for 0.60-0.66x the relight bytes; 90 cost that coin
-# up to 0.67 dB, and halved chroma 1.3-2.3 dB.
+# The data-driven bases' components start from quality 95 with full chroma:
+# against 98 it cost 0.00-0.01 dB on SynthRTI material5 and 6 and 0.14-0.23
+# dB on a 512 px synthetic coin, for 0.60-0.66x the relight bytes, where
+# keeping within 0.1 dB of the fit would have taken 98 at 1.6x the bytes;
+# halved chroma cost that coin 1.3-2.3 dB.
 TABLE_QUALITY = 95
 # With a relative target, 'auto' lowers the JPEG quality while the relit
 # error it predicts stays within this of the fit's own.
@@ -55,21 +56,33 @@ def tile_format(basis, requested="auto"):
     return "webp" if basis.family == "hsh" and basis.terms >= 16 else "jpg"
 
 
+def chooses_quality(basis, choice):
+    """Whether a build chooses its JPEG quality from the error it predicts:
+    it knows the fit's own error (a polynomial's leave-one-out error, a
+    data-driven basis' ``fit_psnr``) and was not given a quality."""
+    if not choice:
+        return False
+    return basis.name in choice.get("loo_psnr", {}) or choice.get("quality") == "chosen"
+
+
 def auto_quality(level, mask, scale, bias, basis, lights, choice, options, work):
-    """The coarsest JPEG quality at which the relit error (the fit's, at
-    leave-one-out lights, plus the tiles') still meets the target, or with a
-    relative target stays within QUALITY_SLACK_DB of the fit's; noted in ``choice``."""
+    """The coarsest JPEG quality at which the relit error (the fit's own plus
+    the tiles') still meets the target, or with a relative target stays
+    within QUALITY_SLACK_DB of the fit's; noted in ``choice``. The fit's own
+    is a polynomial's leave-one-out error, or a data-driven basis' error at
+    the captured lights (``pca.fit_psnr``)."""
     nrelight = 3 * basis.images
     tiles = _sample_tiles(level, mask, options.tile_size)
-    loo = choice["loo_psnr"][basis.name]
-    fit_mse = 10 ** (-loo / 10)
-    floor = loo - QUALITY_SLACK_DB if options.target_psnr is None else options.target_psnr + BUILD_MARGIN_DB
+    table = basis.name not in choice.get("loo_psnr", {})
+    own = choice["fit_psnr"] if table else choice["loo_psnr"][basis.name]
+    fit_mse = 10 ** (-own / 10)
+    floor = own - QUALITY_SLACK_DB if options.target_psnr is None or table else options.target_psnr + BUILD_MARGIN_DB
     full_chroma = options.jpeg_chroma == "4:4:4"
     tried = (options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality))
     # coarsest first: most stacks take the first one tried, which saves the other encodings
     for quality in reversed(tried):
-        rms = jpeg_plane_rms(tiles, scale[:nrelight], bias[:nrelight], quality, work, full_chroma)
-        tiles_db = relit_psnr(basis, lights, rms)
+        error = jpeg_plane_error(tiles, scale[:nrelight], bias[:nrelight], quality, work, full_chroma)
+        tiles_db = relit_psnr(basis, lights, error)
         predicted = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
         if predicted >= floor:
             break
@@ -88,10 +101,12 @@ def _sample_tiles(level, mask, size, count=4):
     return out
 
 
-def jpeg_plane_rms(tiles, scale, bias, quality, work, full_chroma=True):
-    """(planes,) RMS error of each plane after 8-bit quantisation and JPEG at ``quality``
-    (with full chroma, or halved each way)."""
-    squared, count = np.zeros(len(scale)), 0
+def jpeg_plane_error(tiles, scale, bias, quality, work, full_chroma=True):
+    """(planes, planes) mean product of the planes' errors after 8-bit
+    quantisation and JPEG at ``quality`` (with full chroma, or halved each
+    way): its diagonal is each plane's squared RMS error; off it, how an
+    image's three planes err together (JPEG codes them through one luma)."""
+    squared, count = np.zeros((len(scale), len(scale))), 0
     path = os.path.join(work, "quality.jpg")
     for tile in tiles:
         values = tile[..., : len(scale)]
@@ -100,22 +115,22 @@ def jpeg_plane_rms(tiles, scale, bias, quality, work, full_chroma=True):
         for first in range(0, len(scale), 3):
             write_tile(path, data[..., first : first + 3], "jpg", quality, full_chroma)
             back[..., first : first + 3] = read_tile(path)
-        error = dequantise(back, scale, bias) - values
-        squared += (error.astype(np.float64) ** 2).sum(axis=(0, 1))
-        count += values.shape[0] * values.shape[1]
-    return np.sqrt(squared / max(count, 1))
+        error = (dequantise(back, scale, bias) - values).reshape(-1, len(scale)).astype(np.float64)
+        squared += error.T @ error
+        count += len(error)
+    return squared / max(count, 1)
 
 
-def relit_psnr(basis, lights, rms):
-    """Expected PSNR (dB, peak 1) of the 8-bit step at the captured lights.
+def relit_psnr(basis, lights, error):
+    """Expected PSNR (dB, peak 1) at the captured lights of plane errors
+    whose mean products are ``error`` (planes, planes; a diagonal when they
+    are independent).
 
-    The relit value is a weighted sum of planes, so independent plane errors
-    add in variance with the squared weights.
+    The relit value is a weighted sum of planes, so its error's variance is
+    w' E w for each light's weights w (LRGB: its luminance weights).
     """
     w = basis.plane_weights(lights)  # (N, 3, planes)
     if basis.colorspace == "lrgb":
-        var = (w[:, 0, 3:] ** 2) @ (rms[3:] ** 2)
-    else:
-        var = ((w**2) @ (rms**2)).mean(axis=1)
-    mse = float(np.mean(var))
+        w, error = w[:, :1, 3:], error[3:, 3:]
+    mse = float(np.einsum("ncp,pq,ncq->", w, error, w) / (w.shape[0] * w.shape[1]))
     return round(-10 * math.log10(mse), 2) if mse > 0 else None
