@@ -146,3 +146,20 @@ def test_a_grey_stack_builds_an_rbf_face(tmp_path):
     rgb = render_float(face, np.array([0.0, 0.0, 1.0]))[0]
     assert np.abs(rgb[..., 0] - rgb[..., 1]).max() < 0.02  # grey stays grey
     assert rgb.max() > 0.1
+
+
+def test_rbf_chooses_its_jpeg_quality_from_its_own_error(faces, tmp_path):
+    """Coarser tiles where the fit's error leaves room for them, for the same held-out accuracy."""
+    root = shared(*MATERIAL)
+    fixed = str(tmp_path / "q95")
+    build(f"{root}/Dome", fixed, Options(basis="rbf", jpeg_quality=95))
+    chosen = read_face(faces["rbf"])
+    r = chosen.info["relume"]
+    assert r["basis_choice"]["quality"] == "chosen" and r["tile_quality"] < 95
+    assert read_face(fixed).info["relume"]["tile_quality"] == 95
+    assert r["basis_choice"]["predicted_psnr"] >= r["basis_choice"]["fit_psnr"] - 0.1
+    lights, truth = held_out(f"{root}/Test")
+    score = {f: held_out_psnr(lambda l: render_float(read_face(f), l)[0], lights, truth, None)
+             for f in (faces["rbf"], fixed)}
+    assert score[faces["rbf"]] > score[fixed] - 0.15  # measured 0.01 dB
+    assert disk_bytes(faces["rbf"]) < 0.8 * disk_bytes(fixed)  # measured 0.58x

@@ -136,7 +136,7 @@ def _fitted_rule(stack, given_mask, options):
         record["quality"] = "given" if options.jpeg_quality and options.basis != "auto" else "chosen"
         return basis, projection, {**(choice or {}), **record}
     basis = get_basis(name)
-    if choice is None and options.jpeg_quality is None:
+    if choice is None and options.jpeg_quality is None and tile_format(basis, options.format) == "jpg":
         choice = _quality_choice(stack, basis, given_mask)
     return basis, solver(basis.weights(stack.lights), basis.name), choice
 
