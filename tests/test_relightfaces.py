@@ -168,20 +168,29 @@ def deep_zoom_copy(source, target):
                                                'Overlap="0" TileSize="256"><Size Width="1024" Height="1024"/></Image>\n')
 
 
-def test_an_rbf_face_in_deep_zoom_relights_as_openlime_evaluates_it(tmp_path):
-    """No sample holds an rbf face: this one takes the bln sample's planes, and
-    for table the bilinear table evaluated at the 49 capture lights."""
-    source = shared("openlime-bln-sample")
+def rbf_face(source, target):
+    """A Relight-style rbf face in Deep Zoom at ``target`` (a new folder) from
+    the bln sample at ``source``: its planes, and for table the bilinear table
+    evaluated at its capture lights. Returns its manifest (the browser tests make it too)."""
     info = json.load(open(os.path.join(source, "info.json")))
     lights = np.array(info["lights"]).reshape(-1, 3)
-    table = np.stack([light_weights(info, lx, ly) for lx, ly, _ in lights], axis=1)  # (19, 49, 3)
+    table = np.stack([light_weights(info, lx, ly) for lx, ly, _ in lights], axis=1)  # (19, lights, 3)
     rng = np.array(info["materials"][0]["range"])
     data = np.concatenate([table[:1] * 255, table[1:] * rng[:, None, None] + 127])
     rbf = {**info, "type": "rbf", "sigma": 0.25, "basis": np.clip(np.rint(data), 0, 255).astype(int).ravel().tolist()}
     del rbf["resolution"]
+    deep_zoom_copy(source, target)
+    (target / "info.json").write_text(json.dumps(rbf))
+    return rbf
+
+
+def test_an_rbf_face_in_deep_zoom_relights_as_openlime_evaluates_it(tmp_path):
+    """No sample holds an rbf face: this one takes the bln sample's planes, and
+    for table the bilinear table evaluated at its capture lights (``rbf_face``)."""
+    source = shared("openlime-bln-sample")
+    info = json.load(open(os.path.join(source, "info.json")))
     face = tmp_path / "rbf"
-    deep_zoom_copy(source, face)
-    (face / "info.json").write_text(json.dumps(rbf))
+    rbf = rbf_face(source, face)
     r = planes_of(source, info, 2)
     for x, y in LIGHTS:
         relit = relume_relit(tmp_path, face, x, y, 2)

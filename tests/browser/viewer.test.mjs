@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { copyFileSync, existsSync, readFileSync, readdirSync, rmSync, unlinkSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
-import { ROOT, canvasPixels, launch, openFacePage, relume, serve, tempDir } from './harness.mjs';
+import { canvasPixels, launch, openFacePage, relume, serve, tempDir } from './harness.mjs';
 
 const SIZE = 256;
 const TILE = 32;
@@ -368,31 +368,4 @@ test('a drag that starts on an overlay moves the light; a double tap zooms in', 
   const view = await page.evaluate(() => window.viewer.view);
   assert.ok(Math.abs(view.zoom - 2) < 1e-9, `zoom ${view.zoom}`);
   await context.close();
-});
-
-test('the Relight/OpenLIME sample opens and draws what relume render draws', { skip: !existsSync(join(ROOT, '../shared/data/openlime-hsh-sample')) && 'shared test data not present' }, async () => {
-  const sample = join(ROOT, '../shared/data/openlime-hsh-sample');
-  const sampleServer = await serve(sample);
-  try {
-    const { context, page, errors } = await openFacePage(browser, sampleServer.url, { width: 1024, height: 1024 });
-    const light = [0.3, -0.4, 0.866];
-    await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
-    const reference = join(work, 'openlime.png');
-    relume('render', sample, '--light', ...light, '-o', reference);
-    const ours = await canvasPixels(page);
-    const theirs = await page.evaluate(async (bytes) => {
-      const bitmap = await createImageBitmap(new Blob([new Uint8Array(bytes)]), { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
-      const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-      canvas.getContext('2d').drawImage(bitmap, 0, 0);
-      return Array.from(canvas.getContext('2d').getImageData(0, 0, bitmap.width, bitmap.height).data);
-    }, Array.from(readFileSync(reference)));
-    let sum = 0;
-    for (let i = 0; i < theirs.length; i += 4) for (let c = 0; c < 3; c++) sum += (ours.data[i + c] - theirs[i + c]) ** 2;
-    const psnr = 10 * Math.log10((255 * 255) / (sum / ((theirs.length / 4) * 3)));
-    assert.ok(psnr >= 45, `PSNR ${psnr.toFixed(1)} dB`);
-    assert.deepEqual(errors, []);
-    await context.close();
-  } finally {
-    sampleServer.stop();
-  }
 });

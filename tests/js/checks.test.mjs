@@ -109,7 +109,7 @@ test('a Relight/OpenLIME manifest and its Deep Zoom descriptor are checked too',
   assert.equal(openlimeFace('/f/', sample(), dzi()).levels.length, 3);
   const cases = [
     [broken('nplanes', 26, sample()), dzi(), /info\.json: nplanes must be one of 3, 12, 27, 48, got 26$/],
-    [broken('type', 'rbf', sample()), dzi(), /type must be one of hsh, ptm, got "rbf"/],
+    [broken('type', 'rti', sample()), dzi(), /type must be one of hsh, ptm, rbf, bilinear, got "rti"/],
     [broken('materials', undefined, sample()), dzi(), /materials must be a list of at least 1 materials, got nothing/],
     [broken('materials[0].bias', [0], sample()), dzi(), /materials\[0\]\.bias must be a list of at least 27 numbers/],
     [broken('materials[0].scale[3]', 'NaN', sample()), dzi(), /materials\[0\]\.scale\[3\] must be a number/],

@@ -13,6 +13,8 @@ export const FORMATS = ['jpg', 'png', 'webp'];
 export const TERMS = { hsh1: 1, hsh2: 4, hsh3: 9, hsh4: 16, ptm: 6, lptm: 6 };
 // The data-driven bases, whose rule is a table in the manifest (tablerule.js).
 export const TABLE_RULES = ['rbf', 'bln'];
+// Their types in a Relight/OpenLIME manifest (its table at the top level: relighttable.js).
+const RELIGHT_TABLES = ['rbf', 'bilinear'];
 const MAX_RELIGHT_IMAGES = 16; // the shader's MAX_IMAGES
 const MAX_NODES = 10000;
 const MAX_RESOLUTION = 64;
@@ -58,24 +60,54 @@ export function checkOpenlime(info, dzi, file = 'info.json', dziFile = 'plane_0.
   f.object('the manifest', info);
   const width = f.whole('width', info.width, 1, MAX_SIDE);
   const height = f.whole('height', info.height, 1, MAX_SIDE);
-  const type = f.oneOf('type', info.type, ['hsh', 'ptm']);
-  const colorspace = f.oneOf('colorspace', info.colorspace ?? 'rgb', type === 'ptm' ? ['rgb', 'lrgb'] : ['rgb']);
+  const type = f.oneOf('type', info.type, ['hsh', 'ptm', ...RELIGHT_TABLES]);
+  const table = RELIGHT_TABLES.includes(type);
+  const colorspaces = table ? ['mrgb', 'mycc'] : type === 'ptm' ? ['rgb', 'lrgb'] : ['rgb'];
+  const colorspace = f.oneOf('colorspace', info.colorspace ?? 'rgb', colorspaces);
   const planes = type === 'hsh' ? [3, 12, 27, 48] : [colorspace === 'lrgb' ? 9 : 18];
-  const nplanes = f.oneOf('nplanes', info.nplanes, planes);
+  const nplanes = table ? relightPlanes(f, info, colorspace) : f.oneOf('nplanes', info.nplanes, planes);
   if (info.format !== undefined) f.oneOf('format', info.format, FORMATS);
   f.list('materials', info.materials, 1, Infinity, 'materials');
   const material = f.object('materials[0]', info.materials[0]);
   for (const key of ['scale', 'bias']) f.numbers(`materials[0].${key}`, material[key], nplanes, Infinity, -MAX_COEFFICIENT, MAX_COEFFICIENT);
-  if (info.lights !== undefined) {
-    const lights = f.numbers('lights', info.lights, 3, 3 * 10000, -2, 2); // unit vectors, give or take rounding
+  if (info.lights !== undefined || type === 'rbf') {
+    const lights = f.numbers('lights', info.lights, 3, 3 * MAX_NODES, -2, 2); // unit vectors, give or take rounding
     if (lights.length % 3) f.fail('lights', 'x, y, z for each light (a multiple of 3 numbers)', lights);
   }
+  if (table) checkRelightTable(f, info, type, nplanes);
   const d = new Fields(dziFile);
   d.whole('TileSize', dzi.tileSize, ...TILE_SIZE);
   d.whole('Overlap', dzi.overlap, 0, MAX_OVERLAP);
   d.oneOf('Width', dzi.width, [width], `${file}'s width`);
   d.oneOf('Height', dzi.height, [height], `${file}'s height`);
   d.oneOf('Format', info.format ?? dzi.format, FORMATS);
+}
+
+/** nplanes of a Relight data-driven face: the sum of its yccplanes (mycc), or its nplanes (mrgb). */
+function relightPlanes(f, info, colorspace) {
+  const most = 3 * MAX_RELIGHT_IMAGES;
+  if (colorspace === 'mrgb') return f.whole('nplanes', info.nplanes, 1, most);
+  f.list('yccplanes', info.yccplanes, 3, 3, 'plane counts (Y, C1, C2)');
+  info.yccplanes.forEach((n, k) => f.whole(`yccplanes[${k}]`, n, 0, most));
+  const sum = info.yccplanes.reduce((a, b) => a + b, 0);
+  if (sum < 1 || sum > most) f.fail('yccplanes', `counts that sum to 1 to ${most}`, info.yccplanes);
+  return sum;
+}
+
+/** The table of a Relight data-driven face: its nodes (lights and sigma, or a grid), ranges and basis bytes. */
+function checkRelightTable(f, info, type, nplanes) {
+  let nodes;
+  if (type === 'rbf') {
+    nodes = info.lights.length / 3;
+    f.number('sigma', info.sigma, 1e-6, 10);
+  } else {
+    nodes = f.whole('resolution', info.resolution, 2, MAX_RESOLUTION) ** 2;
+  }
+  const range = f.numbers('materials[0].range', info.materials[0].range, nplanes, Infinity, -MAX_COEFFICIENT, MAX_COEFFICIENT);
+  range.slice(0, nplanes).forEach((v, p) => { if (v === 0) f.fail(`materials[0].range[${p}]`, 'a non-zero number', v); });
+  const size = (nplanes + 1) * nodes * 3;
+  f.list('basis', info.basis, size, size, `bytes (${nplanes} planes and the mean, ${nodes} nodes, RGB)`);
+  info.basis.forEach((v, i) => { if (!Number.isInteger(v) || v < 0 || v > 255) f.fail(`basis[${i}]`, 'a whole number from 0 to 255', v); });
 }
 
 function checkLevels(f, levels, width, height, tileSize) {

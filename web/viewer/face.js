@@ -1,5 +1,6 @@
 // A face: its manifest (Relume's info.json or a Relight/OpenLIME one) read
-// into one model in Relume's conventions, as builder/relume/face/manifest.py does.
+// into one model in Relume's conventions, as builder/relume/face/manifest.py does
+// (a Relight data-driven face's table as relighttable.js reads it).
 //
 // Model: {base, width, height, basis, storage, colorspace, thetaMax, tileSize,
 // overlap, format, levels (coarse first), layers: {name: {rule, images, scale,
@@ -14,6 +15,7 @@
 // rebuilt face is never served stale.
 
 import { TABLE_RULES, checkOpenlime, checkRelume } from './checks.js';
+import { relightPlanes, relightRuleSpec } from './relighttable.js';
 import { tableRule } from './tablerule.js';
 
 // OpenLIME's viewer clamps the HSH zenith at pi/2 - 0.15: its faces are shown so.
@@ -59,20 +61,24 @@ export function relumeFace(base, info, file = 'info.json') {
 
 export function openlimeFace(base, info, dzi, file = 'info.json') {
   checkOpenlime(info, dzi, file);
-  const nplanes = info.nplanes;
+  const nplanes = relightPlanes(info);
   const basis = openlimeBasis(info);
+  // a data-driven basis (rbf, bln) weighs its planes one by one through its table; the last image's spare channels hold nothing
+  const table = TABLE_RULES.includes(basis);
+  const storage = table ? range(nplanes) : basis.startsWith('hsh') ? range(nplanes / 3) : PTM_STORAGE;
   const { scale: s, bias: b } = info.materials[0];
   const images = Array.from({ length: Math.ceil(nplanes / 3) }, (_, j) => `plane_${j}`);
-  const scale = s.slice(0, nplanes);
-  const bias = b.slice(0, nplanes).map((v, p) => -v * s[p]);
+  const spare = new Array(3 * images.length - nplanes).fill(0);
+  const scale = [...s.slice(0, nplanes), ...spare];
+  const bias = [...b.slice(0, nplanes).map((v, p) => -v * s[p]), ...spare];
   const levels = openlimeLevels(info.width, info.height, dzi.tileSize)
     .map(([width, height], n) => level(n, width, height, dzi.tileSize, null));
   return {
     base, width: info.width, height: info.height, format: info.format ?? dzi.format,
-    basis, storage: basis.startsWith('hsh') ? range(nplanes / 3) : PTM_STORAGE,
+    basis, storage,
     colorspace: info.colorspace ?? 'rgb', thetaMax: OPENLIME_THETA_MAX,
     tileSize: dzi.tileSize, overlap: dzi.overlap, levels,
-    layers: { relight: { rule: basis, images, scale, bias, stored: range(images.length) } },
+    layers: { relight: { rule: table ? tableRule(relightRuleSpec(info)) : basis, images, scale, bias, stored: range(images.length) } },
   };
 }
 
@@ -94,6 +100,8 @@ function openlimeBasis(info) {
   const colorspace = info.colorspace ?? 'rgb';
   if (info.type === 'hsh' && colorspace === 'rgb') return `hsh${Math.round(Math.sqrt(info.nplanes / 3))}`;
   if (info.type === 'ptm') return colorspace === 'lrgb' ? 'lptm' : 'ptm';
+  if (info.type === 'rbf') return 'rbf';
+  if (info.type === 'bilinear') return 'bln';
   throw new Error(`type ${info.type} with colorspace ${colorspace} is not supported`);
 }
 

@@ -4,7 +4,10 @@ JS tests and shader parity tests check the viewer against.
 ``python -m relume.face.vectors tests/vectors`` writes bases.json (light ->
 weights per basis), uniforms.json (light -> relight uniforms), tables.json
 (light -> node weights, constant colour and uniforms of made-up data-driven
-rules, rbf and bln, as their manifests hold them) and constants.json (the
+rules, rbf and bln, as their manifests hold them), relight.json (made-up
+Relight-style manifests of data-driven faces, rbf and bilinear, mrgb and mycc,
+with the RGB table relighttable.py reads from them and the uniforms it gives)
+and constants.json (the
 facts both sides state: clamps, storage orders, modes, the OpenLIME level
 rule); tests/test_bases.py fails when a committed file is stale.
 """
@@ -16,7 +19,7 @@ import sys
 import numpy as np
 
 from ..core.bases import BASES, THETA_MAX, TableBasis, reference_vectors, vector_lights
-from .manifest import OPENLIME_THETA_MAX, openlime_levels, rule_basis, rule_spec
+from .manifest import OPENLIME_THETA_MAX, openlime_layer, openlime_levels, rule_basis, rule_spec
 from .modes import MODES
 from .render import made_up_layer, reference_uniforms, shader_uniforms
 
@@ -85,16 +88,57 @@ def reference_tables():
     return out
 
 
+def made_up_relight():
+    """{case: manifest} of small Relight-style data-driven faces (top-level
+    fields only, basis bytes as Relight writes them): rbf over a 7-light dome
+    in mrgb (4 planes, padded to 2 images) and in mycc, bilinear on a 3 x 3 grid
+    in mycc with yccplanes [2, 2, 3], whose third image is past the split
+    (luminance only) and whose last plane pads it."""
+    rng = np.random.default_rng(11)
+    ring = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    dome = np.concatenate([[[0, 0, 1]], np.stack([0.55 * np.cos(ring), 0.55 * np.sin(ring), np.full(6, 0.835)], 1)])
+    dome = (dome / np.linalg.norm(dome, axis=1, keepdims=True)).round(6)
+
+    def face(kind, colorspace, planes, nodes, **fields):
+        material = {"range": rng.uniform(100, 800, planes).round(3).tolist(),
+                    "scale": rng.uniform(1, 7, planes).round(5).tolist(),
+                    "bias": rng.uniform(0.1, 0.6, planes).round(6).tolist()}
+        return {"width": 300, "height": 200, "format": "jpg", "type": kind, "colorspace": colorspace,
+                **fields, "materials": [material],
+                "basis": rng.integers(0, 256, (planes + 1) * nodes * 3).tolist()}
+
+    return {"rbf-mrgb": face("rbf", "mrgb", 4, 7, nplanes=4, sigma=0.4, lights=dome.ravel().tolist()),
+            "rbf-mycc": face("rbf", "mycc", 6, 7, yccplanes=[4, 1, 1], sigma=0.3, lights=dome.ravel().tolist()),
+            "bilinear-mycc": face("bilinear", "mycc", 7, 9, yccplanes=[2, 2, 3], resolution=3)}
+
+
+def reference_relight():
+    """Lights -> relight uniforms of every ``made_up_relight`` face, with the
+    RGB table relighttable.py reads and the layer manifest.py makes of it."""
+    lights = table_lights()
+    out = {"lights": lights.tolist(), "cases": {}}
+    for name, info in made_up_relight().items():
+        basis, layer = openlime_layer(info)
+        uniforms = [shader_uniforms(basis, layer.scale, layer.bias, light, THETA_MAX) for light in lights]
+        out["cases"][name] = {
+            "info": info, "table": basis.table.round(12).tolist(),
+            "scale": layer.scale.round(12).tolist(), "bias": layer.bias.round(12).tolist(),
+            "matrices": [m.ravel().astype(float).round(6).tolist() for m, _ in uniforms],
+            "offsets": [b.astype(float).round(6).tolist() for _, b in uniforms],
+        }
+    return out
+
+
 def vectors():
     """{file name: content} of every committed vector file."""
     return {"bases.json": reference_vectors(), "uniforms.json": reference_uniforms(), "tables.json": reference_tables(),
-            "constants.json": constants()}
+            "relight.json": reference_relight(), "constants.json": constants()}
 
 
 def write(folder):
     for name, content in vectors().items():
         with open(os.path.join(folder, name), "w") as f:
-            json.dump(content, f, indent=None if name in ("uniforms.json", "tables.json") else 1)
+            json.dump(content, f, indent=None if name in ("uniforms.json", "tables.json", "relight.json") else 1)
             f.write("\n")
 
 

@@ -1,0 +1,94 @@
+// Faces written by Relight/OpenLIME in Debian's Chromium draw what `relume
+// render` draws of them: the shared HSH sample, and a Relight-style rbf face in
+// Deep Zoom (tests/test_relightfaces.py's rbf_face, made from the bln sample's planes).
+
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { existsSync, readFileSync, rmSync } from 'node:fs';
+import { join } from 'node:path';
+
+import { PYTHON, ROOT, canvasPixels, launch, openFacePage, relume, serve, tempDir } from './harness.mjs';
+
+const HSH = join(ROOT, '../shared/data/openlime-hsh-sample');
+const BLN = join(ROOT, '../shared/data/openlime-bln-sample');
+const skip = !(existsSync(HSH) && existsSync(BLN)) && 'shared test data not present';
+let work;
+let browser;
+
+before(async () => {
+  if (skip) return;
+  work = tempDir('relume-openlime-');
+  browser = await launch();
+});
+
+after(async () => {
+  await browser?.close();
+  if (work) rmSync(work, { recursive: true, force: true });
+});
+
+/** tests/test_relightfaces.py's rbf_face(source, target): a Relight-style rbf face in Deep Zoom. */
+function rbfFace(target) {
+  const made = spawnSync(PYTHON, ['-c',
+    'import sys, pathlib; sys.path.insert(0, "tests"); from test_relightfaces import rbf_face; '
+    + 'rbf_face(sys.argv[1], pathlib.Path(sys.argv[2]))', BLN, target], { cwd: ROOT, encoding: 'utf8' });
+  if (made.status !== 0) throw new Error(made.stderr);
+}
+
+/** PSNR (dB) of the canvas against a PNG `relume render` wrote, over every pixel. */
+async function psnrAgainst(page, png) {
+  const ours = await canvasPixels(page);
+  const theirs = await page.evaluate(async (bytes) => {
+    const bitmap = await createImageBitmap(new Blob([new Uint8Array(bytes)]), { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
+    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+    canvas.getContext('2d').drawImage(bitmap, 0, 0);
+    return Array.from(canvas.getContext('2d').getImageData(0, 0, bitmap.width, bitmap.height).data);
+  }, Array.from(readFileSync(png)));
+  assert.equal(theirs.length, ours.data.length, 'canvas and render differ in size');
+  let sum = 0;
+  for (let i = 0; i < theirs.length; i += 4) for (let c = 0; c < 3; c++) sum += (ours.data[i + c] - theirs[i + c]) ** 2;
+  const mse = sum / ((theirs.length / 4) * 3);
+  return mse === 0 ? Infinity : 10 * Math.log10((255 * 255) / mse);
+}
+
+test('the Relight/OpenLIME sample opens and draws what relume render draws', { skip }, async (t) => {
+  const server = await serve(HSH);
+  try {
+    const { context, page, errors } = await openFacePage(browser, server.url, { width: 1024, height: 1024 });
+    const light = [0.3, -0.4, 0.866];
+    await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
+    const reference = join(work, 'hsh.png');
+    relume('render', HSH, '--light', ...light, '-o', reference);
+    const psnr = await psnrAgainst(page, reference);
+    t.diagnostic(`hsh light ${light}: ${psnr.toFixed(1)} dB`);
+    assert.ok(psnr >= 45, `PSNR ${psnr.toFixed(1)} dB`);
+    assert.deepEqual(errors, []);
+    await context.close();
+  } finally {
+    server.stop();
+  }
+});
+
+test('a Relight rbf face in Deep Zoom opens and draws what relume render draws', { skip }, async (t) => {
+  const face = join(work, 'rbf');
+  rbfFace(face);
+  const server = await serve(face);
+  try {
+    const { context, page, errors, requests } = await openFacePage(browser, server.url, { width: 1024, height: 1024 });
+    const rule = await page.evaluate(() => ({ name: window.viewer.face.layers.relight.rule.name, nodes: window.viewer.face.layers.relight.rule.nodes }));
+    assert.deepEqual(rule, { name: 'rbf', nodes: 116 });
+    for (const light of [[0.55, -0.15, 0.821], [-0.2, 0.6, 0.775]]) {
+      await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
+      const reference = join(work, 'reference.png');
+      relume('render', face, '--light', ...light, '-o', reference);
+      const psnr = await psnrAgainst(page, reference);
+      t.diagnostic(`rbf light ${light}: ${psnr.toFixed(1)} dB`);
+      assert.ok(psnr >= 45, `PSNR ${psnr.toFixed(1)} dB for light ${light}`);
+    }
+    assert.ok(requests.some((u) => /plane_5_files\/2\/3_3\.jpg$/.test(u)), 'the finest tiles of the last plane were not fetched');
+    assert.deepEqual(errors, []);
+    await context.close();
+  } finally {
+    server.stop();
+  }
+});
