@@ -1,11 +1,12 @@
 // Faces written by Relight/OpenLIME in Debian's Chromium draw what `relume
 // render` draws of them: the shared HSH sample, and a Relight-style rbf face in
-// Deep Zoom (tests/test_relightfaces.py's rbf_face, made from the bln sample's planes).
+// Deep Zoom (tests/test_relightfaces.py's rbf_face, made from the bln sample's planes),
+// and the bln and ybln samples in Relight's tarzoom layout (tiles as HTTP ranges of a .tzb).
 
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { existsSync, readFileSync, rmSync } from 'node:fs';
+import { existsSync, readFileSync, rmSync, statSync } from 'node:fs';
 import { join } from 'node:path';
 
 import { PYTHON, ROOT, canvasPixels, launch, openFacePage, relume, serve, tempDir } from './harness.mjs';
@@ -92,3 +93,32 @@ test('a Relight rbf face in Deep Zoom opens and draws what relume render draws',
     server.stop();
   }
 });
+
+for (const [name, data] of [['bilinear mrgb', 'plane_0.tzb'], ['bilinear mycc', 'planes.tzb']]) {
+  const sample = join(ROOT, `../shared/data/openlime-${name.endsWith('mycc') ? 'y' : ''}bln-sample`);
+  test(`a Relight ${name} face in tarzoom draws its coarsest level as relume render does`, { skip }, async (t) => {
+    const server = await serve(sample);
+    try {
+      // 256 px: the face fits the canvas at its coarsest level (256 x 256), one texel a pixel
+      const { context, page, errors, requests } = await openFacePage(browser, server.url, { width: 256, height: 256 });
+      const light = [0.3, -0.4, 0.866];
+      await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
+      const reference = join(work, 'tarzoom.png');
+      relume('render', sample, '--light', ...light, '--level', 0, '-o', reference);
+      const psnr = await psnrAgainst(page, reference);
+      t.diagnostic(`${name} light ${light}: ${psnr.toFixed(1)} dB`);
+      assert.ok(psnr >= 45, `PSNR ${psnr.toFixed(1)} dB`);
+      assert.ok(requests.some((u) => u.endsWith(data)), `no range of ${data} was fetched`);
+      // each tile came as its own range (206), not as the whole file
+      const sizes = await page.evaluate((file) => performance.getEntriesByType('resource')
+        .filter((e) => e.name.split('#')[0].endsWith(file)).map((e) => e.encodedBodySize), data);
+      const whole = statSync(join(sample, data)).size;
+      assert.ok(sizes.length > 0 && sizes.every((n) => n > 0 && n < whole / 4), `${data} bodies ${sizes} of ${whole} bytes`);
+      assert.ok(!requests.some((u) => /_files\//.test(u)), 'a Deep Zoom tile was asked for');
+      assert.deepEqual(errors, []);
+      await context.close();
+    } finally {
+      server.stop();
+    }
+  });
+}

@@ -75,6 +75,7 @@ export function checkOpenlime(info, dzi, file = 'info.json', dziFile = 'plane_0.
     if (lights.length % 3) f.fail('lights', 'x, y, z for each light (a multiple of 3 numbers)', lights);
   }
   if (table) checkRelightTable(f, info, type, nplanes);
+  if (!dzi) return; // its tiles' layout is checked once read (a tarzoom face's: checkTarzoom)
   const d = new Fields(dziFile);
   d.whole('TileSize', dzi.tileSize, ...TILE_SIZE);
   d.whole('Overlap', dzi.overlap, 0, MAX_OVERLAP);
@@ -108,6 +109,28 @@ function checkRelightTable(f, info, type, nplanes) {
   const size = (nplanes + 1) * nodes * 3;
   f.list('basis', info.basis, size, size, `bytes (${nplanes} planes and the mean, ${nodes} nodes, RGB)`);
   info.basis.forEach((v, i) => { if (!Number.isInteger(v) || v < 0 || v > 255) f.fail(`basis[${i}]`, 'a whole number from 0 to 255', v); });
+}
+
+/**
+ * Checks a tarzoom index (tarzoom.js) holding `images` plane images per tile;
+ * `first`, the face's first index, describes the same pyramid.
+ */
+export function checkTarzoom(index, file, images, first = index) {
+  const f = new Fields(file);
+  f.object('the index', index);
+  const width = f.whole('width', index.width, 1, MAX_SIDE);
+  const height = f.whole('height', index.height, 1, MAX_SIDE);
+  const size = f.whole('tilesize', index.tilesize, ...TILE_SIZE);
+  f.whole('overlap', index.overlap, 0, MAX_OVERLAP);
+  const nlevels = f.whole('nlevels', index.nlevels, 1, MAX_LEVELS);
+  if (Math.min(width, height) >> (nlevels - 1) < 1) f.fail('nlevels', `at most ${Math.floor(Math.log2(Math.min(width, height))) + 1} levels (each halves the size)`, nlevels);
+  if (index.format !== undefined) f.oneOf('format', index.format, FORMATS);
+  for (const key of ['width', 'height', 'tilesize', 'nlevels']) f.oneOf(key, index[key], [first[key]], `the same as the first index's (${first[key]})`);
+  const stride = index.mode === 'interleaved' ? f.whole('stride', index.stride, images, MAX_IMAGES) : 1;
+  let tiles = 0;
+  for (let n = 0; n < nlevels; n++) tiles += Math.ceil((width >> (nlevels - 1 - n)) / size) * Math.ceil((height >> (nlevels - 1 - n)) / size);
+  const offsets = f.list('offsets', index.offsets, tiles * stride + 1, tiles * stride + 1, `offsets (${tiles} tiles of ${stride} images, and the end)`);
+  offsets.forEach((v, i) => f.whole(`offsets[${i}]`, v, i ? offsets[i - 1] : 0, Number.MAX_SAFE_INTEGER));
 }
 
 function checkLevels(f, levels, width, height, tileSize) {

@@ -17,6 +17,7 @@
 import { TABLE_RULES, checkOpenlime, checkRelume } from './checks.js';
 import { relightPlanes, relightRuleSpec } from './relighttable.js';
 import { tableRule } from './tablerule.js';
+import { loadTarzoom } from './tarzoom.js';
 
 // OpenLIME's viewer clamps the HSH zenith at pi/2 - 0.15: its faces are shown so.
 export const OPENLIME_THETA_MAX = Math.PI / 2 - 0.15;
@@ -34,8 +35,13 @@ export async function openFace(url, load) {
   const file = manifest.split(/[?#]/)[0].split('/').pop(); // messages name the file, as a curator sees it
   const info = await load(manifest, 'json');
   if (info?.relume !== undefined) return relumeFace(base, info, file);
-  const dzi = parseDzi(await load(`${base}plane_0.dzi`, 'text'), 'plane_0.dzi');
-  return openlimeFace(base, info, dzi, file);
+  const dzi = await load(`${base}plane_0.dzi`, 'text').then((text) => parseDzi(text, 'plane_0.dzi'), (e) => e);
+  if (!(dzi instanceof Error)) return openlimeFace(base, info, dzi, file);
+  checkOpenlime(info, null, file); // a face with no plane_0.dzi may be in Relight's tarzoom layout
+  const images = range(Math.ceil(relightPlanes(info) / 3)).map((j) => `plane_${j}`);
+  const tarzoom = await loadTarzoom(base, images, load);
+  if (!tarzoom) throw dzi;
+  return openlimeFace(base, info, tarzoom, file);
 }
 
 export function relumeFace(base, info, file = 'info.json') {
@@ -51,7 +57,7 @@ export function relumeFace(base, info, file = 'info.json') {
     const rule = name === 'relight' ? (table ? tableRule(spec.rule) : r.basis) : null;
     layers[name] = { rule, images: spec.images, scale: spec.scale, bias: spec.bias, stored };
   }
-  const levels = r.levels.map((l) => level(l.level, l.width, l.height, r.tile_size, l.tiles));
+  const levels = r.levels.map((l) => level(l.level, l.width, l.height, r.tile_size, (col, row) => l.tiles[row]?.[col] === '1'));
   return {
     base, width: info.width, height: info.height, format: info.format,
     basis: r.basis, storage: r.storage, colorspace: info.colorspace, thetaMax: r.theta_max,
@@ -71,14 +77,17 @@ export function openlimeFace(base, info, dzi, file = 'info.json') {
   const spare = new Array(3 * images.length - nplanes).fill(0);
   const scale = [...s.slice(0, nplanes), ...spare];
   const bias = [...b.slice(0, nplanes).map((v, p) => -v * s[p]), ...spare];
-  const levels = openlimeLevels(info.width, info.height, dzi.tileSize)
-    .map(([width, height], n) => level(n, width, height, dzi.tileSize, null));
+  // Deep Zoom (every tile present) or tarzoom (tarzoom.js: its own level sizes, its tiles' URLs ranges of a .tzb)
+  const tarzoom = dzi.tileUrl ? dzi : undefined;
+  const levels = (tarzoom?.levels ?? openlimeLevels(info.width, info.height, dzi.tileSize))
+    .map(([width, height], n) => level(n, width, height, dzi.tileSize, tarzoom && ((col, row) => tarzoom.present(n, col, row))));
   return {
     base, width: info.width, height: info.height, format: info.format ?? dzi.format,
     basis, storage,
     colorspace: info.colorspace ?? 'rgb', thetaMax: OPENLIME_THETA_MAX,
     tileSize: dzi.tileSize, overlap: dzi.overlap, levels,
     layers: { relight: { rule: table ? tableRule(relightRuleSpec(info)) : basis, images, scale, bias, stored: range(images.length) } },
+    tarzoom,
   };
 }
 
@@ -109,11 +118,10 @@ function range(n) {
   return Array.from({ length: n }, (_, k) => k);
 }
 
-/** One level: tiles present as Relume lists them (rows of '0'/'1'), or all. */
-function level(number, width, height, tileSize, tiles) {
+/** One level: the tiles `present(col, row)` says it holds, or all. */
+function level(number, width, height, tileSize, present = () => true) {
   const cols = Math.ceil(width / tileSize);
   const rows = Math.ceil(height / tileSize);
-  const present = tiles ? (col, row) => tiles[row]?.[col] === '1' : () => true;
   return { number, width, height, cols, rows, present };
 }
 
@@ -136,6 +144,7 @@ export function parseDzi(text, name = 'descriptor') {
 
 /** URL of one tile image (versioned by the face's revision, when it has one). */
 export function tileUrl(face, image, number, col, row) {
+  if (face.tarzoom) return face.tarzoom.tileUrl(image, number, col, row);
   const url = `${face.base}${image}_files/${number}/${col}_${row}.${face.format}`;
   return face.revision ? `${url}?v=${face.revision}` : url;
 }

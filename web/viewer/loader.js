@@ -13,6 +13,8 @@
 // stalled when it has been busy for `stallMs` without a single image arriving
 // (onStall(true)), until it is idle again (onStall(false)).
 
+import { rangeRequest } from './tarzoom.js';
+
 export const BACKOFF = { firstMs: 500, capMs: 8000 };
 export const STALL_MS = 4000;
 export const REQUEST_TIMEOUT_MS = 20000; // a connection that hangs frees its slot
@@ -210,11 +212,14 @@ function newState(job) {
  */
 export async function fetchImage(url, signal, retry = false) {
   const timeout = AbortSignal.timeout?.(REQUEST_TIMEOUT_MS);
-  const response = await fetch(url, {
+  const range = rangeRequest(url); // a tarzoom tile: a byte range of its .tzb
+  const response = await fetch(range.url, {
     signal: timeout && AbortSignal.any ? AbortSignal.any([signal, timeout]) : signal, cache: retry ? 'reload' : 'default',
+    headers: range.headers,
   });
   if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-  const blob = await response.blob();
+  let blob = await response.blob();
+  if (range.first !== undefined && response.status !== 206) blob = blob.slice(range.first, range.last + 1); // a server that sent it all
   try {
     return await createImageBitmap(blob, { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
   } catch (e) {
