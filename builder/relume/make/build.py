@@ -124,13 +124,13 @@ def _basis(stack_path, name):
 
 def _fitted_rule(stack, given_mask, options):
     """(basis, its solve: a Solver or a pca.Projection, how it was chosen or None):
-    the named basis (hsh3 when none is), or what 'auto' chose."""
-    name, choice, samples = options.basis or DEFAULT_BASIS, None, None
+    the named basis, or what 'auto' (the default) chose."""
+    name, choice, sample = options.basis or DEFAULT_BASIS, None, None
     if name == "auto":
-        name, choice, samples = _auto_choice(stack, given_mask, options)
+        name, choice, sample = _auto_choice(stack, given_mask, options)
     if name in TABLE_FAMILIES:
         try:
-            basis, projection, record = data_basis(stack, name, options.planes, given_mask, samples)
+            basis, projection, record = data_basis(stack, name, options.planes, given_mask, sample)
         except ValueError as e:
             raise InputError(stack.lp_path, str(e))
         record["quality"] = "given" if options.jpeg_quality and options.basis != "auto" else "chosen"
@@ -150,16 +150,16 @@ def _quality_choice(stack, basis, given_mask):
 def _auto_choice(stack, given_mask, options):
     """(basis name, the choice's record, the sample it was judged on) for 'auto'."""
     target = options.target_psnr
-    name, scores, samples = choose_basis(stack, target, given_mask)
+    name, scores, sample = choose_basis(stack, target, given_mask)
     if target is None:
         return name, {"target": "relative", "slack_db": SLACK_DB, "rbf_below_db": RBF_BELOW_DB,
-                      "loo_psnr": scores, "chosen": name}, samples
+                      "loo_psnr": scores, "chosen": name}, sample
     met = scores[name] >= target + BUILD_MARGIN_DB
     if not met:
         warn(f"{stack.lp_path}: no basis reaches {target} dB (plus {BUILD_MARGIN_DB} dB for building) "
              f"at leave-one-out lights; using {name} ({scores[name]} dB)")
     return name, {"target_psnr": target, "margin_db": BUILD_MARGIN_DB, "loo_psnr": scores, "met": met,
-                  "chosen": name}, samples
+                  "chosen": name}, sample
 
 
 def _given_mask(option, stack):
