@@ -65,8 +65,9 @@ export function relumeFace(base, info, file = 'info.json') {
   };
 }
 
-export function openlimeFace(base, info, dzi, file = 'info.json') {
-  checkOpenlime(info, dzi, file);
+/** pyramid: plane_0.dzi parsed (parseDzi), or a tarzoom layout (tarzoom.js: its own level sizes, tile URLs and tiles present). */
+export function openlimeFace(base, info, pyramid, file = 'info.json') {
+  checkOpenlime(info, pyramid, file);
   const nplanes = relightPlanes(info);
   const basis = openlimeBasis(info);
   // a data-driven basis (rbf, bln) weighs its planes one by one through its table; the last image's spare channels hold nothing
@@ -77,15 +78,14 @@ export function openlimeFace(base, info, dzi, file = 'info.json') {
   const spare = new Array(3 * images.length - nplanes).fill(0);
   const scale = [...s.slice(0, nplanes), ...spare];
   const bias = [...b.slice(0, nplanes).map((v, p) => -v * s[p]), ...spare];
-  // Deep Zoom (every tile present) or tarzoom (tarzoom.js: its own level sizes, its tiles' URLs ranges of a .tzb)
-  const tarzoom = dzi.tileUrl ? dzi : undefined;
-  const levels = (tarzoom?.levels ?? openlimeLevels(info.width, info.height, dzi.tileSize))
-    .map(([width, height], n) => level(n, width, height, dzi.tileSize, tarzoom && ((col, row) => tarzoom.present(n, col, row))));
+  const tarzoom = pyramid.tileUrl ? pyramid : undefined; // Deep Zoom has every tile, at OpenLIME's level sizes
+  const levels = (tarzoom?.levels ?? openlimeLevels(info.width, info.height, pyramid.tileSize))
+    .map(([width, height], n) => level(n, width, height, pyramid.tileSize, tarzoom && ((col, row) => tarzoom.present(n, col, row))));
   return {
-    base, width: info.width, height: info.height, format: info.format ?? dzi.format,
+    base, width: info.width, height: info.height, format: info.format ?? pyramid.format,
     basis, storage,
     colorspace: info.colorspace ?? 'rgb', thetaMax: OPENLIME_THETA_MAX,
-    tileSize: dzi.tileSize, overlap: dzi.overlap, levels,
+    tileSize: pyramid.tileSize, overlap: pyramid.overlap, levels,
     layers: { relight: { rule: table ? tableRule(relightRuleSpec(info)) : basis, images, scale, bias, stored: range(images.length) } },
     tarzoom,
   };

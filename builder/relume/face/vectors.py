@@ -42,6 +42,13 @@ def constants():
     }
 
 
+def small_dome():
+    """(7, 3) unit lights: the zenith and a ring of six, for the made-up rules."""
+    ring = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    dome = np.concatenate([[[0, 0, 1]], np.stack([0.55 * np.cos(ring), 0.55 * np.sin(ring), np.full(6, 0.835)], 1)])
+    return dome / np.linalg.norm(dome, axis=1, keepdims=True)
+
+
 def made_up_tables():
     """{case: TableBasis} of small deterministic data-driven rules, read back
     from their manifest form (so that both sides start from the same rounded
@@ -49,9 +56,7 @@ def made_up_tables():
     smooth and narrow (the narrow one underflows at low lights unless the
     distances are shifted), and bln on a 4 x 4 grid with 5 planes."""
     rng = np.random.default_rng(7)
-    ring = np.linspace(0, 2 * np.pi, 6, endpoint=False)
-    dome = np.concatenate([[[0, 0, 1]], np.stack([0.55 * np.cos(ring), 0.55 * np.sin(ring), np.full(6, 0.835)], 1)])
-    dome /= np.linalg.norm(dome, axis=1, keepdims=True)
+    dome = small_dome()
 
     def table(nodes, planes):
         return np.concatenate([rng.uniform(0, 1, (nodes, 1, 3)), rng.uniform(-1, 1, (nodes, planes, 3))], axis=1)
@@ -95,9 +100,7 @@ def made_up_relight():
     in mycc with yccplanes [2, 2, 3], whose third image is past the split
     (luminance only) and whose last plane pads it."""
     rng = np.random.default_rng(11)
-    ring = np.linspace(0, 2 * np.pi, 6, endpoint=False)
-    dome = np.concatenate([[[0, 0, 1]], np.stack([0.55 * np.cos(ring), 0.55 * np.sin(ring), np.full(6, 0.835)], 1)])
-    dome = (dome / np.linalg.norm(dome, axis=1, keepdims=True)).round(6)
+    dome = small_dome().round(6)
 
     def face(kind, colorspace, planes, nodes, **fields):
         material = {"range": rng.uniform(100, 800, planes).round(3).tolist(),

@@ -4,7 +4,6 @@ Coefficients (to export, or to build again)."""
 
 import os
 
-
 from ..face.coefficients import Coefficients
 from ..face.manifest import MANIFEST, face_lights, read_face
 from ..face.render import read_level

@@ -51,7 +51,7 @@ class Options:
     band_rows: int = None
     encoding: str = "auto"  # of the stack's values: 'auto', 'srgb' or 'linear'
     target_psnr: float = None  # dB at leave-one-out lights, for basis 'auto'; None: what the stack allows
-    jpeg_quality: int = None  # None: TILE_QUALITY, TABLE_QUALITY for rbf and bln; 'auto' lowers it while the target holds
+    jpeg_quality: int = None  # None: chosen per face (quality.auto_quality), from TILE_QUALITY or TABLE_QUALITY
     jpeg_chroma: str = "auto"  # of the relight tiles: 'auto' (see tile_chroma), '4:4:4' or '4:2:0' (halved each way)
     non_finite: str = "error"  # NaN or infinite samples of a float stack: 'error' or 'zero'
 
