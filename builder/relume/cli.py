@@ -5,7 +5,6 @@ naming the file and what is wrong; 1 only for a bug.
 """
 
 import argparse
-from contextlib import contextmanager
 import dataclasses
 import os
 import re
@@ -16,6 +15,7 @@ import threading
 import numpy as np
 
 from .core.errors import InputError, ReportedError
+from .core.progress import quiet_libraries
 from .face.modes import MODES, mode_params, parse_params
 from .site.content import ContentErrors
 
@@ -39,7 +39,7 @@ def main(argv=None):
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, _terminate)
     try:
-        with _quiet_libraries():
+        with quiet_libraries():
             _put_back(args)
             return args.run(args) or 0
     except ReportedError as e:
@@ -79,29 +79,6 @@ def _put_back(args):
     for name in ("face", "path", "stack"):
         if isinstance(getattr(args, name, None), str):
             recover(getattr(args, name))
-
-
-@contextmanager
-def _quiet_libraries():
-    """Keep C decoders (libpng prints its own 'libpng error' lines) off the
-    terminal: file descriptor 2 goes to /dev/null while Python's sys.stderr,
-    which carries our messages, progress bars and any traceback, keeps the
-    real one."""
-    sys.stderr.flush()
-    saved = os.dup(2)
-    null = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(null, 2)
-    os.close(null)
-    stream = sys.stderr
-    sys.stderr = os.fdopen(os.dup(saved), "w", buffering=1)
-    try:
-        yield
-    finally:
-        sys.stderr.flush()
-        sys.stderr.close()
-        sys.stderr = stream
-        os.dup2(saved, 2)
-        os.close(saved)
 
 
 def _parser():
@@ -235,6 +212,13 @@ def _parser():
     t.add_argument("content")
     t.add_argument("--out", required=True)
     t.set_defaults(run=_site)
+
+    ed = sub.add_parser("edit", help="the curator's visual editor of a collection XML, on 127.0.0.1")
+    ed.add_argument("content", help="the collection XML (opened even with problems, which the page shows)")
+    ed.add_argument("--port", type=int, default=8000, metavar="N", help="default 8000; 0 picks a free port")
+    ed.add_argument("--site", metavar="DIR", help="where its faces are built (default: a folder for this file "
+                                                  "under $XDG_CACHE_HOME or ~/.cache, relume/edit/)")
+    ed.set_defaults(run=_edit)
 
     v = sub.add_parser("serve", help="serve a face (in the viewer) or a site on 127.0.0.1")
     v.add_argument("path")
@@ -415,6 +399,16 @@ def _serve(args):
         print(f"serving {os.path.abspath(args.path)} at {url} (Ctrl-C to stop)", flush=True)
 
     serve(args.path, args.port, ready)
+
+
+def _edit(args):
+    from .site.editorserver import edit
+
+    def ready(site, url):
+        print(f"editing {os.path.abspath(args.content)}; its faces are built in {site} (Ctrl-C to stop)")
+        print(url, flush=True)
+
+    edit(args.content, args.port, args.site, ready)
 
 
 class _BenchSections:

@@ -53,6 +53,21 @@ export function serve(path) {
   });
 }
 
+/** Start `relume edit XML --site SITE` on a free port; resolves to {url (with its token), stop()}. */
+export function edit(xml, site) {
+  const child = spawn(PYTHON, ['-m', 'relume', 'edit', xml, '--port', '0', '--site', site], { cwd: ROOT });
+  return new Promise((resolve, reject) => {
+    let out = '';
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/^(http:\/\/127\.0\.0\.1:\d+\/editor\/\?token=[\w-]+)$/m);
+      if (m) resolve({ url: m[1], stop: () => child.kill() });
+    });
+    child.stderr.on('data', (d) => { out += d; });
+    child.on('exit', (code) => reject(new Error(`relume edit exited ${code}: ${out}`)));
+  });
+}
+
 /** Open the face page at a given CSS size; resolves once the viewer is idle. */
 export async function openFacePage(browser, url, { width = 512, height = 512, query = '', touch = false } = {}) {
   const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: 1, hasTouch: touch });

@@ -13,6 +13,13 @@ const REOPEN_MS = [2000, 4000, 8000]; // a face that could not open is tried aga
 // enhancements that show a coin's relief best (README, "The viewer": modes).
 export const ENHANCEMENTS = ['relight', 'specular', 'shading'];
 
+/** Whether `viewer` can draw its open face in `mode`: the mode's layers stored, the browser able. */
+export function drawsMode(viewer, mode) {
+  const face = viewer.face;
+  return Object.hasOwn(MODES, mode) && Boolean(face) && MODES[mode].layers.every((l) => face.layers[l])
+    && (!MODES[mode].field || viewer.drawsFields());
+}
+
 export class CoinScreen {
   /** app: the App (its viewer, page, model, language, routes and lifetime). */
   constructor(app) {
@@ -79,10 +86,7 @@ export class CoinScreen {
 
   /** Whether the face on screen can be drawn in `mode` (a curator's show may ask for any): its layers stored, the browser able. */
   draws(mode) {
-    const { viewer } = this.app;
-    const face = viewer.face;
-    return Object.hasOwn(MODES, mode) && Boolean(face) && MODES[mode].layers.every((l) => face.layers[l])
-      && (!MODES[mode].field || viewer.drawsFields());
+    return drawsMode(this.app.viewer, mode);
   }
 
   /** Show the face in `mode` (with `params`, a curator's), and the buttons that switch it. */

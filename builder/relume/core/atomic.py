@@ -42,7 +42,7 @@ def folder_beside(out):
     try:
         with _reported(out):
             parent = _parent(out)
-            with _locked(parent), _signals_held():  # an interrupt lands once tmp is known, to be removed
+            with locked(parent), _signals_held():  # an interrupt lands once tmp is known, to be removed
                 _recover(out)
                 tmp = tempfile.mkdtemp(prefix=_prefix(out), suffix=".new", dir=parent)
                 hold = _hold(tmp)
@@ -50,7 +50,7 @@ def folder_beside(out):
             yield tmp
             os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp made it private
             with _signals_held():
-                with _locked(parent):  # no other writer recovers between our renames
+                with locked(parent):  # no other writer recovers between our renames
                     replaced = _swap(tmp, out)
                 if replaced:
                     shutil.rmtree(replaced, ignore_errors=True)
@@ -72,7 +72,7 @@ def file_beside(path):
     try:
         with _reported(path):
             parent = _parent(path)
-            with _locked(parent), _signals_held():  # an interrupt lands once tmp is known, to be removed
+            with locked(parent), _signals_held():  # an interrupt lands once tmp is known, to be removed
                 _recover(path)
                 hold, tmp = tempfile.mkstemp(prefix=_prefix(path), suffix=f".new{os.path.splitext(path)[1]}",
                                              dir=parent)
@@ -94,7 +94,7 @@ def recover(path):
     hidden (where ``path`` is writable; a reader that cannot write skips it)."""
     path = os.path.abspath(path)
     try:
-        with _locked(os.path.dirname(path)):
+        with locked(os.path.dirname(path)):
             _recover(path)
     except OSError:
         pass
@@ -155,7 +155,7 @@ def _signals_held():
 
 
 @contextmanager
-def _locked(folder):
+def locked(folder):
     """Hold ``folder``'s lock: writers beside each other take turns to recover, create and swap."""
     if os.path.realpath(folder) in _HELD:
         yield

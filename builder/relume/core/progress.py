@@ -1,5 +1,8 @@
-"""Progress bars on a terminal, silence when piped."""
+"""What the terminal shows: progress bars (silence when piped), warnings, and
+nothing of what C libraries print by themselves."""
 
+from contextlib import contextmanager
+import os
 import sys
 
 from tqdm import tqdm
@@ -14,3 +17,26 @@ def bar(iterable=None, total=None, desc=None):
 def warn(message):
     """One warning line on stderr."""
     print(f"relume: warning: {message}", file=sys.stderr)
+
+
+@contextmanager
+def quiet_libraries():
+    """Keep C decoders (libpng prints its own 'libpng error' lines) off the
+    terminal: file descriptor 2 goes to /dev/null while Python's sys.stderr,
+    which carries our messages, progress bars and any traceback, keeps the
+    real one."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    null = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, 2)
+    os.close(null)
+    stream = sys.stderr
+    sys.stderr = os.fdopen(os.dup(saved), "w", buffering=1)
+    try:
+        yield
+    finally:
+        sys.stderr.flush()
+        sys.stderr.close()
+        sys.stderr = stream
+        os.dup2(saved, 2)
+        os.close(saved)

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import json
 import os
 import re
+import threading
 
 from lxml import etree
 
@@ -66,16 +67,27 @@ class Collection:
 
 
 class ContentErrors(Exception):
-    """Every problem of a collection file, one ``FILE:LINE:COL: message`` line each."""
+    """Every problem of a collection file, one ``FILE:LINE:COL: message`` line each
+    (and the warnings found on the way, for the editor, which shows them too)."""
 
-    def __init__(self, path, problems):
-        self.path, self.problems = path, problems
+    def __init__(self, path, problems, warnings=()):
+        self.path, self.problems, self.warnings = path, problems, list(warnings)
         super().__init__("\n".join(f"{path}:{p.line}:{p.column}: {p.message}" for p in problems))
 
 
-def read_collection(path):
-    """The validated collection at ``path``; ContentErrors lists every problem."""
-    tree, problems, lines = parse(path)
+def read_collection(path, data=None):
+    """The validated collection at ``path`` (or ``data``, the document's bytes, read as if
+    they were that file: relative paths resolve from its folder); ContentErrors lists every problem."""
+    with _READING:  # the editor checks drafts while its face builds read the file
+        return _read_collection(path, data)
+
+
+# lxml keeps a schema's error log (and an XPath's context) on the shared object: one reader at a time.
+_READING = threading.RLock()
+
+
+def _read_collection(path, data):
+    tree, problems, lines = parse(path, data)
     if tree is None:
         raise ContentErrors(path, problems)
     schema = _schema()
@@ -85,20 +97,18 @@ def read_collection(path):
     collection = Collection(os.path.abspath(path))
     problems += _cross_check(tree.getroot(), collection, lines)
     if problems:
-        raise ContentErrors(path, sorted(problems, key=lambda p: (p.line, p.column)))
+        raise ContentErrors(path, sorted(problems, key=lambda p: (p.line, p.column)), collection.warnings)
     collection.utf8 = etree.tostring(tree, encoding="UTF-8", xml_declaration=True) + b"\n"
     return collection
 
 
-def parse(path):
-    """(tree or None, problems, source lines): well-formedness, with entities and DTDs refused."""
+def parse(path, data=None):
+    """(tree or None, problems, source lines) of the file at ``path`` (or of ``data``, its
+    bytes): well-formedness, with entities and DTDs refused."""
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
                              huge_tree=False)
-    try:
-        with open(path, "rb") as f:
-            data = f.read()
-    except OSError as e:
-        raise InputError(path, f"cannot read ({e.strerror})")
+    if data is None:
+        data = read_bytes(path)
     encoding, text = source_text(data)
     lines = text.split("\n")
     try:
@@ -112,6 +122,15 @@ def parse(path):
         column = lines[line - 1].find("<!DOCTYPE") + 1 or 1
         return None, [Problem(line, column, "a DOCTYPE is not allowed (collections use no DTD or entities)")], lines
     return tree, [], lines
+
+
+def read_bytes(path):
+    """The bytes of the file at ``path``; InputError when it cannot be read."""
+    try:
+        with open(path, "rb") as f:
+            return f.read()
+    except OSError as e:
+        raise InputError(path, f"cannot read ({e.strerror})")
 
 
 def source_text(data):

@@ -32,18 +32,24 @@ THUMB_PX = 384  # the largest level at most this size becomes the thumbnail
 THUMB_LIGHT = (0.45, 0.45, 0.77)
 
 
-def build_site(content_path, out):
-    """Validate, build and write the site; returns a one-line summary."""
+def build_site(content_path, out, progress=None):
+    """Validate, build and write the site; returns a one-line summary.
+
+    ``progress(done, total, name)`` is told before each face (``name``, COIN-SIDE) and
+    once at the end (``name`` None), for a caller that shows it elsewhere than the terminal."""
     collection = read_collection(content_path)
     for line in collection.warning_lines():
         print(line, file=sys.stderr)
     out = os.path.abspath(out)
     built = reused = 0
     with folder_beside(out) as tmp:
-        shutil.copytree(WEB, tmp, dirs_exist_ok=True)
+        shutil.copytree(WEB, tmp, dirs_exist_ok=True, ignore=shutil.ignore_patterns("editor"))  # the editor needs its server
         _copy_content(collection, os.path.join(tmp, "content"))
         os.makedirs(os.path.join(tmp, "thumbs"))
-        for source in bar(collection.faces, desc="faces"):
+        total = len(collection.faces)
+        for done, source in enumerate(bar(collection.faces, desc="faces")):
+            if progress:
+                progress(done, total, source.name)
             target = os.path.join(tmp, "faces", source.name)
             thumb = os.path.join("thumbs", f"{source.name}.png")
             stamp = fingerprint(source)
@@ -56,6 +62,8 @@ def build_site(content_path, out):
                 _make_face(source, stamp, target)
                 built += 1
             _thumbnail(target, os.path.join(tmp, thumb))
+        if progress:
+            progress(total, total, None)
     return f"{len(collection.faces)} faces ({built} built, {reused} reused), {len(collection.media)} media files"
 
 

@@ -1,0 +1,240 @@
+// The curator's editor (`relume edit`) in Debian's Chromium, driven as a
+// curator drives it: real pointer drags on the coin, real typing, the save
+// button; then the file on disk, `relume validate`, and the kiosk built from it.
+
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { cpSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+
+import { edit, launch, makeCollection, relume, serve, tempDir } from './harness.mjs';
+
+const SHOTS = process.env.RELUME_SHOTS; // a folder: the editor's screenshots are written there, to look at
+const work = {};
+
+before(async () => {
+  work.dir = tempDir('relume-editor-');
+  work.pristine = makeCollection(join(work.dir, 'pristine'));
+  work.browser = await launch();
+});
+
+after(async () => {
+  await work.browser?.close();
+  rmSync(work.dir, { recursive: true, force: true });
+});
+
+/** A fresh copy of the test collection, its editor started and open in a page at the route `hash`. */
+async function opened(name, hash = '') {
+  const folder = join(work.dir, name);
+  cpSync(join(work.dir, 'pristine'), folder, { recursive: true });
+  const xml = join(folder, 'collection.xml');
+  const editor = await edit(xml, join(work.dir, `${name}-site`));
+  const context = await work.browser.newContext({ viewport: { width: 1400, height: 900 }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('dialog', (d) => d.accept());
+  await page.goto(`${editor.url}${hash}`);
+  await page.waitForFunction(() => window.relumeEditor);
+  const close = async () => {
+    await context.close();
+    editor.stop();
+  };
+  return { xml, folder, editor, page, errors, close, original: readFileSync(xml) };
+}
+
+/** Wait until the faces are built and the face on screen is drawn. */
+async function faceShown(page) {
+  await page.waitForFunction(() => document.querySelector('.faces-state')?.dataset.state === 'ready', null, { timeout: 120000 });
+  await page.waitForFunction(() => window.relumeEditor.faceShown, null, { timeout: 60000 });
+  await page.evaluate(() => window.relumeEditor.viewer.whenIdle());
+}
+
+/** Press Save and wait for the server's answer. */
+async function save(page) {
+  const before = await page.evaluate(() => window.relumeEditor.saves);
+  await page.click('button[data-action=save]');
+  await page.waitForFunction((n) => window.relumeEditor.saves > n, before);
+}
+
+/** Lines of `after` that differ from `before` (same line count assumed), as [before, after] pairs. */
+function changedLines(before, after) {
+  const a = before.toString('utf8').split('\n');
+  const b = after.toString('utf8').split('\n');
+  assert.equal(a.length, b.length, 'lines were added or removed');
+  return a.map((line, i) => [line, b[i]]).filter(([x, y]) => x !== y);
+}
+
+/** Drag with the mouse from image point `from` by [dx, dy] CSS px, in steps, as a hand would. */
+async function drag(page, from, [dx, dy]) {
+  const box = await page.locator('.editor-viewer').boundingBox();
+  const [x, y] = await page.evaluate((p) => window.relumeEditor.viewer.camera.imageToScreen(p), from);
+  await page.mouse.move(box.x + x, box.y + y);
+  await page.mouse.down();
+  await page.mouse.move(box.x + x + dx / 2, box.y + y + dy / 2, { steps: 5 });
+  await page.mouse.move(box.x + x + dx, box.y + y + dy, { steps: 5 });
+  await page.mouse.up();
+}
+
+test('opening and saving without an edit leaves the file byte for byte as it was', async () => {
+  const e = await opened('unchanged', '#/coin/alpha/obverse');
+  try {
+    await faceShown(e.page);
+    assert.equal(await e.page.locator('[data-hotspot="alpha-centre"]').count(), 1);
+    assert.equal(await e.page.locator('[data-hotspot="alpha-rim"]').count(), 1);
+    await e.page.waitForFunction(() => document.querySelector('.problem-summary')?.textContent.startsWith('Valid'));
+    await save(e.page);
+    assert.deepEqual(readFileSync(e.xml), e.original);
+    assert.deepEqual(readFileSync(`${e.xml}.bak`), e.original, 'the backup holds the version before');
+    if (SHOTS) await e.page.screenshot({ path: join(SHOTS, 'editor-face.png') });
+    assert.deepEqual(e.errors, []);
+  } finally {
+    await e.close();
+  }
+});
+
+test('a hotspot dragged at zoom 1 and at zoom 3 moves by the image pixels under the pointer, and nothing else changes', async () => {
+  const e = await opened('drag', '#/coin/alpha/obverse');
+  try {
+    await faceShown(e.page);
+    const scale = await e.page.evaluate(() => window.relumeEditor.viewer.camera.scale());
+    await drag(e.page, [64, 64], [10 * scale, -5 * scale]); // 10 image px right, 5 up
+    await e.page.waitForFunction(() => window.relumeEditor.draft.dirty);
+    await save(e.page);
+    assert.deepEqual(changedLines(e.original, readFileSync(e.xml)),
+      [['          <circle x="64" y="64" r="20"/>', '          <circle x="74" y="59" r="20"/>']]);
+
+    await e.page.evaluate(() => window.relumeEditor.viewer.setView({ zoom: 3, center: [74, 59] }));
+    const zoomed = await e.page.evaluate(() => window.relumeEditor.viewer.camera.scale());
+    assert.ok(Math.abs(zoomed / scale - 3) < 1e-6);
+    await drag(e.page, [74, 59], [-6 * zoomed, 4 * zoomed]);
+    await e.page.waitForFunction(() => window.relumeEditor.draft.dirty);
+    await save(e.page);
+    assert.deepEqual(changedLines(e.original, readFileSync(e.xml)),
+      [['          <circle x="64" y="64" r="20"/>', '          <circle x="68" y="63" r="20"/>']]);
+    assert.deepEqual(e.errors, []);
+  } finally {
+    await e.close();
+  }
+});
+
+test('keys move, resize and delete the selected hotspot; undo and redo walk the steps back and forth', async () => {
+  const e = await opened('keys', '#/coin/alpha/obverse/hotspot/alpha-rim');
+  try {
+    await faceShown(e.page);
+    const rim = e.page.locator('[data-hotspot="alpha-rim"]');
+    await rim.focus();
+    await e.page.keyboard.press('ArrowRight');
+    await e.page.keyboard.press('Shift+ArrowDown');
+    await e.page.keyboard.press('Alt+ArrowRight');
+    const rect = () => e.page.evaluate(() => window.relumeEditor.draft.model.hotspot.get('alpha-rim').region);
+    assert.deepEqual(await rect(), { kind: 'rect', x: 41, y: 14, width: 49, height: 21 });
+    await e.page.keyboard.press('Control+z');
+    assert.deepEqual(await rect(), { kind: 'rect', x: 41, y: 14, width: 48, height: 20 });
+    await e.page.keyboard.press('Control+Shift+z');
+    assert.equal((await rect()).width, 49);
+    await e.page.locator('[data-hotspot="alpha-rim"]').focus();
+    await e.page.keyboard.press('Delete');
+    await e.page.waitForFunction(() => !window.relumeEditor.draft.model.hotspot.has('alpha-rim'));
+    assert.equal(await e.page.locator('[data-hotspot="alpha-rim"]').count(), 0);
+    await e.page.click('button[data-action=undo]');
+    assert.equal(await e.page.locator('[data-hotspot="alpha-rim"]').count(), 1);
+    assert.deepEqual(e.errors, []);
+  } finally {
+    await e.close();
+  }
+});
+
+test('a polygon drawn on the coin, titled in two languages, given its "show me", validates and shows in the kiosk', async () => {
+  const e = await opened('draw', '#/coin/beta/obverse');
+  try {
+    await faceShown(e.page);
+    await e.page.click('button[data-tool=polygon]');
+    const box = await e.page.locator('.editor-viewer').boundingBox();
+    const screen = (p) => e.page.evaluate((q) => window.relumeEditor.viewer.camera.imageToScreen(q), p);
+    const corners = [[20, 100], [60, 96], [50, 120]];
+    for (const corner of corners) {
+      const [x, y] = await screen(corner);
+      await e.page.mouse.click(box.x + x, box.y + y);
+    }
+    const [x0, y0] = await screen(corners[0]);
+    await e.page.mouse.click(box.x + x0, box.y + y0); // on the first point again: closed
+    await e.page.waitForFunction(() => window.relumeEditor.route.hotspot === 'beta-obverse-1');
+    const region = await e.page.evaluate(() => window.relumeEditor.draft.model.hotspot.get('beta-obverse-1').region);
+    assert.deepEqual(region, { kind: 'polygon', points: corners });
+
+    const title = (lang) => e.page.locator(`.inspector [data-field=title][data-lang=${lang}]`);
+    await title('en').fill('');
+    await title('en').pressSequentially('The lower field');
+    await title('de').pressSequentially('Das untere Feld');
+    const story = e.page.locator('.inspector [data-field=story][data-lang=en]');
+    await story.fill('');
+    await story.pressSequentially('<p>Struck <em>off centre</em>.</p>');
+    assert.equal(await e.page.locator('.inspector td[lang=en] .prose-preview em').textContent(), 'off centre', 'the kiosk\'s own rendering');
+    assert.equal(await e.page.locator('.inspector td[lang=de].missing [data-field=story]').count(), 1, 'the German story is marked missing');
+    await e.page.evaluate(() => {
+      window.relumeEditor.viewer.setLight(-0.5, 0.5, Math.sqrt(0.5));
+      window.relumeEditor.viewer.setView({ zoom: 2.5, center: [45, 105] });
+    });
+    await e.page.click('button[data-action=show-use]');
+    await e.page.waitForFunction(() => window.relumeEditor.draft.model.hotspot.get('beta-obverse-1').show?.zoom === 2.5);
+    if (SHOTS) await e.page.screenshot({ path: join(SHOTS, 'editor-polygon.png') });
+    await save(e.page);
+
+    const text = readFileSync(e.xml, 'utf8');
+    assert.match(text, /<polygon points="20,100 60,96 50,120"\/>/);
+    assert.match(text, /<title xml:lang="de">Das untere Feld<\/title>/);
+    assert.match(text, /<show light="-0\.5 0\.5 0\.707" zoom="2\.5" center="45 105"\/>/);
+    assert.match(relume('validate', e.xml), /valid/);
+    const site = join(e.folder, '..', 'draw-kiosk');
+    relume('site', e.xml, '--out', site);
+    const server = await serve(site);
+    try {
+      const kiosk = await (await work.browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+      await kiosk.goto(`${server.url}#/coin/beta/obverse`);
+      await kiosk.waitForFunction(() => window.relume?.coinScreen.faceShown);
+      await kiosk.locator('.relume-overlay button[aria-label="The lower field"]').waitFor();
+      await kiosk.goto(`${server.url}#/coin/beta/obverse?lang=de`);
+      await kiosk.locator('.relume-overlay button[aria-label="Das untere Feld"]').waitFor();
+      await kiosk.context().close();
+    } finally {
+      server.stop();
+    }
+    assert.deepEqual(e.errors, []);
+  } finally {
+    await e.close();
+  }
+});
+
+test('a change made to the file elsewhere is not overwritten: the save is refused and says so', async () => {
+  const e = await opened('conflict', '#/');
+  try {
+    await e.page.locator('.inspector [data-field=title][data-lang=en]').pressSequentially(' (edited)');
+    const external = e.original.toString('utf8').replace('Test cabinet', 'Cabinet changed elsewhere');
+    writeFileSync(e.xml, external);
+    await save(e.page);
+    assert.match(await e.page.locator('.banner.conflict').textContent(), /changed on disk/);
+    assert.equal(readFileSync(e.xml, 'utf8'), external);
+    await e.page.click('.banner button[data-action=reload]');
+    await e.page.waitForFunction(() => window.relumeEditor.draft.text.includes('Cabinet changed elsewhere'));
+    assert.equal(await e.page.locator('.inspector [data-field=title][data-lang=en]').inputValue(), 'Cabinet changed elsewhere');
+  } finally {
+    await e.close();
+  }
+});
+
+test('the write API refuses a request without the token (403) and changes nothing', async () => {
+  const e = await opened('token');
+  try {
+    const origin = new URL(e.editor.url).origin;
+    const status = await e.page.evaluate(async (base) => {
+      const r = await fetch(`${base}/api/save`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+        body: JSON.stringify({ text: '<collection/>', digest: '' }) });
+      return r.status;
+    }, origin);
+    assert.equal(status, 403);
+    assert.deepEqual(readFileSync(e.xml), e.original);
+  } finally {
+    await e.close();
+  }
+});
