@@ -238,3 +238,58 @@ test('the write API refuses a request without the token (403) and changes nothin
     await e.close();
   }
 });
+
+test('a wrong value is a problem as the curator types, with its line; its button goes there; the preview shows the unsaved draft', async () => {
+  const e = await opened('problems', '#/coin/beta/obverse');
+  try {
+    const weightLine = e.original.toString('utf8').split('\n').findIndex((l) => l.includes('<weight unit="g">9</weight>')) + 1;
+    await e.page.locator('.inspector [data-field=weight]').fill('heavy');
+    const problem = e.page.locator('.problem-list li.problem').first();
+    await problem.waitFor();
+    assert.match(await problem.textContent(), new RegExp(`^line ${weightLine} .*weight.*heavy`));
+    await e.page.goto(`${e.editor.url}#/`);
+    await e.page.waitForFunction(() => window.relumeEditor.route.screen === 'home');
+    await problem.locator('button').click();
+    await e.page.waitForFunction(() => window.relumeEditor.route.coin === 'beta');
+    assert.equal(await e.page.locator('.source-view .marked').getAttribute('data-line'), String(weightLine));
+    await e.page.waitForFunction(() => document.activeElement?.dataset.field === 'weight');
+    if (SHOTS) await e.page.screenshot({ path: join(SHOTS, 'editor-problem.png') });
+    await e.page.locator('.inspector [data-field=weight]').fill('9');
+    await e.page.waitForFunction(() => document.querySelector('.problem-summary').textContent.startsWith('Valid'));
+
+    await e.page.goto(`${e.editor.url}#/`);
+    const title = e.page.locator('.inspector [data-field=title][data-lang=en]');
+    await title.fill('Preview cabinet');
+    const [preview] = await Promise.all([e.page.context().waitForEvent('page'), e.page.click('button[data-action=preview-kiosk]')]);
+    await preview.waitForFunction(() => document.querySelector('.collection-title')?.textContent === 'Preview cabinet');
+    assert.deepEqual(readFileSync(e.xml), e.original, 'the preview saved nothing');
+  } finally {
+    await e.close();
+  }
+});
+
+test('a new coin made from a stack beside the XML, completed and saved, validates', async () => {
+  const e = await opened('coin', '#/');
+  try {
+    await e.page.click('button[data-action=new-coin]');
+    const form = e.page.locator('form.new-coin');
+    await form.locator('select[name=obverse] option[value="stack:stacks/beta-obverse"]').waitFor({ state: 'attached' });
+    await form.locator('input[name=id]').fill('gamma');
+    await form.locator('input[name=name]').fill('Gamma coin');
+    await form.locator('select[name=category]').selectOption('second');
+    await form.locator('select[name=obverse]').selectOption('stack:stacks/beta-obverse');
+    await form.locator('button[type=submit]').click();
+    await e.page.waitForFunction(() => window.relumeEditor.route.coin === 'gamma');
+    await e.page.locator('.inspector [data-field=weight]').fill('2.5');
+    await e.page.locator('.inspector [data-field=diameter]').fill('20');
+    await e.page.waitForFunction(() => document.querySelector('.problem-summary').textContent.startsWith('Valid'));
+    await save(e.page);
+    assert.match(relume('validate', e.xml), /valid \(4 faces/);
+    const text = readFileSync(e.xml, 'utf8');
+    assert.match(text, /<coin id="gamma" categories="second">\n {6}<name xml:lang="en">Gamma coin<\/name>/);
+    assert.match(text, /<face side="obverse">\n {8}<source stack="stacks\/beta-obverse"\/>\n {6}<\/face>\n {4}<\/coin>\n {2}<\/coins>/);
+    assert.ok(text.startsWith(e.original.toString('utf8').split('  </coins>')[0]), 'everything before the new coin is as it was');
+  } finally {
+    await e.close();
+  }
+});

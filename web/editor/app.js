@@ -101,8 +101,10 @@ class EditorApp {
 
   // --- routes ---
 
+  /** Show `route` now, as a new history entry (back and forward, and the tree's links, come by hashchange). */
   go(route) {
-    location.hash = formatRoute(route);
+    history.pushState(null, '', formatRoute(route));
+    this.render(parseRoute(location.hash));
   }
 
   /** Select hotspot `id` of the face on screen (null: none). */
