@@ -253,6 +253,14 @@ test('a wrong value is a problem as the curator types, with its line; its button
     await e.page.waitForFunction(() => window.relumeEditor.route.coin === 'beta');
     assert.equal(await e.page.locator('.source-view .marked').getAttribute('data-line'), String(weightLine));
     await e.page.waitForFunction(() => document.activeElement?.dataset.field === 'weight');
+    await e.page.waitForFunction(() => window.relumeEditor.faceShown === 'beta-obverse');
+    await e.page.waitForTimeout(100); // a frame for the outlines to follow the stage, shown again
+    const outline = await e.page.locator('[data-hotspot="beta-poly"]').boundingBox();
+    const centre = await e.page.evaluate(() => window.relumeEditor.viewer.camera.imageToScreen([60, 60])); // the square's
+    const stage = await e.page.locator('.editor-viewer').boundingBox();
+    const [x, y] = [outline.x + outline.width / 2 - stage.x, outline.y + outline.height / 2 - stage.y];
+    assert.ok(Math.abs(x - centre[0]) < 1 && Math.abs(y - centre[1]) < 1,
+      `the outline follows the face when its stage is shown again: ${JSON.stringify({ outline, centre, stage })}`);
     if (SHOTS) await e.page.screenshot({ path: join(SHOTS, 'editor-problem.png') });
     await e.page.locator('.inspector [data-field=weight]').fill('9');
     await e.page.waitForFunction(() => document.querySelector('.problem-summary').textContent.startsWith('Valid'));

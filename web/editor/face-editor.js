@@ -32,10 +32,13 @@ export class FaceEditor {
     viewer.overlay.appendChild(this.svg);
     this.listen();
     this.unlisten = viewer.on('view', () => this.place());
+    this.resizes = new ResizeObserver(() => requestAnimationFrame(() => this.place())); // after the viewer's own resize
+    this.resizes.observe(viewer.container);
   }
 
   destroy() {
     this.unlisten();
+    this.resizes.disconnect();
     this.svg.remove();
   }
 

@@ -71,11 +71,12 @@ export class Problems {
     this.marked = mark;
     const lines = this.app.draft.text.split('\n');
     this.lines.replaceChildren(...lines.map((text, i) => {
-      const row = h('span', `${String(i + 1).padStart(5)}  ${text.replace(/\r$/, '')}\n`, i + 1 === mark ? 'marked' : '');
+      const row = h('span', `${String(i + 1).padStart(5)}  ${text.replace(/\r$/, '')}`, i + 1 === mark ? 'marked' : '');
       row.dataset.line = i + 1;
       return row;
     }));
-    this.lines.querySelector('.marked')?.scrollIntoView({ block: 'center' });
+    const marked = this.lines.querySelector('.marked');
+    if (marked) this.lines.scrollTop = marked.offsetTop - this.lines.offsetTop - this.lines.clientHeight / 2; // the list stays in view
   }
 }
 
