@@ -172,6 +172,11 @@ test('a polygon drawn on the coin, titled in two languages, given its "show me",
     await story.pressSequentially('<p>Struck <em>off centre</em>.</p>');
     assert.equal(await e.page.locator('.inspector td[lang=en] .prose-preview em').textContent(), 'off centre', 'the kiosk\'s own rendering');
     assert.equal(await e.page.locator('.inspector td[lang=de].missing [data-field=story]').count(), 1, 'the German story is marked missing');
+    assert.ok(await e.page.evaluate(() => {
+      const { draft } = window.relumeEditor; // typing patches the DOM instead of parsing the whole: the same DOM
+      const serial = (doc) => new XMLSerializer().serializeToString(doc);
+      return serial(draft.doc) === serial(new DOMParser().parseFromString(draft.text, 'application/xml'));
+    }), 'the DOM patched while typing is the DOM of the text');
     await e.page.evaluate(() => {
       window.relumeEditor.viewer.setLight(-0.5, 0.5, Math.sqrt(0.5));
       window.relumeEditor.viewer.setView({ zoom: 2.5, center: [45, 105] });

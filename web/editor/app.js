@@ -18,6 +18,7 @@ import { Problems } from './problems.js';
 import { word } from './words.js';
 
 const STATUS_MS = { building: 700, idle: 3000 };
+const REDRAW_MS = 300; // after the last keystroke, the tree and the outlines show the new names
 
 /** The editor in `root`, served by `relume edit` (the token is in the page's address). */
 export async function start(root) {
@@ -154,10 +155,17 @@ class EditorApp {
 
   /** The draft changed (an edit, undo or redo, a reload): every view again, from its text. */
   changed(origin) {
-    // Typing (an edit made by a panel) keeps the panels, so that the field keeps its focus and caret.
+    // Typing (an edit made by a panel) keeps the panels, so that the field keeps its focus and caret,
+    // and redraws the rest once the curator pauses: a large collection's model costs a few frames.
     const typed = Boolean(origin) && !['history', 'reload'].includes(origin);
-    this.render(this.route, { keepInspector: typed });
-    if (typed) this.inspector.update(origin);
+    clearTimeout(this.redraw);
+    if (typed) {
+      this.inspector.update(origin);
+      this.redraw = setTimeout(() => this.render(this.route, { keepInspector: true }), REDRAW_MS);
+    } else {
+      this.render(this.route);
+    }
+    this.updateBar();
     this.problems.changed();
   }
 

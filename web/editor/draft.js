@@ -48,28 +48,47 @@ export class Draft {
     return () => this.listeners.delete(listener);
   }
 
-  read(text) {
-    const doc = new DOMParser().parseFromString(text, 'application/xml');
-    const error = doc.querySelector('parsererror');
-    if (error) throw new Error(`not well-formed: ${error.textContent.split('\n')[0]}`);
+  /** Read the DOM of `text` (parsed already as `doc`, or parsed here); the model follows when asked for. */
+  read(text, doc = parse(text)) {
+    if (!doc) throw new Error('not well-formed XML');
     this.doc = doc;
-    this.model = readCollection(doc);
+    this.readModel = null;
   }
 
-  changed(origin) {
-    this.read(this.text);
+  /** The kiosk's model of the draft (content.js), read on first use after each change: typing needs only the DOM. */
+  get model() {
+    this.readModel ??= readCollection(this.doc);
+    return this.readModel;
+  }
+
+  get defaultLanguage() {
+    return this.doc.documentElement.getAttribute('default-language');
+  }
+
+  /** The languages the collection offers, in its order (settings/languages). */
+  get languages() {
+    return (this.doc.getElementsByTagName('languages')[0]?.textContent ?? '').trim().split(/\s+/).filter(Boolean);
+  }
+
+  changed(origin, doc) {
+    this.read(this.text, doc);
     for (const listener of this.listeners) listener({ origin });
   }
 
   /** Apply `edit(text) -> text` as one step labelled `label`; {key, origin} merge typing and name who edited. */
-  apply(label, edit, { key = null, origin = null } = {}) {
+  apply(label, edit, { key = null, origin = null, patch = null } = {}) {
     const text = edit(this.text);
-    if (new DOMParser().parseFromString(text, 'application/xml').querySelector('parsererror')) {
+    if (text === this.text) return false;
+    // A new text inside one element (`patch` puts the same nodes into the DOM) needs no parse of the whole:
+    // typing stays quick in a collection of megabytes.
+    const doc = patch ? this.doc : parse(text);
+    if (!doc) {
       console.error(`Relume editor: an edit (${label}) would break the XML; it was not applied`);
       return false;
     }
-    if (!this.history.push(text, label, { key, time: performance.now() })) return false;
-    this.changed(origin);
+    patch?.();
+    this.history.push(text, label, { key, time: performance.now() });
+    this.changed(origin, doc);
     return true;
   }
 
@@ -133,23 +152,28 @@ export class Draft {
    * language's stays, empty: validation says what is missing).
    */
   setText(parent, tag, lang, value, options) {
-    return this.setChild(parent, tag, lang, escapeText(value), value.trim() === '', options);
+    return this.setChild(parent, tag, lang, escapeText(value), value.trim() === '', options, (e) => [e.ownerDocument.createTextNode(value)]);
   }
 
   /** Set a prose field's markup (its <p> paragraphs); an error message where the markup is not well-formed, else null. */
   setProse(parent, tag, lang, markup, options) {
     const problem = markupProblem(markup);
     if (problem) return problem;
-    this.setChild(parent, tag, lang, markup, markup.trim() === '', options);
+    const nodes = (e) => [...parse(`<prose>${markup}</prose>`).documentElement.childNodes].map((n) => e.ownerDocument.importNode(n, true));
+    this.setChild(parent, tag, lang, markup, markup.trim() === '', options, nodes);
     return null;
   }
 
-  setChild(parent, tag, lang, content, empty, options) {
+  /** Set the content of `tag` in `lang`; `nodes(element)`: the same content as DOM nodes, for the patch. */
+  setChild(parent, tag, lang, content, empty, options, nodes) {
     const existing = this.translation(parent, tag, lang);
     const label = `${tag} (${lang})`;
-    const isDefault = lang === this.model.defaultLanguage;
+    const isDefault = lang === this.defaultLanguage;
     if (existing && empty && !isDefault) return this.remove(existing, label, options);
-    if (existing) return this.apply(label, (text) => setContent(text, indexOfElement(existing), content), options);
+    if (existing) {
+      const patch = () => existing.replaceChildren(...nodes(existing));
+      return this.apply(label, (text) => setContent(text, indexOfElement(existing), content), { ...options, patch });
+    }
     if (empty) return false;
     return this.insert(parent, `<${tag} xml:lang="${escapeAttribute(lang)}">${content}</${tag}>`, tag, label, options);
   }
@@ -170,6 +194,12 @@ export class Draft {
     const index = indexOfElement(element);
     return this.apply(label, (text) => removeElement(text, index), options);
   }
+}
+
+/** The DOM of an XML text, or null where it is not well-formed. */
+function parse(text) {
+  const doc = new DOMParser().parseFromString(text, 'application/xml');
+  return doc.getElementsByTagName('parsererror').length ? null : doc;
 }
 
 /** The element children of `parent`. */

@@ -84,7 +84,7 @@ export class Inspector {
       const label = box.appendChild(h('label'));
       const check = label.appendChild(Object.assign(document.createElement('input'), { type: 'checkbox', checked: chosen().includes(c.id) }));
       check.dataset.category = c.id;
-      label.append(` ${c.name.get(this.draft.model.defaultLanguage) ?? c.id}`);
+      label.append(` ${c.name.get(this.draft.defaultLanguage) ?? c.id}`);
       check.onchange = () => {
         const ids = this.draft.model.categories.map((k) => k.id)
           .filter((k) => (k === c.id ? check.checked : chosen().includes(k)));
@@ -174,7 +174,7 @@ export class Inspector {
       return this.app.say(e.message);
     }
     const type = ['audio', 'video'].find((t) => file.type.startsWith(t)) ?? 'image';
-    const lang = this.draft.model.defaultLanguage;
+    const lang = this.draft.defaultLanguage;
     const caption = markupOf('caption', { 'xml:lang': lang }, escapeText(file.name));
     this.draft.insert(spot(), `<media type="${type}" src="${escapeAttribute(src)}">\n  ${caption}\n</media>`, 'media', 'media');
   }
@@ -191,7 +191,7 @@ export class Inspector {
   addHotspot(region) {
     const { coin, side } = this.app.route;
     const id = this.freeId(`${coin}-${side}-`);
-    const lang = this.draft.model.defaultLanguage;
+    const lang = this.draft.defaultLanguage;
     const { tag, attributes } = shapeElement(region);
     const markup = [`<hotspot id="${id}">`, `  ${markupOf(tag, attributes)}`, `  <title xml:lang="${lang}">${id}</title>`,
       `  <story xml:lang="${lang}"><p></p></story>`, '</hotspot>'].join('\n');
@@ -233,7 +233,7 @@ export class Inspector {
     const id = form.appendChild(labelled(word('id'), 'input', 'id'));
     const name = form.appendChild(labelled(word('field-name'), 'input', 'name'));
     const category = form.appendChild(labelled(word('categories'), 'select', 'category'));
-    for (const c of this.draft.model.categories) category.input.appendChild(option(c.id, c.name.get(this.draft.model.defaultLanguage) ?? c.id));
+    for (const c of this.draft.model.categories) category.input.appendChild(option(c.id, c.name.get(this.draft.defaultLanguage) ?? c.id));
     const sides = ['obverse', 'reverse'].map((side) => {
       const select = form.appendChild(labelled(`${word(side)}: ${word('source')}`, 'select', side));
       select.input.appendChild(option('', word('sourceNone')));
@@ -245,7 +245,7 @@ export class Inspector {
       const faces = sides.filter(([, select]) => select.value);
       const problem = this.idProblem(coinId) ?? (faces.length ? null : 'a coin needs the source of at least one face');
       if (problem) return problem;
-      const lang = this.draft.model.defaultLanguage;
+      const lang = this.draft.defaultLanguage;
       const line = (tag, text = '') => `  ${markupOf(tag, { 'xml:lang': lang }, escapeText(text)).replace(/\/>$/, `></${tag}>`)}`;
       const markup = [`<coin id="${coinId}" categories="${category.input.value}">`, line('name', name.input.value),
         line('date'), line('mint'), line('material'), '  <weight unit="g"></weight>', '  <diameter unit="mm"></diameter>',
@@ -270,7 +270,7 @@ export class Inspector {
       const categoryId = id.input.value.trim();
       const problem = this.idProblem(categoryId);
       if (problem) return problem;
-      const lang = this.draft.model.defaultLanguage;
+      const lang = this.draft.defaultLanguage;
       const markup = [`<category id="${categoryId}">`, `  <name xml:lang="${lang}">${escapeText(name.input.value)}</name>`, '</category>'].join('\n');
       const categories = this.draft.doc.documentElement.getElementsByTagName('categories')[0];
       this.draft.insert(categories, markup, 'category', word('newCategory'));

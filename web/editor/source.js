@@ -23,8 +23,12 @@ export class SourceError extends Error {
 
 /** Every element of `text`, in document order. */
 export function elementsOf(text) {
-  return lex(text, false);
+  // An edit, then the panels drawn after it, read the spans of the same text: lexed once.
+  if (text !== lexed.text) Object.assign(lexed, { text, spans: lex(text, false) });
+  return lexed.spans;
 }
+
+const lexed = { text: null, spans: null };
 
 /** `text` with attributes of element `index` changed: {name: value} sets, {name: null} removes. */
 export function setAttributes(text, index, changes) {

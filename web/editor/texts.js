@@ -47,7 +47,7 @@ export class TextsPanel {
     const target = this.find();
     this.cells = [];
     if (!target) return this.element.replaceChildren();
-    const { languages, defaultLanguage } = this.draft.model;
+    const { languages, defaultLanguage } = this.draft;
     const spans = elementsOf(this.draft.text);
     const table = h('table', '', 'text-table');
     const head = table.createTHead().insertRow();
@@ -116,7 +116,7 @@ export class TextsPanel {
     const leftOut = OPTIONAL.has(`${target.localName}/${cell.tag}`) && !given.length;
     const missing = !leftOut && !given.some((e) => langOf(e) === cell.lang);
     cell.td.classList.toggle('missing', missing);
-    cell.note.textContent = missing ? this.words(cell.lang === this.draft.model.defaultLanguage ? 'missingDefault' : 'missing') : '';
+    cell.note.textContent = missing ? this.words(cell.lang === this.draft.defaultLanguage ? 'missingDefault' : 'missing') : '';
     if (cell.preview) {
       const link = () => Object.assign(document.createElement('a'), { className: 'story-link', href: '#' });
       cell.preview.replaceChildren(existing ? renderProse(existing, document, link) : '');
