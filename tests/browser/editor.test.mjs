@@ -306,3 +306,96 @@ test('a new coin made from a stack beside the XML, completed and saved, validate
     await e.close();
   }
 });
+
+test('actions that must not misfire: a show removed after typing, a grazing light, Delete on a handle, arrows on a turned coin, a click while drawing', async () => {
+  const e = await opened('misfire', '#/coin/alpha/obverse/hotspot/alpha-centre');
+  try {
+    await faceShown(e.page);
+    const model = () => e.page.evaluate(() => {
+      const { hotspot } = window.relumeEditor.draft.model;
+      return { centre: hotspot.get('alpha-centre'), rim: hotspot.get('alpha-rim')?.region };
+    });
+    await e.page.locator('.inspector [data-field=title][data-lang=de]').fill(''); // the German title's element goes
+    await e.page.click('button[data-action=show-remove]');
+    let m = await model();
+    assert.equal(m.centre.show, null, 'the show went');
+    assert.ok(m.rim, 'and nothing else');
+
+    await e.page.evaluate(() => window.relumeEditor.viewer.setLight(1, 0, 0)); // at the horizon
+    await e.page.click('button[data-action=show-use]');
+    await e.page.waitForFunction(() => window.relumeEditor.draft.model.hotspot.get('alpha-centre').show);
+    m = await model();
+    assert.deepEqual(m.centre.show.light, [1, 0, 0.01]);
+
+    await e.page.goto(`${e.editor.url}#/coin/alpha/obverse/hotspot/alpha-rim`);
+    const rim = e.page.locator('[data-hotspot="alpha-rim"]');
+    await rim.focus();
+    await e.page.keyboard.press('.'); // the first corner picked
+    await e.page.keyboard.press('Delete');
+    assert.deepEqual((await model()).rim, { kind: 'rect', x: 40, y: 4, width: 48, height: 20 }, 'Delete on a corner keeps the hotspot');
+    await e.page.keyboard.press('Escape');
+    await e.page.evaluate(() => window.relumeEditor.viewer.setView({ rotation: 180 }));
+    await rim.focus();
+    const before = await rim.boundingBox();
+    await e.page.keyboard.press('Shift+ArrowRight');
+    await e.page.waitForFunction(() => window.relumeEditor.draft.model.hotspot.get('alpha-rim').region.x !== 40);
+    const after = await e.page.locator('[data-hotspot="alpha-rim"]').boundingBox();
+    assert.ok(after.x > before.x + 5, `ArrowRight moves it right on screen, the coin turned: ${before.x} -> ${after.x}`);
+    assert.equal((await model()).rim.x, 30, 'by ten image pixels');
+
+    await e.page.evaluate(() => window.relumeEditor.viewer.setView({ rotation: 0 }));
+    await e.page.click('button[data-tool=circle]');
+    const box = await e.page.locator('.editor-viewer').boundingBox();
+    await e.page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+    assert.equal(await e.page.locator('[data-hotspot^="alpha-obverse-"]').count(), 0, 'a click draws nothing');
+    await e.page.keyboard.press('Enter'); // the keyboard's way: one placed at the centre of the view
+    await e.page.waitForFunction(() => window.relumeEditor.draft.model.hotspot.has('alpha-obverse-1'));
+    await e.page.click('button[data-tool=rect]');
+    await e.page.keyboard.press('Escape');
+    assert.equal(await e.page.evaluate(() => window.relumeEditor.faceEditor.tool), null, 'Escape stops drawing');
+    assert.deepEqual(e.errors, []);
+  } finally {
+    await e.close();
+  }
+});
+
+test('typing: markup not yet well-formed is said to be unsaved; a pasted control character is dropped; "Keep editing" is not asked again', async () => {
+  const e = await opened('typing', '#/coin/alpha/obverse/hotspot/alpha-centre');
+  try {
+    const story = e.page.locator('.inspector [data-field=story][data-lang=de]');
+    await story.fill('<p>Neuer Absatz mit <em>Betonung</p>');
+    assert.match(await e.page.locator('.save-state').textContent(), /Not saved: a text holds markup/);
+    await story.fill('<p>Neuer Absatz mit <em>Betonung</em></p>');
+    await e.page.locator('.inspector [data-field=title][data-lang=en]').fill('The centre\u000B again');
+    await save(e.page);
+    const text = readFileSync(e.xml, 'utf8');
+    assert.match(text, /<title xml:lang="en">The centre again<\/title>/);
+    assert.match(text, /<story xml:lang="de"><p>Neuer Absatz mit <em>Betonung<\/em><\/p><\/story>/);
+
+    writeFileSync(e.xml, text.replace('Test cabinet', 'Elsewhere'));
+    await e.page.locator('.banner.conflict').waitFor({ timeout: 10000 });
+    await e.page.click('.banner button[data-action=keep]');
+    await e.page.waitForTimeout(4000); // past the next status poll
+    assert.equal(await e.page.locator('.banner.conflict').isVisible(), false);
+  } finally {
+    await e.close();
+  }
+});
+
+test('a collection the editor cannot show (a coin without its weight) opens on what relume validate says', async () => {
+  const folder = join(work.dir, 'unreadable');
+  cpSync(join(work.dir, 'pristine'), folder, { recursive: true });
+  const xml = join(folder, 'collection.xml');
+  writeFileSync(xml, readFileSync(xml, 'utf8').replace('      <weight unit="g">9</weight>\n', ''));
+  const editor = await edit(xml, join(work.dir, 'unreadable-site'));
+  const context = await work.browser.newContext();
+  try {
+    const page = await context.newPage();
+    await page.goto(editor.url);
+    await page.locator('.cannot-edit .problem-list li').first().waitFor();
+    assert.match(await page.locator('.cannot-edit .problem-list').textContent(), /line 76: .*diameter.*weight/s);
+  } finally {
+    await context.close();
+    editor.stop();
+  }
+});

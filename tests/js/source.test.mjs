@@ -7,7 +7,7 @@ import { DOMParser } from '@xmldom/xmldom';
 import { readCollection } from '../../web/kiosk/content.js';
 import {
   SourceError, elementsOf, escapeAttribute, escapeText, indexOfElement, insertElement, lineOf,
-  removeElement, replaceElement, setAttributes, setContent,
+  removeElement, replaceElement, setAttributes, setContent, xmlChars,
 } from '../../web/editor/source.js';
 
 const read = (path) => readFileSync(new URL(path, import.meta.url), 'utf8');
@@ -293,4 +293,17 @@ test('every edit leaves a text that indexes as xmldom reads it', () => {
   const elements = assertIndexed(text);
   assert.deepEqual(elements.map((e) => e.name), ['collection', 'title', 'note', 'p', 'pièce', 'em', 'a:b']);
   assert.ok(text.startsWith(TRICKY.slice(0, TRICKY.indexOf('<collection'))), 'the prolog is untouched');
+});
+
+test('a new sibling goes after the previous one, so that a comment above the next stays with it', () => {
+  const text = '<h>\n  <title xml:lang="en">T</title>\n  <!-- the story for the label -->\n  <story xml:lang="en"><p>S</p></story>\n</h>\n';
+  const out = insertElement(text, 0, 1, '<title xml:lang="de">D</title>');
+  assert.equal(out, '<h>\n  <title xml:lang="en">T</title>\n  <title xml:lang="de">D</title>\n  <!-- the story for the label -->\n'
+    + '  <story xml:lang="en"><p>S</p></story>\n</h>\n');
+});
+
+test('characters XML cannot hold are dropped from text and attribute values, not written', () => {
+  assert.equal(xmlChars('a\u000Bb\u0000c\uFFFEd\uD800e\uD83D\uDE00'), 'abcde\uD83D\uDE00');
+  assert.equal(escapeText('<\u0007>'), '&lt;&gt;');
+  assert.equal(escapeAttribute('x\u001Fy'), 'xy');
 });

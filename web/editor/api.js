@@ -62,8 +62,4 @@ export class Api {
   status() {
     return this.request('api/status');
   }
-
-  build() {
-    return this.request('api/build', { method: 'POST', json: {} });
-  }
 }

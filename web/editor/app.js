@@ -31,9 +31,26 @@ export async function start(root) {
     root.textContent = e.status === 403 ? 'Open the address that relume edit printed (it holds the key to this collection).' : e.message;
     return null;
   }
-  const app = new EditorApp(root, api, loaded);
+  let app;
+  try {
+    app = new EditorApp(root, api, loaded);
+  } catch (e) {
+    // Well-formed, but missing what the kiosk's model needs (a coin's weight, a hotspot's shape): mend by hand.
+    await unreadable(root, api, loaded, e);
+    return null;
+  }
   window.relumeEditor = app; // for the console and the browser tests
   return app;
+}
+
+/** The page for a collection the editor cannot show: what `relume validate` says, and how to go on. */
+async function unreadable(root, api, loaded, error) {
+  const { problems } = await api.check(loaded.text).catch(() => ({ problems: [] }));
+  const list = h('ol', '', 'problem-list');
+  for (const p of problems) list.appendChild(h('li', `${word('line')} ${p.line}: ${p.message}`, 'problem'));
+  root.replaceChildren(h('h1', `${word('title')}: ${loaded.name}`), h('p', word('unreadable'), 'unreadable'),
+    list.childElementCount ? list : h('p', error.message, 'problem'));
+  root.classList.add('cannot-edit');
 }
 
 class EditorApp {
@@ -57,7 +74,7 @@ class EditorApp {
     this.draft.onChange(({ origin }) => this.changed(origin));
     addEventListener('hashchange', () => this.render(parseRoute(location.hash)));
     addEventListener('keydown', (e) => this.key(e));
-    addEventListener('beforeunload', (e) => { if (this.draft.dirty) e.preventDefault(); });
+    addEventListener('beforeunload', (e) => { if (this.draft.dirty || this.inspector.pendingMarkup()) e.preventDefault(); });
     this.render(parseRoute(location.hash));
     this.problems.check();
     this.pollStatus();
@@ -175,8 +192,9 @@ class EditorApp {
     this.el.redo.disabled = !history.redoLabel;
     this.el.undo.title = history.undoLabel ? `${word('undo')} ${history.undoLabel}` : '';
     this.el.redo.title = history.redoLabel ? `${word('redo')} ${history.redoLabel}` : '';
-    this.el.saveState.textContent = this.draft.dirty ? word('unsaved') : this.savedNote ?? word('saved');
-    document.documentElement.classList.toggle('dirty', this.draft.dirty);
+    const pending = this.inspector?.pendingMarkup() ?? 0;
+    this.el.saveState.textContent = pending ? word('pendingMarkup') : this.draft.dirty ? word('unsaved') : this.savedNote ?? word('saved');
+    document.documentElement.classList.toggle('dirty', this.draft.dirty || pending > 0);
   }
 
   key(e) {
@@ -215,19 +233,24 @@ class EditorApp {
     this.updateBar();
   }
 
-  conflict(message) {
+  /** Say that the file changed on disk (to `digest`, where known); "Keep editing" is not asked again for that change. */
+  conflict(message, digest = null) {
     const b = this.el.banner;
     b.replaceChildren(h('span', `${message} ${word('conflict')}`));
     this.button(b, word('reload'), () => this.reload(), 'reload');
-    this.button(b, word('keep'), () => { b.hidden = true; }, 'keep');
+    this.button(b, word('keep'), () => { b.hidden = true; this.dismissed = digest; }, 'keep');
     b.className = 'banner conflict';
     b.hidden = false;
   }
 
   async reload() {
-    const loaded = await this.api.collection();
-    this.el.banner.hidden = true;
-    this.draft.reload(loaded.text, loaded.digest);
+    try {
+      const loaded = await this.api.collection();
+      this.draft.reload(loaded.text, loaded.digest);
+      this.el.banner.hidden = true;
+    } catch (e) {
+      this.say(`${this.name}: ${e.message}; the editor keeps what it shows`);
+    }
   }
 
   say(message) {
@@ -241,7 +264,7 @@ class EditorApp {
   /** The kiosk or the website on the draft as it is now, saved or not, in a new tab. */
   async preview(website) {
     await this.api.draft(this.draft.text);
-    const route = formatRoute({ ...this.route, screen: this.route.screen === 'hotspot' ? 'hotspot' : this.route.screen });
+    const route = formatRoute(this.route);
     open(`../preview/index.html${website ? '?website' : ''}${route}`, `relume-preview-${website ? 'website' : 'kiosk'}`);
   }
 
@@ -251,7 +274,8 @@ class EditorApp {
       const status = await this.api.status();
       state = status.faces.state;
       this.showFaces(status.faces);
-      if (status.digest !== this.draft.digest && !this.saving && this.el.banner.hidden) this.conflict(`${this.name}: ${word('changedOnDisk')}`);
+      const news = status.digest !== this.draft.digest && status.digest !== this.dismissed;
+      if (news && !this.saving && this.el.banner.hidden) this.conflict(`${this.name}: ${word('changedOnDisk')}`, status.digest);
     } catch (e) {
       this.el.faces.textContent = e.message;
     }
@@ -268,6 +292,6 @@ class EditorApp {
     this.el.faces.dataset.state = faces.state;
     const finished = faces.state === 'ready' && this.facesState !== 'ready';
     this.facesState = faces.state;
-    if (finished && ['coin', 'hotspot'].includes(this.route.screen) && !this.faceShown) this.render(this.route);
+    if (finished && ['coin', 'hotspot'].includes(this.route.screen) && !this.faceShown) this.render(this.route, { keepInspector: true });
   }
 }

@@ -8,6 +8,7 @@ import { readCollection } from '../kiosk/content.js';
 import { History } from './history.js';
 import {
   escapeAttribute, escapeText, indexOfElement, insertElement, removeElement, replaceElement, setAttributes, setContent,
+  xmlChars,
 } from './source.js';
 
 export const XML_NS = 'http://www.w3.org/XML/1998/namespace';
@@ -112,12 +113,21 @@ export class Draft {
 
   /** Start again from the file on disk. */
   reload(text, digest) {
+    const doc = parse(text);
+    if (!doc) throw new Error('the file on disk is not well-formed XML now; mend it, then reload');
+    readCollection(doc); // throws, before anything changes, where the editor cannot show it
     this.history.reset(text);
     this.saved(text, digest);
-    this.changed('reload');
+    this.changed('reload', doc);
   }
 
   // --- finding elements ---
+
+  /** The document-order index of an element of the draft's DOM; one of an older DOM is refused, not misplaced. */
+  index(element) {
+    if (element?.ownerDocument !== this.doc) throw new Error('an element of an earlier state of the draft');
+    return indexOfElement(element);
+  }
 
   /** The element of `tag` with this id, or null. */
   byId(tag, id) {
@@ -137,12 +147,12 @@ export class Draft {
   // --- edits ---
 
   setAttributes(element, changes, label, options) {
-    const index = indexOfElement(element);
+    const index = this.index(element);
     return this.apply(label, (text) => setAttributes(text, index, changes), options);
   }
 
   setContent(element, markup, label, options) {
-    const index = indexOfElement(element);
+    const index = this.index(element);
     return this.apply(label, (text) => setContent(text, index, markup), options);
   }
 
@@ -151,7 +161,8 @@ export class Draft {
    * where it is missing and removed when a translation is emptied (the default
    * language's stays, empty: validation says what is missing).
    */
-  setText(parent, tag, lang, value, options) {
+  setText(parent, tag, lang, typed, options) {
+    const value = xmlChars(typed);
     return this.setChild(parent, tag, lang, escapeText(value), value.trim() === '', options, (e) => [e.ownerDocument.createTextNode(value)]);
   }
 
@@ -172,7 +183,7 @@ export class Draft {
     if (existing && empty && !isDefault) return this.remove(existing, label, options);
     if (existing) {
       const patch = () => existing.replaceChildren(...nodes(existing));
-      return this.apply(label, (text) => setContent(text, indexOfElement(existing), content), { ...options, patch });
+      return this.apply(label, (text) => setContent(text, this.index(existing), content), { ...options, patch });
     }
     if (empty) return false;
     return this.insert(parent, `<${tag} xml:lang="${escapeAttribute(lang)}">${content}</${tag}>`, tag, label, options);
@@ -181,17 +192,17 @@ export class Draft {
   /** Insert `markup` (an element named `tag`) under `parent` where the schema puts it (after its kind's last one). */
   insert(parent, markup, tag, label, options) {
     const position = insertPosition(parent, tag);
-    const index = indexOfElement(parent);
+    const index = this.index(parent);
     return this.apply(label, (text) => insertElement(text, index, position, markup), options);
   }
 
   replace(element, markup, label, options) {
-    const index = indexOfElement(element);
+    const index = this.index(element);
     return this.apply(label, (text) => replaceElement(text, index, markup), options);
   }
 
   remove(element, label, options) {
-    const index = indexOfElement(element);
+    const index = this.index(element);
     return this.apply(label, (text) => removeElement(text, index), options);
   }
 }

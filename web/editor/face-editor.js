@@ -5,10 +5,11 @@
 // a fixed size on screen. Nothing here writes XML: each finished gesture is
 // one call to `actions` (the app turns it into one step of the draft).
 
-import { bounds, dragged, drawn, handles, moved, nearestEdge, placed, pointIndex, resized, withoutPoint, withPoint } from './shapes.js';
+import { dragged, drawn, handles, moved, nearestEdge, placed, pointIndex, resized, withoutPoint, withPoint } from './shapes.js';
 
 const SVG = 'http://www.w3.org/2000/svg';
 const CLOSE_PX = 12; // a click this near a polygon's first point closes it
+const MIN_DRAW_PX = 4; // on screen: a shorter drag is a click, and draws nothing
 const STEP = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, -1], ArrowDown: [0, 1] };
 
 export class FaceEditor {
@@ -27,7 +28,8 @@ export class FaceEditor {
     this.svg = svg('svg', { class: 'shape-layer' });
     this.shapes = svg('g', { class: 'shapes' }, this.svg);
     this.handleLayer = svg('g', { class: 'handles' }, this.svg);
-    this.surface = svg('rect', { class: 'draw-surface', x: 0, y: 0, width: '100%', height: '100%' }, this.svg);
+    // Focusable, so that Enter and Escape reach the keys while drawing.
+    this.surface = svg('rect', { class: 'draw-surface', x: 0, y: 0, width: '100%', height: '100%', tabindex: -1 }, this.svg);
     this.surface.style.display = 'none';
     viewer.overlay.appendChild(this.svg);
     this.listen();
@@ -177,8 +179,8 @@ export class FaceEditor {
     e.stopPropagation();
     this.drag = null;
     if (d.drawing) {
-      const size = bounds(d.now);
-      if (size.x1 - size.x0 >= 4) {
+      const [x, y] = this.local(e);
+      if (Math.hypot(x - d.screen[0], y - d.screen[1]) >= MIN_DRAW_PX) { // a click is not a drawing
         this.draw(null);
         this.actions.add(d.now);
       } else {
@@ -216,7 +218,7 @@ export class FaceEditor {
     const at = this.imagePoint(e);
     if (this.tool !== 'polygon') {
       this.svg.setPointerCapture(e.pointerId);
-      this.drag = { pointer: e.pointerId, drawing: true, from: at, now: drawn(this.tool, at, at, this.face) };
+      this.drag = { pointer: e.pointerId, drawing: true, from: at, screen: this.local(e), now: drawn(this.tool, at, at, this.face) };
       return;
     }
     const first = this.points[0];
@@ -268,6 +270,7 @@ export class FaceEditor {
     if (!spot) return;
     const region = spot.region;
     const by = e.shiftKey ? 10 : 1;
+    const step = STEP[e.key] && this.imageStep(STEP[e.key]);
     let next = null;
     let label = this.words('move');
     if (STEP[e.key] && e.altKey) {
@@ -275,10 +278,10 @@ export class FaceEditor {
       label = this.words('resize');
     } else if (STEP[e.key] && this.handle) {
       const at = handles(region).find((h) => h.name === this.handle).at;
-      next = dragged(region, this.handle, [at[0] + STEP[e.key][0] * by, at[1] + STEP[e.key][1] * by], this.face);
+      next = dragged(region, this.handle, [at[0] + step[0] * by, at[1] + step[1] * by], this.face);
       label = this.words('resize');
     } else if (STEP[e.key]) {
-      next = moved(region, STEP[e.key].map((v) => v * by), this.face);
+      next = moved(region, step.map((v) => v * by), this.face);
     } else if (e.key === '.' || e.key === ',') {
       this.cycleHandle(region, e.key === '.' ? 1 : -1);
     } else if (e.key === 'Escape') {
@@ -292,9 +295,9 @@ export class FaceEditor {
       this.handle = `point-${after + 1}`;
       label = this.words('addPoint');
     } else if (e.key === 'Delete' || e.key === 'Backspace') {
-      if (this.handle && region.kind === 'polygon' && region.points.length > 3) {
-        next = withoutPoint(region, pointIndex(this.handle));
-        this.handle = null;
+      if (this.handle) { // a point goes, where one can; never the hotspot under a picked handle
+        next = region.kind === 'polygon' ? withoutPoint(region, pointIndex(this.handle)) : region;
+        if (next !== region) this.handle = null;
         label = this.words('removePoint');
       } else {
         e.preventDefault();
@@ -309,6 +312,13 @@ export class FaceEditor {
     e.preventDefault();
     e.stopPropagation(); // not the viewer's keys (which move the light)
     if (next && !same(next, region)) this.actions.change(id, next, label);
+  }
+
+  /** The image axis step nearest the screen direction of an arrow key, whatever the coin's turn. */
+  imageStep([sx, sy]) {
+    const turn = (this.viewer.camera?.view.rotation ?? 0) * Math.PI / 180;
+    const [x, y] = [Math.cos(turn) * sx + Math.sin(turn) * sy, -Math.sin(turn) * sx + Math.cos(turn) * sy];
+    return Math.abs(x) >= Math.abs(y) ? [Math.sign(x), 0] : [0, Math.sign(y)];
   }
 
   cycleHandle(region, step) {

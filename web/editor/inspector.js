@@ -17,6 +17,7 @@ import { word } from './words.js';
 const SHOW_MODES = ['relight', 'specular', 'shading', 'diffuse-gain', 'unsharp-image', 'unsharp-luminance',
   'unsharp-coefficients', 'unsharp-normals', 'detail'];
 const ID = /^[A-Za-z_][\w.-]*$/;
+const MIN_SHOW_Z = 0.01;
 
 export class Inspector {
   constructor(app) {
@@ -30,8 +31,13 @@ export class Inspector {
     for (const panel of this.panels) panel.update(origin);
   }
 
+  /** How many prose fields hold markup that is not well-formed (typed, so not yet in the draft). */
+  pendingMarkup() {
+    return this.app.el.inspector.querySelectorAll('td.invalid').length;
+  }
+
   panel(find, key) {
-    const panel = new TextsPanel(this.draft, word);
+    const panel = new TextsPanel(this.draft, word, () => this.app.updateBar());
     this.panels.push(panel);
     return panel.show(find, key);
   }
@@ -71,7 +77,7 @@ export class Inspector {
 
   setMeasure(coin, name, { value, unit }) {
     const measure = childElements(coin()).find((e) => e.localName === name);
-    const options = { key: `coin/${name}/${value === undefined ? 'unit' : 'value'}`, origin: this };
+    const options = { key: `coin/${coin().getAttribute('id')}/${name}/${value === undefined ? 'unit' : 'value'}`, origin: this };
     if (unit !== undefined) return this.draft.setAttributes(measure, { unit }, name, options);
     return this.draft.setContent(measure, escapeText(value), name, options);
   }
@@ -120,7 +126,8 @@ export class Inspector {
     };
     if (show) button(word('showTry'), 'show-try', () => this.tryShow(this.app.draft.model.hotspot.get(spot().getAttribute('id')).show));
     button(word('showUse'), 'show-use', () => this.useView(spot));
-    if (show) button(word('showRemove'), 'show-remove', () => this.draft.remove(show, 'show me'));
+    const current = () => childElements(spot()).find((e) => e.localName === 'show'); // found again: typing may have changed the DOM
+    if (show) button(word('showRemove'), 'show-remove', () => this.draft.remove(current(), 'show me'));
     return section;
   }
 
@@ -137,7 +144,7 @@ export class Inspector {
     const mode = viewer.mode;
     const params = Object.entries(viewer.params[mode] ?? {}).filter(([k, v]) => v !== MODES[mode].params[k]);
     const attributes = {
-      light: viewer.light.map((v) => fixed(v, 3)).join(' '), zoom: fixed(zoom, 2),
+      light: showLight(viewer.light).map((v) => fixed(v, 3)).join(' '), zoom: fixed(zoom, 2),
       center: center.map((v) => fixed(v, 0)).join(' '), rotation: Math.round(rotation * 10) ? fixed(rotation, 1) : null,
       mode: mode === 'relight' ? null : mode, params: params.length ? params.map(([k, v]) => `${k}=${fixed(v, 3)}`).join(' ') : null,
     };
@@ -214,10 +221,11 @@ export class Inspector {
 
   newCoin() {
     this.form = 'coin';
+    this.sources = null; // asked for again: the curator may have put a new stack beside the XML
     this.render();
     this.app.api.sources().then(({ sources }) => {
       this.sources = sources;
-      if (this.form === 'coin') this.render();
+      for (const select of this.sourceSelects ?? []) addSources(select, sources); // in place: the curator may be typing
     }, (e) => this.app.say(e.message));
   }
 
@@ -237,9 +245,10 @@ export class Inspector {
     const sides = ['obverse', 'reverse'].map((side) => {
       const select = form.appendChild(labelled(`${word(side)}: ${word('source')}`, 'select', side));
       select.input.appendChild(option('', word('sourceNone')));
-      for (const s of this.sources ?? []) select.input.appendChild(option(`${s.kind}:${s.path}`, `${s.path} (${s.kind})`));
+      addSources(select.input, this.sources ?? []);
       return [side, select.input];
     });
+    this.sourceSelects = sides.map(([, select]) => select);
     return this.formEnd(form, () => {
       const coinId = id.input.value.trim();
       const faces = sides.filter(([, select]) => select.value);
@@ -347,8 +356,19 @@ function labelled(text, tag, name) {
   return label;
 }
 
+function addSources(select, sources) {
+  for (const s of sources) select.appendChild(option(`${s.kind}:${s.path}`, `${s.path} (${s.kind})`));
+}
+
 function option(value, text) {
   return Object.assign(document.createElement('option'), { value, textContent: text });
+}
+
+/** A light a <show> may hold: a grazing one (z at or below 0.01) raised to z = 0.01, the validator's z > 0 kept once rounded. */
+function showLight([x, y, z]) {
+  if (z > MIN_SHOW_Z) return [x, y, z];
+  const k = Math.sqrt((1 - MIN_SHOW_Z ** 2) / (x * x + y * y || 1));
+  return [x * k, y * k, MIN_SHOW_Z];
 }
 
 function fixed(value, digits) {

@@ -97,8 +97,11 @@ export function routeOf(element) {
   return { screen: 'home' };
 }
 
+/** Focus the field of `element`, or of the nearest element above it that has one (a problem inside a <p>, say). */
 function focusField(panel, element) {
-  const lang = element.getAttribute('xml:lang');
-  const input = panel.querySelector(`[data-field="${element.localName}"]${lang ? `[data-lang="${lang}"]` : ''}`);
-  input?.focus();
+  for (let e = element; e && e.nodeType === 1; e = e.parentNode) {
+    const lang = e.getAttribute('xml:lang');
+    const input = panel.querySelector(`[data-field="${e.localName}"]${lang ? `[data-lang="${lang}"]` : ''}`);
+    if (input) return input.focus();
+  }
 }

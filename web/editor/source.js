@@ -78,6 +78,9 @@ export function insertElement(text, parentIndex, position, markup) {
     // Whitespace before the end tag gives way to the new line, so the end tag sits at the parent's indentation.
     return splice(text, spaceBefore(text, parent.closeStart, parent.openEnd), parent.closeStart, body);
   }
+  // After the previous sibling, so that a comment above the next one stays with it.
+  const previous = siblings[position - 1];
+  if (previous && endsLine(text, previous.end)) return splice(text, previous.end, previous.end, eol + indent + line);
   if (next) {
     const insert = startsLine(text, next.start) ? line + eol + indent : eol + indent + line + eol + indent;
     return splice(text, next.start, next.start, insert);
@@ -110,12 +113,20 @@ export function replaceElement(text, index, markup) {
 
 /** `s` escaped for XML character data: & < > */
 export function escapeText(s) {
-  return String(s).replace(/[&<>]/g, (c) => ESCAPES[c]);
+  return xmlChars(s).replace(/[&<>]/g, (c) => ESCAPES[c]);
+}
+
+// Characters XML 1.0 cannot hold, even escaped: C0 controls but tab and line ends, U+FFFE, U+FFFF, lone surrogates.
+const NOT_XML = /[\u0000-\u0008\u000B\u000C\u000E-\u001F\uFFFE\uFFFF]|[\uD800-\uDBFF](?![\uDC00-\uDFFF])|(?<![\uD800-\uDBFF])[\uDC00-\uDFFF]/g;
+
+/** `s` without the characters an XML document cannot hold (pasted control characters, say). */
+export function xmlChars(s) {
+  return String(s).replace(NOT_XML, '');
 }
 
 /** `s` escaped for an attribute value in `quote` (default '"'): & < and the quote; \n \r \t as &#10; &#13; &#9; */
 export function escapeAttribute(s, quote = '"') {
-  return String(s).replace(quote === "'" ? /[&<'\n\r\t]/g : /[&<"\n\r\t]/g, (c) => ESCAPES[c]);
+  return xmlChars(s).replace(quote === "'" ? /[&<'\n\r\t]/g : /[&<"\n\r\t]/g, (c) => ESCAPES[c]);
 }
 
 /** 1-based line of an offset. */

@@ -21,10 +21,11 @@ export const FIELDS = {
 const OPTIONAL = new Set(['collection/introduction', 'category/description', 'media/transcript']);
 
 export class TextsPanel {
-  /** draft: the Draft; words(key): the editor's words. */
-  constructor(draft, words) {
+  /** draft: the Draft; words(key): the editor's words; typed(): called after each keystroke. */
+  constructor(draft, words, typed) {
     this.draft = draft;
     this.words = words;
+    this.typed = typed;
     this.element = h('section', '', 'texts');
     this.find = () => null;
   }
@@ -100,6 +101,7 @@ export class TextsPanel {
     cell.td.classList.toggle('invalid', Boolean(problem));
     if (problem) cell.note.textContent = `${this.words('markupProblem')}: ${problem}`;
     else this.refresh();
+    this.typed(); // the bar says whether what is typed is in the draft
   }
 
   /** After the panel's own edit: previews and marks, the inputs left as the curator is typing them. */

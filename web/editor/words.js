@@ -23,7 +23,9 @@ const WORDS = {
   faceMissing: 'This face is not built yet; it appears once the faces are built.', noSelection: 'Select a hotspot on the coin, or draw one.',
   drawHint: 'Drag on the coin to draw (polygon: click each point, double-click or Enter to close); Enter places one at the centre; Escape stops.',
   keysHint: 'Keys on a selected hotspot: arrows move (Shift: ×10), Alt+arrows resize, , and . pick a handle, A adds a point, Delete removes.',
-  changedOnDisk: 'The file changed on disk.', leave: 'There are unsaved changes.',
+  changedOnDisk: 'The file changed on disk.',
+  pendingMarkup: 'Not saved: a text holds markup that is not well-formed (marked in red)',
+  unreadable: 'The editor cannot show this collection until the problems below are mended in a text editor (relume validate lists them too); then reload this page.',
 };
 
 /** The editor's word for `key` (the key itself where none is written, so a gap shows). */
