@@ -399,6 +399,7 @@ def _serve(args):
         print(f"serving {os.path.abspath(args.path)} at {url} (Ctrl-C to stop)", flush=True)
 
     serve(args.path, args.port, ready)
+    _end_now()
 
 
 def _edit(args):
@@ -409,6 +410,16 @@ def _edit(args):
         print(url, flush=True)
 
     edit(args.content, args.port, args.site, ready)
+    _end_now()
+
+
+def _end_now():
+    """End a stopped server's process without the libraries' exit handlers: OpenBLAS 0.3.31 (numpy 2.4's)
+    can deadlock joining its idle threads at exit, which left a stopped ``relume edit`` running for good;
+    a server has nothing left to write once it has stopped (a face build under way is in a scratch folder)."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
 
 
 class _BenchSections:

@@ -4,7 +4,7 @@
 
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { cpSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { cpSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
 import { edit, launch, makeCollection, relume, serve, tempDir } from './harness.mjs';
@@ -397,5 +397,24 @@ test('a collection the editor cannot show (a coin without its weight) opens on w
   } finally {
     await context.close();
     editor.stop();
+  }
+});
+
+test('an image added to a hotspot is copied beside the XML under a safe name and named in it', async () => {
+  const e = await opened('media', '#/coin/alpha/obverse/hotspot/alpha-rim');
+  try {
+    const png = readdirSync(join(e.folder, 'stacks', 'alpha-obverse')).find((f) => f.endsWith('.png'));
+    const bytes = readFileSync(join(e.folder, 'stacks', 'alpha-obverse', png));
+    await e.page.locator('.inspector .add-media input[type=file]').setInputFiles({ name: 'Rim détail 1.PNG', mimeType: 'image/png', buffer: bytes });
+    await e.page.waitForFunction(() => window.relumeEditor.draft.model.hotspot.get('alpha-rim').media.length === 1);
+    await save(e.page);
+    const text = readFileSync(e.xml, 'utf8');
+    const src = text.match(/<media type="image" src="(media\/[^"]+)">\n {12}<caption xml:lang="en">Rim détail 1\.PNG<\/caption>\n {10}<\/media>/)?.[1];
+    assert.ok(src, text);
+    assert.match(src, /^media\/[a-z0-9_-]+\.png$/);
+    assert.deepEqual(readFileSync(join(e.folder, src)), bytes);
+    assert.match(relume('validate', e.xml), /valid/);
+  } finally {
+    await e.close();
   }
 });

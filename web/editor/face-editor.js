@@ -9,7 +9,7 @@ import { dragged, drawn, handles, moved, nearestEdge, placed, pointIndex, resize
 
 const SVG = 'http://www.w3.org/2000/svg';
 const CLOSE_PX = 12; // a click this near a polygon's first point closes it
-const MIN_DRAW_PX = 4; // on screen: a shorter drag is a click, and draws nothing
+const MIN_DRAW_PX = 4; // on screen: a shorter drag is a click, and draws or moves nothing
 const STEP = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, -1], ArrowDown: [0, 1] };
 
 export class FaceEditor {
@@ -154,7 +154,7 @@ export class FaceEditor {
     const spot = this.spot(this.selected);
     if (!spot) return;
     this.svg.setPointerCapture(e.pointerId);
-    this.drag = { pointer: e.pointerId, handle, from: this.imagePoint(e), region: spot.region, now: spot.region };
+    this.drag = { pointer: e.pointerId, handle, from: this.imagePoint(e), screen: this.local(e), region: spot.region, now: spot.region };
     (id ? this.shapeOf(id) : this.shapeOf(this.selected))?.focus({ preventScroll: true });
   }
 
@@ -162,6 +162,10 @@ export class FaceEditor {
     const d = this.drag;
     if (!d || d.pointer !== e.pointerId) return;
     e.stopPropagation();
+    const [x, y] = this.local(e);
+    // A hand that only meant to select a hotspot trembles: that moves nothing, even zoomed far in.
+    d.started ||= Math.hypot(x - d.screen[0], y - d.screen[1]) >= MIN_DRAW_PX;
+    if (!d.started) return;
     const at = this.imagePoint(e);
     if (d.drawing) {
       d.now = drawn(this.tool, d.from, at, this.face);
@@ -179,8 +183,7 @@ export class FaceEditor {
     e.stopPropagation();
     this.drag = null;
     if (d.drawing) {
-      const [x, y] = this.local(e);
-      if (Math.hypot(x - d.screen[0], y - d.screen[1]) >= MIN_DRAW_PX) { // a click is not a drawing
+      if (d.started) { // a click is not a drawing
         this.draw(null);
         this.actions.add(d.now);
       } else {
