@@ -120,6 +120,10 @@ def test_the_manifest_records_the_choice_and_reads_back(faces):
     assert choice["fit_psnr"] == fits[str(choice["planes"])] >= max(fits.values()) - FIT_SLACK_DB
     assert face.basis.sigma == pytest.approx(face.info["sigma"])
     assert len(face.basis.table) == len(face.info["lights"]) // 3
+    # every visitor fetches it: the weight table is not spread one number a line
+    with open(f"{faces['rbf']}/info.json", encoding="utf-8") as f:
+        text = f.read()
+    assert len(text) < 1.02 * len(json.dumps(face.info, separators=(",", ":")))
 
 
 def test_components_stop_where_more_would_not_pay(faces, tmp_path):

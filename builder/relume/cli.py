@@ -393,33 +393,26 @@ def _site(args):
 
 
 def _serve(args):
-    from .site.serve import serve
+    from .site.serve import end_stopped, serve
 
     def ready(url):
         print(f"serving {os.path.abspath(args.path)} at {url} (Ctrl-C to stop)", flush=True)
 
     serve(args.path, args.port, ready)
-    _end_now()
+    end_stopped()
 
 
 def _edit(args):
     from .site.editorserver import edit
+    from .site.serve import end_stopped
 
     def ready(site, url):
         print(f"editing {os.path.abspath(args.content)}; its faces are built in {site} (Ctrl-C to stop)")
         print(url, flush=True)
 
     edit(args.content, args.port, args.site, ready)
-    _end_now()
+    end_stopped()
 
-
-def _end_now():
-    """End a stopped server's process without the libraries' exit handlers: OpenBLAS 0.3.31 (numpy 2.4's)
-    can deadlock joining its idle threads at exit, which left a stopped ``relume edit`` running for good;
-    a server has nothing left to write once it has stopped (a face build under way is in a scratch folder)."""
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(0)
 
 
 class _BenchSections:

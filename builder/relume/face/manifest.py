@@ -184,8 +184,11 @@ def rule_basis(spec):
 
 
 def write_manifest(folder, info):
+    """``info.json``, compact: every viewer fetches it, and a data-driven basis' weight table printed one
+    number a line was half of it whitespace (160 KB against 77 KB for an 18-component rbf face);
+    ``relume info`` shows it readably."""
     with open(os.path.join(folder, MANIFEST), "w", encoding="utf-8") as f:
-        json.dump(info, f, indent=1)
+        json.dump(info, f, separators=(",", ":"))
         f.write("\n")
 
 

@@ -259,6 +259,15 @@ class Server(ThreadingHTTPServer):
             super().handle_error(request, client_address)
 
 
+def end_stopped():
+    """End a stopped server's process without the libraries' exit handlers: OpenBLAS 0.3.31 (numpy 2.4's)
+    can deadlock joining its idle threads at exit, which left a stopped ``relume edit`` running for good.
+    A stopped server has nothing left to write (a face build under way is in a scratch folder)."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
+
+
 def serve(path, port=8000, ready=None):
     """Serve until interrupted; ``ready(url)`` is called once listening."""
     table = mounts(path)
