@@ -28,7 +28,7 @@ def test_other_commands_do_not_import_bench():
     assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout.strip() == "False"
     package = os.path.join(ROOT, "builder", "relume")
     for name in os.listdir(package):
-        if name.endswith(".py") and name != "cli.py":
+        if name.endswith(".py") and name not in ("cli.py", "commands.py"):
             with open(os.path.join(package, name), encoding="utf-8") as f:
                 assert ".bench" not in f.read(), name
 

@@ -172,7 +172,7 @@ def test_a_grey_stack_builds_a_grey_face(tmp_path, small_stack):
 
 
 def test_default_output_sits_beside_the_stack(tmp_path, small_stack):
-    from relume.cli import default_face
+    from relume.commands import default_face
     assert default_face(str(small_stack)) == str(small_stack) + ".face"
     assert default_face(str(small_stack / "stack.lp")) == str(small_stack) + ".face"
 

@@ -84,7 +84,7 @@ def test_no_import_circle_in_the_package():
 # Rooms, lowest first: a module imports its own room and lower ones only.
 RANKS = {"core": 0, "fit": 1, "capture": 2, "face": 2, "formats": 3, "make": 4, "site": 5}
 LEAVES = ("synth", "bench")  # nothing in production imports them
-TOP = ("relume", "relume.cli", "relume.__main__")  # the command line sits over everything
+TOP = ("relume", "relume.cli", "relume.commands", "relume.__main__")  # the command line sits over everything
 
 
 def room(module):

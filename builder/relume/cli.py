@@ -5,18 +5,15 @@ naming the file and what is wrong; 1 only for a bug.
 """
 
 import argparse
-import dataclasses
-import os
 import re
 import signal
 import sys
 import threading
 
-import numpy as np
-
-from .core.errors import InputError, ReportedError
+from . import commands
+from .core.errors import ReportedError
 from .core.progress import quiet_libraries
-from .face.modes import MODES, mode_params, parse_params
+from .face.modes import MODES
 from .site.content import ContentErrors
 
 
@@ -127,7 +124,7 @@ def _parser():
     b.add_argument("--non-finite", choices=NON_FINITE,
                    help=f"NaN or infinite pixels of float images: stop with an error (default {Options.non_finite}), "
                         "or set them to 0 and say so")
-    b.set_defaults(run=_build)
+    b.set_defaults(run=commands.build)
 
     r = sub.add_parser("render", help="relight a face from its tiles (or a .rti or .ptm file)")
     r.add_argument("face", help="a face folder, or a .rti or .ptm file")
@@ -137,7 +134,7 @@ def _parser():
     r.add_argument("--mode", default="relight", choices=MODES)
     r.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="a parameter of --mode, "
                    "repeatable (specular: " + ", ".join(f"{k}={v:g}" for k, v in MODES["specular"].params.items()) + ")")
-    r.set_defaults(run=_render)
+    r.set_defaults(run=commands.render)
 
     e = sub.add_parser("export", help="write a face (or a fitted file) as .rti or .ptm, for RTIViewer")
     e.add_argument("face", help="a face folder, or a .rti or .ptm file")
@@ -145,12 +142,12 @@ def _parser():
     e.add_argument("--jpeg", action="store_true", help="JPEG-compressed .ptm planes (PTM_FORMAT_JPEG_RGB/LRGB)")
     e.add_argument("--quality", type=int, default=JPEG_QUALITY,
                    help=f"JPEG quality with --jpeg (default {JPEG_QUALITY})")
-    e.set_defaults(run=_export)
+    e.set_defaults(run=commands.export)
 
     i = sub.add_parser("info", help="what a face (or a .rti or .ptm file) holds")
     i.add_argument("face")
     i.add_argument("--json", action="store_true", help="print the summary as JSON")
-    i.set_defaults(run=_info)
+    i.set_defaults(run=commands.info)
 
     s = sub.add_parser("synth", help="write a synthetic coin stack with ground truth")
     s.add_argument("out")
@@ -176,7 +173,7 @@ def _parser():
                         "shadow, one small saturated highlight)")
     s.add_argument("--sphere-radius", type=float, metavar="PX",
                    help="with --spheres: the spheres' radius in px (default 0.12 of --size, at most 0.14)")
-    s.set_defaults(run=_synth)
+    s.set_defaults(run=commands.synth)
 
     pr = sub.add_parser("prepare", help="photographs with a mirror sphere -> an aligned 16-bit stack and its .lp")
     pr.add_argument("photos", help="a folder of photographs (JPEG, PNG, TIFF, EXR, camera RAW)")
@@ -196,34 +193,34 @@ def _parser():
                          "whole frame's gradients, or not at all (the camera did not move)")
     pr.add_argument("--focal-px", type=float,
                     help="focal length in px (0: orthographic view; default: from the metadata when it says)")
-    pr.set_defaults(run=_prepare)
+    pr.set_defaults(run=commands.prepare)
 
     d = sub.add_parser("demo", help="make the demo collection (synthetic coins), build its site and serve the kiosk")
     d.add_argument("--out", default="relume-demo", help="working folder (default: ./relume-demo)")
     d.add_argument("--port", type=int, default=8000)
     d.add_argument("--no-serve", action="store_true", help="build only")
-    d.set_defaults(run=_demo)
+    d.set_defaults(run=commands.demo)
 
     c = sub.add_parser("validate", help="check a collection XML: schema, references, media, hotspots, languages")
     c.add_argument("content")
-    c.set_defaults(run=_validate)
+    c.set_defaults(run=commands.validate)
 
     t = sub.add_parser("site", help="validate a collection, build its faces and write the static site")
     t.add_argument("content")
     t.add_argument("--out", required=True)
-    t.set_defaults(run=_site)
+    t.set_defaults(run=commands.site)
 
     ed = sub.add_parser("edit", help="the curator's visual editor of a collection XML, on 127.0.0.1")
     ed.add_argument("content", help="the collection XML (opened even with problems, which the page shows)")
     ed.add_argument("--port", type=int, default=8000, metavar="N", help="default 8000; 0 picks a free port")
     ed.add_argument("--site", metavar="DIR", help="where its faces are built (default: a folder for this file "
                                                   "under $XDG_CACHE_HOME or ~/.cache, relume/edit/)")
-    ed.set_defaults(run=_edit)
+    ed.set_defaults(run=commands.edit)
 
     v = sub.add_parser("serve", help="serve a face (in the viewer) or a site on 127.0.0.1")
     v.add_argument("path")
     v.add_argument("--port", type=int, default=8000, help="0 picks a free port")
-    v.set_defaults(run=_serve)
+    v.set_defaults(run=commands.serve)
 
     bench = sub.add_parser("bench", help="accuracy, speed and memory of the builder")
     bench.add_argument("--quick", action="store_true", help="a run of a few minutes")
@@ -233,186 +230,8 @@ def _parser():
     bench.add_argument("--plots", metavar="DIR", help="also draw error against build time and bytes (needs matplotlib)")
     bench.add_argument("--markdown", metavar="FILE", help="also write the tables, with the date and the command, "
                                                         "to FILE")
-    bench.set_defaults(run=_bench)
+    bench.set_defaults(run=commands.bench)
     return p
-
-
-def options_from(cls, args, **given):
-    """An options dataclass from the command line: each field the user gave
-    (same name, not None), the dataclass's default for the others, so that
-    the defaults live in one place."""
-    names = {f.name for f in dataclasses.fields(cls)}
-    values = {k: v for k, v in vars(args).items() if k in names and v is not None}
-    return cls(**{**values, **given})
-
-
-def _build(args):
-    from .formats.info import summary_line
-    from .make.build import Options, build
-
-    out = args.out or default_face(args.stack)
-    options = options_from(Options, args)
-    if options.tile_size < 16 or options.tile_size & (options.tile_size - 1):
-        raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {options.tile_size}")
-    info = build(args.stack, out, options)
-    print(f"{out}: {summary_line(info)}")
-
-
-def default_face(stack):
-    """Where a face goes without --out: beside the stack's folder (or the
-    fitted file), as NAME.face."""
-    if os.path.isfile(stack) and not stack.lower().endswith(".lp"):
-        return os.path.splitext(os.path.abspath(stack))[0] + ".face"
-    folder = stack if os.path.isdir(stack) else os.path.dirname(os.path.abspath(stack))
-    return os.path.abspath(folder).rstrip(os.sep) + ".face"
-
-
-def _render(args):
-    from .core.imageio import write_image
-    from .formats import is_tiled
-
-    light = np.array(args.light, np.float64)
-    if not np.all(np.isfinite(light)) or np.linalg.norm(light) < 1e-9:
-        raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
-    light = light / np.linalg.norm(light)
-    params = _mode_params(args)
-    if not is_tiled(args.face):
-        rgba = _render_file(args, light)
-    else:
-        from .face.manifest import read_face
-        from .face.render import render
-
-        rgba = render(read_face(args.face), light, args.level, args.mode, params)
-    write_image(args.output, rgba)
-    print(f"{args.output}: {rgba.shape[1]}x{rgba.shape[0]}")
-
-
-def _mode_params(args):
-    try:
-        return mode_params(MODES[args.mode], parse_params(args.param))
-    except (KeyError, ValueError) as e:
-        raise InputError(args.output, e.args[0]) from None
-
-
-def _render_file(args, light):
-    from .face.render import render_coefficients
-    from .formats import open_coefficients
-
-    if args.level is not None:
-        raise InputError(args.face, "a .rti or .ptm file (or a folder of plane images) holds one level; "
-                                    "build it into a face for --level")
-    if args.mode != "relight":
-        raise InputError(args.face, f"--mode {args.mode} needs the derived layers of a face: relume build "
-                                    f"{args.face} --out FACE, then render FACE")
-    return render_coefficients(open_coefficients(args.face), light)
-
-
-def _export(args):
-    from .formats.export import export
-
-    print(f"{args.output}: {export(args.face, args.output, args.jpeg, args.quality)}")
-
-
-def _info(args):
-    from .formats.info import show
-
-    show(args.face, args.json)
-
-
-def _synth(args):
-    from .core.progress import bar
-    from .synth.stack import SynthOptions, synth
-
-    if args.spheres:
-        return _synth_capture(args)
-    options = options_from(SynthOptions, args, shadows=not args.no_shadows)
-    if options.format == "jpg" and options.bits != 8:
-        raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
-    if options.size < 16 or options.lights < 1:
-        raise InputError(args.out, "--size must be at least 16 and --lights at least 1")
-    synth(args.out, options, progress=lambda items, total: bar(items, total, "render"))
-    print(f"{args.out}: {options.lights} images of {options.size}x{options.size} ({options.light_set}), "
-          f"{options.test_lights} held-out in Test/, ground truth in truth/")
-
-
-def _synth_capture(args):
-    from .core.progress import bar
-    from .synth.capture import CaptureOptions, largest_radius, synth_capture
-
-    options = options_from(CaptureOptions, args, white_target=not args.no_white_target)
-    if options.format == "jpg" and options.bits != 8:
-        raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
-    if options.size < 64 or options.lights < 1:
-        raise InputError(args.out, "--size must be at least 64 and --lights at least 1 with --spheres")
-    if options.sphere_radius is not None and not 4 <= options.sphere_radius <= largest_radius(options.size):
-        raise InputError(args.out, f"--sphere-radius must be between 4 and {largest_radius(options.size):g} px "
-                                   f"with --size {options.size}")
-    synth_capture(args.out, options, progress=lambda items, total: bar(items, total, "render"))
-    target = " and a white target" if options.white_target else ""
-    print(f"{args.out}: {options.lights} photographs with {options.spheres} {options.sphere_style} mirror "
-          f"sphere(s){target}; true lights, shakes and intensities in truth/")
-
-
-def _prepare(args):
-    from .capture.prepare import PrepareOptions, prepare, table
-
-    options = options_from(PrepareOptions, args, spheres=tuple(tuple(s) for s in args.sphere or ()))
-    records, summary = prepare(args.photos, args.out, options)
-    for line in table(records):
-        print(line)
-    print(f"{args.out}: {summary}")
-    if args.mask:
-        print(f"build it with: relume build {args.out} --mask {os.path.join(args.out, 'mask.png')}")
-
-
-def _demo(args):
-    from .core.progress import bar
-    from .site.demo import make_demo
-
-    print(f"making the demo collection in {args.out} (synthetic coins: demo content) ...")
-    site, summary = make_demo(args.out, progress=lambda items, total: bar(items, total, "render"))
-    print(f"{site}: {summary}")
-    if not args.no_serve:
-        _serve(argparse.Namespace(path=site, port=args.port))
-
-
-def _validate(args):
-    from .site.content import read_collection
-
-    collection = read_collection(args.content)
-    for line in collection.warning_lines():
-        print(line, file=sys.stderr)
-    print(f"{args.content}: valid ({len(collection.faces)} faces, {len(collection.media)} media files)")
-
-
-def _site(args):
-    from .site.site import build_site
-
-    summary = build_site(args.content, args.out)
-    print(f"{args.out}: {summary}")
-
-
-def _serve(args):
-    from .site.serve import end_stopped, serve
-
-    def ready(url):
-        print(f"serving {os.path.abspath(args.path)} at {url} (Ctrl-C to stop)", flush=True)
-
-    serve(args.path, args.port, ready)
-    end_stopped()
-
-
-def _edit(args):
-    from .site.editorserver import edit
-    from .site.serve import end_stopped
-
-    def ready(site, url):
-        print(f"editing {os.path.abspath(args.content)}; its faces are built in {site} (Ctrl-C to stop)")
-        print(url, flush=True)
-
-    edit(args.content, args.port, args.site, ready)
-    end_stopped()
-
 
 
 class _BenchSections:
@@ -431,17 +250,6 @@ class _BenchSections:
         from .bench import NAMES
 
         return NAMES
-
-
-def _bench(args):
-    from .bench import run
-
-    report = run(quick=args.quick, data=args.data, only=args.only, plots=args.plots)
-    if args.markdown:
-        command = "relume bench " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else "relume bench"
-        with open(args.markdown, "w", encoding="utf-8") as f:
-            f.write(f"# Benchmark run\n\n`{command}`\n\n{report}\n")
-        print(f"\n{args.markdown}: written")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,200 @@
+"""What each ``relume`` command does, given its parsed arguments (``cli`` parses them)."""
+
+import argparse
+import dataclasses
+import os
+import sys
+
+import numpy as np
+
+from .core.errors import InputError
+from .face.modes import MODES, mode_params, parse_params
+
+
+def options_from(cls, args, **given):
+    """An options dataclass from the command line: each field the user gave
+    (same name, not None), the dataclass's default for the others, so that
+    the defaults live in one place."""
+    names = {f.name for f in dataclasses.fields(cls)}
+    values = {k: v for k, v in vars(args).items() if k in names and v is not None}
+    return cls(**{**values, **given})
+
+
+def build(args):
+    from .formats.info import summary_line
+    from .make.build import Options, build
+
+    out = args.out or default_face(args.stack)
+    options = options_from(Options, args)
+    if options.tile_size < 16 or options.tile_size & (options.tile_size - 1):
+        raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {options.tile_size}")
+    info = build(args.stack, out, options)
+    print(f"{out}: {summary_line(info)}")
+
+
+def default_face(stack):
+    """Where a face goes without --out: beside the stack's folder (or the
+    fitted file), as NAME.face."""
+    if os.path.isfile(stack) and not stack.lower().endswith(".lp"):
+        return os.path.splitext(os.path.abspath(stack))[0] + ".face"
+    folder = stack if os.path.isdir(stack) else os.path.dirname(os.path.abspath(stack))
+    return os.path.abspath(folder).rstrip(os.sep) + ".face"
+
+
+def render(args):
+    from .core.imageio import write_image
+    from .formats import is_tiled
+
+    light = np.array(args.light, np.float64)
+    if not np.all(np.isfinite(light)) or np.linalg.norm(light) < 1e-9:
+        raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
+    light = light / np.linalg.norm(light)
+    params = _mode_params(args)
+    if not is_tiled(args.face):
+        rgba = _render_file(args, light)
+    else:
+        from .face.manifest import read_face
+        from .face.render import render
+
+        rgba = render(read_face(args.face), light, args.level, args.mode, params)
+    write_image(args.output, rgba)
+    print(f"{args.output}: {rgba.shape[1]}x{rgba.shape[0]}")
+
+
+def _mode_params(args):
+    try:
+        return mode_params(MODES[args.mode], parse_params(args.param))
+    except (KeyError, ValueError) as e:
+        raise InputError(args.output, e.args[0]) from None
+
+
+def _render_file(args, light):
+    from .face.render import render_coefficients
+    from .formats import open_coefficients
+
+    if args.level is not None:
+        raise InputError(args.face, "a .rti or .ptm file (or a folder of plane images) holds one level; "
+                                    "build it into a face for --level")
+    if args.mode != "relight":
+        raise InputError(args.face, f"--mode {args.mode} needs the derived layers of a face: relume build "
+                                    f"{args.face} --out FACE, then render FACE")
+    return render_coefficients(open_coefficients(args.face), light)
+
+
+def export(args):
+    from .formats.export import export
+
+    print(f"{args.output}: {export(args.face, args.output, args.jpeg, args.quality)}")
+
+
+def info(args):
+    from .formats.info import show
+
+    show(args.face, args.json)
+
+
+def synth(args):
+    from .core.progress import bar
+    from .synth.stack import SynthOptions, synth
+
+    if args.spheres:
+        return synth_capture(args)
+    options = options_from(SynthOptions, args, shadows=not args.no_shadows)
+    if options.format == "jpg" and options.bits != 8:
+        raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
+    if options.size < 16 or options.lights < 1:
+        raise InputError(args.out, "--size must be at least 16 and --lights at least 1")
+    synth(args.out, options, progress=lambda items, total: bar(items, total, "render"))
+    print(f"{args.out}: {options.lights} images of {options.size}x{options.size} ({options.light_set}), "
+          f"{options.test_lights} held-out in Test/, ground truth in truth/")
+
+
+def synth_capture(args):
+    from .core.progress import bar
+    from .synth.capture import CaptureOptions, largest_radius, synth_capture
+
+    options = options_from(CaptureOptions, args, white_target=not args.no_white_target)
+    if options.format == "jpg" and options.bits != 8:
+        raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
+    if options.size < 64 or options.lights < 1:
+        raise InputError(args.out, "--size must be at least 64 and --lights at least 1 with --spheres")
+    if options.sphere_radius is not None and not 4 <= options.sphere_radius <= largest_radius(options.size):
+        raise InputError(args.out, f"--sphere-radius must be between 4 and {largest_radius(options.size):g} px "
+                                   f"with --size {options.size}")
+    synth_capture(args.out, options, progress=lambda items, total: bar(items, total, "render"))
+    target = " and a white target" if options.white_target else ""
+    print(f"{args.out}: {options.lights} photographs with {options.spheres} {options.sphere_style} mirror "
+          f"sphere(s){target}; true lights, shakes and intensities in truth/")
+
+
+def prepare(args):
+    from .capture.prepare import PrepareOptions, prepare, table
+
+    options = options_from(PrepareOptions, args, spheres=tuple(tuple(s) for s in args.sphere or ()))
+    records, summary = prepare(args.photos, args.out, options)
+    for line in table(records):
+        print(line)
+    print(f"{args.out}: {summary}")
+    if args.mask:
+        print(f"build it with: relume build {args.out} --mask {os.path.join(args.out, 'mask.png')}")
+
+
+def demo(args):
+    from .core.progress import bar
+    from .site.demo import make_demo
+
+    print(f"making the demo collection in {args.out} (synthetic coins: demo content) ...")
+    site, summary = make_demo(args.out, progress=lambda items, total: bar(items, total, "render"))
+    print(f"{site}: {summary}")
+    if not args.no_serve:
+        serve(argparse.Namespace(path=site, port=args.port))
+
+
+def validate(args):
+    from .site.content import read_collection
+
+    collection = read_collection(args.content)
+    for line in collection.warning_lines():
+        print(line, file=sys.stderr)
+    print(f"{args.content}: valid ({len(collection.faces)} faces, {len(collection.media)} media files)")
+
+
+def site(args):
+    from .site.site import build_site
+
+    summary = build_site(args.content, args.out)
+    print(f"{args.out}: {summary}")
+
+
+def serve(args):
+    from .site.serve import end_stopped, serve
+
+    def ready(url):
+        print(f"serving {os.path.abspath(args.path)} at {url} (Ctrl-C to stop)", flush=True)
+
+    serve(args.path, args.port, ready)
+    end_stopped()
+
+
+def edit(args):
+    from .site.editorserver import edit
+    from .site.serve import end_stopped
+
+    def ready(site, url):
+        print(f"editing {os.path.abspath(args.content)}; its faces are built in {site} (Ctrl-C to stop)")
+        print(url, flush=True)
+
+    edit(args.content, args.port, args.site, ready)
+    end_stopped()
+
+
+
+def bench(args):
+    from .bench import run
+
+    report = run(quick=args.quick, data=args.data, only=args.only, plots=args.plots)
+    if args.markdown:
+        command = "relume bench " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else "relume bench"
+        with open(args.markdown, "w", encoding="utf-8") as f:
+            f.write(f"# Benchmark run\n\n`{command}`\n\n{report}\n")
+        print(f"\n{args.markdown}: written")
