@@ -183,7 +183,8 @@ def test_synth_writes_stack_test_and_truth(tmp_path):
     assert result.returncode == 0, result.stderr
     names = sorted(os.listdir(tmp_path / "s"))
     assert "stack.lp" in names and len([n for n in names if n.endswith(".png")]) == 8
-    assert sorted(os.listdir(tmp_path / "s" / "truth")) == ["albedo.png", "mask.png", "normals.exr", "normals.png"]
+    assert sorted(os.listdir(tmp_path / "s" / "truth")) == ["albedo.png", "mask.png", "normals.exr", "normals.png",
+                                                          "outliers-bright.png", "outliers-dark.png", "outliers.png"]
     assert len(os.listdir(tmp_path / "s" / "Test")) == 4
     assert_refused(relume("synth", tmp_path / "j", "--format", "jpg", "--bits", "16"), "JPEG")
 

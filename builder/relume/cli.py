@@ -80,10 +80,11 @@ def _put_back(args):
 
 def _parser():
     from .capture.prepare import PrepareOptions
-    from .core.bases import BASIS_NAMES
+    from .core.bases import BASES, BASIS_NAMES
     from .core.encoding import ENCODINGS
     from .core.lights import LIGHT_SETS
     from .face.deepzoom import FORMATS
+    from .fit.analyse import MAPS as ANALYSIS_MAPS, OD_THRESHOLD
     from .fit.stack import NON_FINITE
     from .formats.ptmfile import JPEG_QUALITY
     from .make.build import Options
@@ -125,6 +126,18 @@ def _parser():
                    help=f"NaN or infinite pixels of float images: stop with an error (default {Options.non_finite}), "
                         "or set them to 0 and say so")
     b.set_defaults(run=commands.build)
+
+    a = sub.add_parser("analyse", help="a stack's analysis maps (outliers, statistics, terms, normals) as images")
+    a.add_argument("stack", help=".lp light file or a folder holding exactly one")
+    a.add_argument("--out", required=True, help="the folder to write (replaced whole)")
+    a.add_argument("--maps", default=",".join(ANALYSIS_MAPS), metavar="NAME,...",
+                   help="comma-separated: " + ", ".join(ANALYSIS_MAPS) + ", percentile:P, coefficient:K (default: "
+                        "all but those two)")
+    a.add_argument("--threshold", type=float, default=OD_THRESHOLD, metavar="T",
+                   help=f"od: a light is an outlier past T times the pixel's albedo (default {OD_THRESHOLD:g})")
+    a.add_argument("--basis", default="hsh3", choices=BASES, help="the basis of lo-fit and coefficient:K")
+    a.add_argument("--encoding", choices=ENCODINGS, help="how the images encode light (default: from their metadata)")
+    a.set_defaults(run=commands.analyse)
 
     r = sub.add_parser("render", help="relight a face from its tiles (or a .rti or .ptm file)")
     r.add_argument("face", help="a face folder, or a .rti or .ptm file")

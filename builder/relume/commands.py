@@ -41,6 +41,21 @@ def default_face(stack):
     return os.path.abspath(folder).rstrip(os.sep) + ".face"
 
 
+def analyse(args):
+    from .fit.analyse import analyse, parse_maps, write_maps
+    from .fit.stack import open_stack
+
+    try:
+        maps = parse_maps(args.maps, args.basis)
+    except ValueError as e:
+        raise InputError(args.out, f"--maps: {e}") from None
+    if not 0 < args.threshold < 10:
+        raise InputError(args.out, f"--threshold must be above 0 and below 10, not {args.threshold:g}")
+    stack = open_stack(args.stack, args.encoding or "auto")
+    names = write_maps(args.out, analyse(stack, maps, args.threshold, args.basis), maps)
+    print(f"{args.out}: {', '.join(names)} ({stack.width}x{stack.height}, {stack.count} lights)")
+
+
 def render(args):
     from .core.imageio import write_image
     from .formats import is_tiled

@@ -1,4 +1,4 @@
-"""The error measures of ``relume bench``: PSNR, SSIM and the angle between normals."""
+"""The error measures of ``relume bench``: PSNR, SSIM, the angle between normals, rank correlation."""
 
 import math
 import statistics
@@ -35,3 +35,14 @@ def held_out_psnr(relit, lights, truth, mask):
 def angular_error(a, b):
     """(H, W) angle in degrees between two unit normal maps."""
     return np.degrees(np.arccos(np.clip((a * b).sum(axis=2), -1, 1)))
+
+
+def rank_correlation(a, b):
+    """Spearman's rank correlation of two equal-sized arrays (ties take their mean rank)."""
+    return float(np.corrcoef(_ranks(np.ravel(a)), _ranks(np.ravel(b)))[0, 1])
+
+
+def _ranks(values):
+    _, inverse, counts = np.unique(values, return_inverse=True, return_counts=True)
+    ends = np.cumsum(counts)
+    return ((ends - (counts - 1) / 2) - 1)[inverse]

@@ -5,7 +5,8 @@ with spatially varying metal: a diffuse colour with patina and a specular
 (Blinn-Phong) lobe, optional cast shadows, on a dark backdrop. It is lit
 from a dome, a ring or free-form light set; the stack, held-out test images
 and the true normals, albedo and mask are written as a capture tool would:
-8- and 16-bit images sRGB-encoded, EXR linear.
+8- and 16-bit images sRGB-encoded, EXR linear; with them, per pixel, how many
+of the stack's lights are not Lambertian there (highlights, cast shadows).
 """
 
 from dataclasses import dataclass
@@ -18,6 +19,7 @@ import numpy as np
 from ..core.encoding import from_linear
 from ..core.imageio import write_image
 from ..core.lights import light_directions, write_lp
+from ..fit.solve import LUMA
 
 
 
@@ -110,14 +112,41 @@ def _normals(height):
 
 def render_coin(coin, light, shadows=True):
     """(H, W, 3) float32 image of the coin under a unit light direction."""
+    return _image(coin, *_shading(coin, light, shadows))
+
+
+def _image(coin, ndotl, spec, lit):
+    return (coin.albedo * (ndotl * lit)[..., None] + (spec * lit)[..., None]).astype(np.float32)
+
+
+def _shading(coin, light, shadows):
+    """(H, W) cosine n.l (0 facing away), specular lobe and the share of the light that reaches the pixel."""
     light = np.asarray(light, np.float32)
     n = coin.normals
     ndotl = np.clip(n @ light, 0, None)
     half = light + np.array([0, 0, 1], np.float32)
     half /= np.linalg.norm(half)
     spec = coin.specular * np.clip(n @ half, 0, None) ** coin.shininess * (ndotl > 0)
-    lit = _shadow(coin.height, light) if shadows else 1.0
-    return (coin.albedo * (ndotl * lit)[..., None] + (spec * lit)[..., None]).astype(np.float32)
+    lit = _shadow(coin.height, light) if shadows else np.ones_like(ndotl)
+    return ndotl, spec, lit
+
+
+# A light is not Lambertian at a pixel where the image departs from albedo * max(n.l, 0) by more than
+# this share of the pixel's albedo (luminance): a highlight above it, a cast shadow below it.
+OUTLIER_SHARE = 0.05
+
+
+class OutlierCounts:
+    """Per pixel, how many lights so far were not Lambertian there: (H, W) uint16 ``bright``, ``dark``."""
+
+    def __init__(self, coin):
+        self.albedo = coin.albedo @ LUMA
+        self.bright, self.dark = (np.zeros(self.albedo.shape, np.uint16) for _ in range(2))
+
+    def add(self, ndotl, spec, lit):
+        departure = spec * lit - self.albedo * ndotl * (1 - lit)
+        self.bright += departure > OUTLIER_SHARE * self.albedo
+        self.dark += departure < -OUTLIER_SHARE * self.albedo
 
 
 def _shadow(height, light, steps=24):
@@ -163,10 +192,14 @@ def synth(out, options=SynthOptions(), progress=lambda it, total: it):
     os.makedirs(os.path.join(out, "truth"), exist_ok=True)
     lights = light_directions(options.lights, options.light_set, options.seed)
     test = light_directions(options.test_lights, "free", options.seed + 100, min_elevation=20)
+    outliers = OutlierCounts(coin)
     for folder, lp, dirs in ((out, "stack.lp", lights), (os.path.join(out, "Test"), "dirs.lp", test)):
         names = [f"image{i + 1:03d}.{options.format}" for i in range(len(dirs))]
         for name, light in progress(list(zip(names, dirs)), len(names)):
-            image = render_coin(coin, light, options.shadows)
+            shading = _shading(coin, light, options.shadows)
+            if folder == out:
+                outliers.add(*shading)
+            image = _image(coin, *shading)
             if options.noise:
                 image = image + rng.normal(0, options.noise, image.shape).astype(np.float32)
             write_frame(os.path.join(folder, name), image, options.bits, encode=True)
@@ -176,4 +209,7 @@ def synth(out, options=SynthOptions(), progress=lambda it, total: it):
     write_frame(os.path.join(truth, "normals.png"), coin.normals * 0.5 + 0.5, 8)
     write_frame(os.path.join(truth, "albedo.png"), coin.albedo, 8, encode=True)
     write_frame(os.path.join(truth, "mask.png"), coin.mask[..., None].astype(np.float32), 8)
+    bright, dark = outliers.bright, outliers.dark
+    for name, count in (("outliers", bright + dark), ("outliers-bright", bright), ("outliers-dark", dark)):
+        write_image(os.path.join(truth, f"{name}.png"), count[..., None])
     return out

@@ -1,0 +1,140 @@
+"""relume analyse: the outlier maps against a synthetic coin's true non-Lambertian lights, the files
+other tools read, and bad input refused in one line."""
+
+import os
+
+import numpy as np
+import pytest
+
+from conftest import assert_refused, relume
+from relume.bench.metrics import rank_correlation
+from relume.core.bases import get_basis
+from relume.core.imageio import read_image
+from relume.fit.analyse import analyse, parse_maps
+from relume.fit.solve import LUMA
+from relume.fit.stack import open_stack
+from relume.synth.stack import SynthOptions, synth
+
+
+@pytest.fixture(scope="module")
+def coin(tmp_path_factory):
+    """A 256 px synthetic coin, 49 dome lights, with its true outlier counts."""
+    folder = tmp_path_factory.mktemp("analyse") / "coin"
+    synth(str(folder), SynthOptions(size=256, lights=49, test_lights=1))
+    return folder
+
+
+@pytest.fixture(scope="module")
+def maps(coin, tmp_path_factory):
+    out = tmp_path_factory.mktemp("maps") / "maps"
+    result = relume("analyse", coin, "--out", out, "--maps", "lo,lo-fit,od,od-bright,od-dark,normals,median,"
+                    "percentile:50,coefficient:0,coefficient:3")
+    assert result.returncode == 0, result.stderr
+    return out
+
+
+def truth(coin, name):
+    return read_image(os.path.join(coin, "truth", f"{name}.png"), dtype=np.uint16)[..., 0]
+
+
+def mask(coin):
+    return read_image(os.path.join(coin, "truth", "mask.png"))[..., 0] > 0.5
+
+
+def counts(folder, name):
+    return read_image(os.path.join(folder, f"{name}.png"), dtype=np.uint16)[..., 0]
+
+
+def test_the_outlier_maps_rank_pixels_as_the_truth_does(coin, maps):
+    inside = mask(coin)
+    # measured on this coin: od 0.70, od-bright 0.68, od-dark 0.81, lo 0.69 (512 px: 0.72-0.80 and 0.74-0.78)
+    for name, true, least in (("od", "outliers", 0.6), ("od-bright", "outliers-bright", 0.58),
+                              ("od-dark", "outliers-dark", 0.7)):
+        assert rank_correlation(counts(maps, name)[inside], truth(coin, true)[inside]) > least, name
+    lo = read_image(os.path.join(maps, "lo.tif"))[..., 0]
+    assert rank_correlation(lo[inside], truth(coin, "outliers")[inside]) > 0.6
+    assert np.array_equal(counts(maps, "od"), counts(maps, "od-bright") + counts(maps, "od-dark"))
+    # the basis follows part of each highlight: its residual is smaller than the Lambertian one's
+    lo_fit = read_image(os.path.join(maps, "lo-fit.tif"))[..., 0]
+    assert lo_fit[inside].mean() < 0.5 * lo[inside].mean()
+
+
+def test_a_higher_threshold_counts_fewer_outliers(coin):
+    stack = open_stack(str(coin))
+    low, high = (analyse(stack, parse_maps("od"), threshold=t)["od"] for t in (0.05, 0.3))
+    assert (high <= low).all() and high.sum() < 0.8 * low.sum()
+
+
+def test_the_files_are_what_other_tools_read(coin, maps):
+    assert sorted(os.listdir(maps)) == sorted(["lo.tif", "lo-fit.tif", "od.png", "od-bright.png", "od-dark.png",
+                                               "normals.png", "median.png", "percentile-50.png",
+                                               "coefficient-0.tif", "coefficient-3.tif"])
+    lo = read_image(os.path.join(maps, "lo.tif"), dtype=None)
+    assert lo.dtype == np.float32 and lo.shape == (256, 256, 1)
+    od = read_image(os.path.join(maps, "od.png"), dtype=None)
+    assert od.dtype == np.uint16 and od.shape == (256, 256, 1) and od.max() <= 49
+    assert np.array_equal(read_image(os.path.join(maps, "median.png"), dtype=np.uint16),
+                          read_image(os.path.join(maps, "percentile-50.png"), dtype=np.uint16))
+
+
+def test_normals_are_16_bit_and_near_the_truth(coin, maps):
+    stored = read_image(os.path.join(maps, "normals.png"), dtype=None)
+    assert stored.dtype == np.uint16 and stored.shape[2] == 3
+    normals = stored.astype(np.float64) / 65535 * 2 - 1
+    true = read_image(os.path.join(coin, "truth", "normals.exr"))[..., :3]
+    cosine = (normals * true).sum(-1) / np.linalg.norm(normals, axis=-1)
+    error = np.degrees(np.arccos(np.clip(cosine, -1, 1)))[mask(coin)]
+    assert error.mean() < 2.0  # the trimmed photometric stereo's own error, not an 8-bit step's
+
+
+def test_the_coefficients_relight_the_luminance(coin, maps):
+    """Summed with the basis' weights, coefficient:K planes give back the stack's luminance: the terms are
+    the basis' own, in its order."""
+    basis = get_basis("hsh3")
+    terms = np.stack([_coefficient(coin, k) for k in range(basis.terms)], -1)
+    stack = open_stack(str(coin))
+    weights = basis.weights(stack.lights)
+    inside = mask(coin)
+    for i in (0, 24, 48):
+        image = read_image(stack.paths[i])[..., :3] @ LUMA
+        fitted = terms @ weights[i]
+        mse = ((fitted - image)[inside] ** 2).mean()
+        assert -10 * np.log10(mse) > 24, i
+
+
+def _coefficient(coin, k):
+    stack = open_stack(str(coin))
+    return analyse(stack, parse_maps(f"coefficient:{k}"))[f"coefficient:{k}"]
+
+
+def test_a_grey_stack_is_analysed(tmp_path):
+    folder = tmp_path / "grey"
+    synth(str(folder), SynthOptions(size=64, lights=25, test_lights=1))
+    from relume.core.imageio import write_image
+
+    stack = open_stack(str(folder))
+    for path in stack.paths:
+        write_image(path, np.rint(read_image(path)[..., :1] * 255).astype(np.uint8))
+    found = analyse(open_stack(str(folder)), parse_maps("od,lo,median,coefficient:0"))
+    assert found["median"].shape == (64, 64, 1) and found["od"].max() > 0
+    assert np.isfinite(found["lo"]).all() and np.isfinite(found["coefficient:0"]).all()
+
+
+@pytest.mark.parametrize("args, words", [
+    (("--maps", "od,nope"), ("--maps", "unknown map 'nope'", "percentile:P")),
+    (("--maps", "coefficient:9"), ("coefficient:9", "terms 0 to 8")),
+    (("--maps", "percentile:120"), ("percentile:120", "0 to 100")),
+    (("--maps", "coefficient:1", "--basis", "rbf"), ("--basis",)),
+    (("--threshold", "0"), ("--threshold",)),
+])
+def test_bad_requests_are_one_line_and_write_nothing(coin, tmp_path, args, words):
+    out = tmp_path / "maps"
+    out.mkdir()
+    (out / "keep.txt").write_text("an earlier analysis")
+    assert_refused(relume("analyse", coin, "--out", out, *args), *words)
+    assert os.listdir(out) == ["keep.txt"]
+
+
+def test_a_missing_stack_is_one_line(tmp_path):
+    assert_refused(relume("analyse", tmp_path / "none", "--out", tmp_path / "maps"), "none")
+    assert not (tmp_path / "maps").exists()
