@@ -139,6 +139,15 @@ def _parser():
     a.add_argument("--encoding", choices=ENCODINGS, help="how the images encode light (default: from their metadata)")
     a.set_defaults(run=commands.analyse)
 
+    pf = sub.add_parser("profile", help="a point's appearance profile over the light hemisphere, plotted (and as CSV)")
+    pf.add_argument("source", help="a stack (.lp or its folder): its samples interpolated; or a face folder: its rule")
+    pf.add_argument("--at", nargs=2, type=float, required=True, metavar=("X", "Y"), help="full-resolution pixel")
+    pf.add_argument("--radius", type=float, default=0.0, metavar="R", help="the mean of a disc of R px (default 0)")
+    pf.add_argument("--vs", nargs=2, type=float, metavar=("X2", "Y2"), help="a second point: both, and their difference")
+    pf.add_argument("-o", "--output", required=True, help="the plot, a PNG")
+    pf.add_argument("--csv", metavar="FILE", help="also the samples: lx, ly, then a value per channel (and point)")
+    pf.set_defaults(run=commands.profile)
+
     r = sub.add_parser("render", help="relight a face from its tiles (or a .rti or .ptm file)")
     r.add_argument("face", help="a face folder, or a .rti or .ptm file")
     r.add_argument("--light", nargs=3, type=float, metavar=("LX", "LY", "LZ"), default=(0.0, 0.0, 1.0))
@@ -240,7 +249,7 @@ def _parser():
     bench.add_argument("--data", default=None, help="shared data folder (default: ../shared/data)")
     bench.add_argument("--only", choices=_BenchSections(), action="append", metavar="SECTION",
                        help="run only this section (repeatable): %(choices)s")
-    bench.add_argument("--plots", metavar="DIR", help="also draw error against build time and bytes (needs matplotlib)")
+    bench.add_argument("--plots", metavar="DIR", help="also draw error against build time and bytes")
     bench.add_argument("--markdown", metavar="FILE", help="also write the tables, with the date and the command, "
                                                         "to FILE")
     bench.set_defaults(run=commands.bench)

@@ -7,7 +7,6 @@ from contextlib import contextmanager
 import json
 import os
 import shutil
-import sys
 import tempfile
 import time
 from typing import Callable, NamedTuple
@@ -124,15 +123,12 @@ def decode_only(stack_dir, to_float=False):
 
 
 def write_plots(points, folder):
-    """Error against build time and against bytes per pixel, one PNG each (matplotlib, optional)."""
-    try:
-        import matplotlib
+    """Error against build time and against bytes per pixel, one PNG each (matplotlib)."""
+    import matplotlib
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("relume bench: --plots needs matplotlib (pip install 'relume[plots]')", file=sys.stderr)
-        return []
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     os.makedirs(folder, exist_ok=True)
     written = []
     markers = dict(zip((*BASES, "rbf", "bln"), "o^sDvP*X"))

@@ -11,22 +11,11 @@ import numpy as np
 
 from ..core.bases import get_basis
 from ..core.imageio import decoded_type
+from ..face.profile import rbf_weights
 from ..face.render import relight
 from ..fit.stack import bands, open_stack
 from .common import BASES, Section, float_fit, held_out, held_out_cases, table, truth_mask
 from .metrics import held_out_psnr, psnr
-
-
-def rbf_weights(lights, light, sigma=None):
-    """(N,) weights over the captured images that a Gaussian radial-basis
-    interpolation in (lx, ly) gives a new light (the RBF reference)."""
-    xy = lights[:, :2]
-    d2 = ((xy[:, None] - xy[None]) ** 2).sum(-1)
-    if sigma is None:
-        sigma = float(np.sqrt(np.where(d2 > 0, d2, np.inf).min(axis=1)).mean())
-    kernel = np.exp(-d2 / (2 * sigma**2)) + 1e-6 * np.eye(len(xy))
-    k = np.exp(-((xy - np.asarray(light)[:2]) ** 2).sum(-1) / (2 * sigma**2))
-    return np.linalg.solve(kernel.T, k)
 
 
 RADII = (0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0)  # R in (lx, ly) units, for the local interpolation
@@ -72,7 +61,7 @@ def reference(ctx):
         images = stack_images(stack)
         lights, truth = held_out(test_dir)
         mask = truth_mask(stack_dir, stack)
-        rbf = held_out_psnr(lambda l: np.tensordot(rbf_weights(stack.lights, l), images, 1), lights, truth, mask)
+        rbf = held_out_psnr(lambda l: np.tensordot(rbf_weights(stack.lights, l)[0], images, 1), lights, truth, mask)
         local, radius = best_local(lambda r: held_out_psnr(lambda l: local_relit(images, stack.lights, l, r),
                                                            lights, truth, mask))
         fits = []
@@ -85,7 +74,7 @@ def reference(ctx):
         stack = open_stack(icon)
         images = stack_images(stack)
         picked = range(0, stack.count, 9 if quick else 4)
-        rbf = statistics.mean(psnr(np.clip(np.tensordot(rbf_weights(np.delete(stack.lights, i, 0), stack.lights[i]),
+        rbf = statistics.mean(psnr(np.clip(np.tensordot(rbf_weights(np.delete(stack.lights, i, 0), stack.lights[i])[0],
                                                         np.delete(images, i, 0), 1), 0, 1), images[i])
                               for i in picked)
         local, radius = best_local(lambda r: statistics.mean(
