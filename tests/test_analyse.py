@@ -138,3 +138,40 @@ def test_bad_requests_are_one_line_and_write_nothing(coin, tmp_path, args, words
 def test_a_missing_stack_is_one_line(tmp_path):
     assert_refused(relume("analyse", tmp_path / "none", "--out", tmp_path / "maps"), "none")
     assert not (tmp_path / "maps").exists()
+
+
+def test_a_face_carries_outlier_maps_as_layers(coin, tmp_path):
+    from relume.face.manifest import read_face
+    from relume.face.render import read_level
+
+    face_dir = tmp_path / "coin.face"
+    result = relume("build", coin, "--out", face_dir, "--basis", "hsh3", "--layers", "od,lo", "--tile-size", "64")
+    assert result.returncode == 0, result.stderr
+    face = read_face(str(face_dir))
+    assert {"od", "lo"} <= set(face.layers)
+    assert "times the albedo" in face.info["relume"]["layers"]["od"]["encoding"]
+    texels, covered = read_level(face, "od")
+    layer = face.layers["od"]
+    stored = texels[..., 0] / 255 * layer.scale[0] + layer.bias[0]  # dequantised, as a viewer reads it
+    found = analyse(open_stack(str(coin)), parse_maps("od"))["od"]
+    inside = mask(coin) & covered
+    assert np.abs(stored - found)[inside].mean() < 0.6  # counts, after 8 bits and JPEG at 90 (measured 0.28 at 512 px)
+    assert rank_correlation(stored[inside], truth(coin, "outliers")[inside]) > 0.6
+    drawn = tmp_path / "od.png"
+    assert relume("render", face_dir, "--layer", "od", "-o", drawn).returncode == 0
+    assert np.array_equal(read_image(str(drawn), dtype=np.uint8)[..., 0][covered], texels[..., 0][covered])
+
+
+@pytest.mark.parametrize("args, words", [
+    (("--layers", "median"), ("unknown layer 'median'",)),
+])
+def test_a_layer_that_is_not_a_map_is_refused(coin, tmp_path, args, words):
+    assert_refused(relume("build", coin, "--out", tmp_path / "f.face", *args), *words)
+    assert not (tmp_path / "f.face").exists()
+
+
+def test_render_names_a_missing_layer(coin, tmp_path):
+    face_dir = tmp_path / "plain.face"
+    assert relume("build", coin, "--out", face_dir, "--basis", "hsh2", "--tile-size", "64").returncode == 0
+    assert_refused(relume("render", face_dir, "--layer", "od", "-o", tmp_path / "x.png"), "no layer 'od'", "normals")
+    assert not (tmp_path / "x.png").exists()

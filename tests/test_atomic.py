@@ -109,7 +109,7 @@ def on_small_disk(tmp_path, script, size_kb):
 
 FILL = 'head -c "$(($(stat -f -c %a .) * $(stat -f -c %S .) - 20000))" /dev/zero > fill 2>/dev/null; '
 AFTER = '; code=$?; echo "hidden: $(ls -A | grep "^\\." | tr "\\n" " ")"; ' \
-        'echo "basis: $(grep -o "\\"basis\\": \\"[a-z0-9]*" coin.face/info.json | head -1)"; exit $code'
+        'echo "basis: $(grep -o "\\"basis\\":\\"[a-z0-9]*" coin.face/info.json | head -1)"; exit $code'
 
 
 @pytest.mark.parametrize("fault, words", [(FILL, "No space left on device"),
@@ -124,7 +124,7 @@ def test_a_full_or_read_only_disk_names_the_output(tmp_path, small_stack, fault,
     assert len(lines) == 3, lines  # one line of error, then what the disk holds
     assert lines[0].startswith(f"relume: {tmp_path / 'disk' / 'coin.face'}: cannot write"), lines[0]
     assert words in lines[0] and ".new" not in lines[0]
-    assert lines[1:] == ["hidden: ", 'basis: "basis": "hsh2'], lines
+    assert lines[1:] == ["hidden: ", 'basis: "basis":"hsh2'], lines
 
 
 def test_a_full_disk_during_a_site_is_one_short_line(collection, tmp_path):

@@ -84,7 +84,7 @@ def _parser():
     from .core.encoding import ENCODINGS
     from .core.lights import LIGHT_SETS
     from .face.deepzoom import FORMATS
-    from .fit.analyse import MAPS as ANALYSIS_MAPS, OD_THRESHOLD
+    from .fit.analyse import MAPS as ANALYSIS_MAPS, OD_THRESHOLD, OUTLIER_MAPS
     from .fit.stack import NON_FINITE
     from .formats.ptmfile import JPEG_QUALITY
     from .make.build import Options
@@ -125,6 +125,8 @@ def _parser():
     b.add_argument("--non-finite", choices=NON_FINITE,
                    help=f"NaN or infinite pixels of float images: stop with an error (default {Options.non_finite}), "
                         "or set them to 0 and say so")
+    b.add_argument("--layers", metavar="NAME,...", help="analysis maps stored as layers of the face too: "
+                   + ", ".join(OUTLIER_MAPS) + " (see relume analyse)")
     b.set_defaults(run=commands.build)
 
     a = sub.add_parser("analyse", help="a stack's analysis maps (outliers, statistics, terms, normals) as images")
@@ -153,6 +155,8 @@ def _parser():
     r.add_argument("--light", nargs=3, type=float, metavar=("LX", "LY", "LZ"), default=(0.0, 0.0, 1.0))
     r.add_argument("-o", "--output", required=True, help="PNG to write")
     r.add_argument("--level", type=int, help="Deep Zoom level (default: full resolution)")
+    r.add_argument("--layer", metavar="NAME", help="draw a layer as it is stored (an analysis map grey, from its "
+                                                   "range; normals as a normal map) instead of relighting")
     r.add_argument("--mode", default="relight", choices=MODES)
     r.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="a parameter of --mode, "
                    "repeatable (specular: " + ", ".join(f"{k}={v:g}" for k, v in MODES["specular"].params.items()) + ")")

@@ -25,7 +25,8 @@ def build(args):
     from .make.build import Options, build
 
     out = args.out or default_face(args.stack)
-    options = options_from(Options, args)
+    layers = tuple(n.strip() for n in (args.layers or "").split(",") if n.strip())
+    options = options_from(Options, args, layers=layers)
     if options.tile_size < 16 or options.tile_size & (options.tile_size - 1):
         raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {options.tile_size}")
     info = build(args.stack, out, options)
@@ -83,7 +84,14 @@ def render(args):
         raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
     light = light / np.linalg.norm(light)
     params = _mode_params(args)
-    if not is_tiled(args.face):
+    if args.layer and (args.mode != "relight" or not is_tiled(args.face)):
+        raise InputError(args.face, "--layer draws a face's stored layer: a face folder, and no --mode")
+    if args.layer:
+        from .face.manifest import read_face
+        from .face.render import render_layer
+
+        rgba = render_layer(read_face(args.face), args.layer, args.level)
+    elif not is_tiled(args.face):
         rgba = _render_file(args, light)
     else:
         from .face.manifest import read_face

@@ -131,6 +131,18 @@ def render(face, light, number=None, mode="relight", params=None):
     return rgba
 
 
+def render_layer(face, name, number=None):
+    """(H, W, 4) uint8 RGBA of a layer's first image as stored: an analysis map grey over its range,
+    the normals as a normal map. InputError naming the face for a layer it does not hold."""
+    if name not in face.layers:
+        raise InputError(face.path, f"has no layer {name!r} (layers: {', '.join(face.layers)})")
+    texels, covered = read_level(face, name, number)
+    rgba = np.zeros(texels.shape[:2] + (4,), np.uint8)
+    rgba[..., :3], rgba[..., 3] = texels[..., :3], covered * 255
+    rgba[~covered] = 0
+    return rgba
+
+
 def layer_values(layer, texels, light, theta_max):
     """(H, W, 3) float32 values of a layer from its texels (H, W, P) in [0, 1]:
     relit at ``light`` when the layer has a weight rule (a basis), dequantised otherwise."""

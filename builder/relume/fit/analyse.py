@@ -26,7 +26,8 @@ from .derive import band_surface
 from .solve import LUMA, fit_band, solver
 from .stack import bands
 
-MAPS = ("lo", "lo-fit", "od", "od-bright", "od-dark", "median", "mean", "normals")
+OUTLIER_MAPS = ("lo", "lo-fit", "od", "od-bright", "od-dark")  # also a face's layers (relume build --layers)
+MAPS = (*OUTLIER_MAPS, "median", "mean", "normals")
 PARAMETERISED = ("percentile", "coefficient")  # percentile:P, coefficient:K
 # Measured on relume synth coins (512 px; 49 lights 8-bit, 81 16-bit, 49 JPEG) against their true
 # counts, relume bench --only outliers: od's rank correlation is 0.72-0.80 from 0.05 to 0.2 of the
@@ -101,30 +102,46 @@ def analyse(stack, maps, threshold=OD_THRESHOLD, basis="hsh3"):
 def _band_maps(band, peak, stack, maps, threshold, basis, solve):
     """{name: rows of the map} of one band (N, h, W, C) in its native type."""
     kinds = {m.kind for m in maps}
-    values = band.astype(np.float32) / np.float32(peak)
     out = {}
-    for m in maps:
-        if m.kind in ("median", "mean", "percentile"):
-            out[m.name] = _statistic(values, m)
-    if kinds & {"lo", "lo-fit", "od", "od-bright", "od-dark", "normals"}:
+    if kinds & {"median", "mean", "percentile"}:
+        values = band.astype(np.float32) / np.float32(peak)
+        out.update({m.name: _statistic(values, m) for m in maps if m.kind in ("median", "mean", "percentile")})
+    planes = fit_band(band, peak, basis, solve)[0] if kinds & {"lo-fit", "coefficient"} else None
+    if kinds & {*OUTLIER_MAPS, "normals"}:
         normals, albedo = band_surface(band, peak, stack.encoding, stack.lights)
-        luminance = to_linear(_luminance(values), stack.encoding)  # (N, h, W)
-        residual = luminance - np.maximum(np.einsum("hwc,nc->nhw", normals * albedo[..., None],
-                                                    stack.lights.astype(np.float32)), 0)
-        tolerance = threshold * np.maximum(albedo, ALBEDO_FLOOR)
-        bright, dark = (residual > tolerance).sum(0), (residual < -tolerance).sum(0)
-        found = {"lo": (residual**2).sum(0), "od": bright + dark, "od-bright": bright, "od-dark": dark,
-                 "normals": normals}
+        fit = relit_luminance(planes, basis, stack.lights, stack.encoding) if "lo-fit" in kinds else None
+        found = {**outlier_maps(band_luminance(band, peak, stack.encoding), stack.lights, normals, albedo,
+                                threshold, fit), "normals": normals}
         out.update({m.name: found[m.kind] for m in maps if m.kind in found})
-    if kinds & {"lo-fit", "coefficient"}:
-        planes = fit_band(band, peak, basis, solve)[0]
-        for m in maps:
-            if m.kind == "coefficient":
-                out[m.name] = _term(planes, basis, int(m.value))
-            elif m.kind == "lo-fit":
-                relit = to_linear(_luminance(np.clip(_relit(planes, basis, stack.lights), 0, 1)), stack.encoding)
-                out[m.name] = ((luminance - relit) ** 2).sum(0)
+    out.update({m.name: _term(planes, basis, int(m.value)) for m in maps if m.kind == "coefficient"})
     return {name: np.asarray(v, np.float32) for name, v in out.items()}
+
+
+def band_luminance(band, peak, encoding):
+    """(N, h, W) float32 linear luminance (0-1) of a band (N, h, W, C) in its native type, an image at a time."""
+    out = np.empty(band.shape[:3], np.float32)
+    for i, image in enumerate(band):
+        out[i] = (image[..., 0] if image.shape[-1] == 1 else image @ LUMA) / np.float32(peak)
+    return to_linear(out, encoding)
+
+
+def relit_luminance(planes, basis, lights, encoding):
+    """(N, h, W) linear luminance of a basis' fit (planes (h, W, P) in storage order) at the lights."""
+    return to_linear(_luminance(np.clip(_relit(planes, basis, lights), 0, 1)), encoding)
+
+
+def outlier_maps(luminance, lights, normals, albedo, threshold=OD_THRESHOLD, fit=None):
+    """{lo, od, od-bright, od-dark, and lo-fit with ``fit``}: (h, W) maps of one band from its linear
+    luminance (N, h, W), the trimmed photometric stereo's normals (h, W, 3) and luminance albedo (h, W),
+    and the fit's linear luminance at the same lights (N, h, W)."""
+    lambertian = np.einsum("hwc,nc->nhw", normals * albedo[..., None], np.asarray(lights, np.float32))
+    residual = luminance - np.maximum(lambertian, 0)
+    tolerance = threshold * np.maximum(albedo, ALBEDO_FLOOR)
+    bright, dark = (residual > tolerance).sum(0), (residual < -tolerance).sum(0)
+    maps = {"lo": (residual**2).sum(0), "od": bright + dark, "od-bright": bright, "od-dark": dark}
+    if fit is not None:
+        maps["lo-fit"] = ((luminance - fit) ** 2).sum(0)
+    return {name: v.astype(np.float32) for name, v in maps.items()}
 
 
 def _statistic(values, m):

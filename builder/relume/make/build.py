@@ -24,6 +24,7 @@ from ..core.imageio import write_tile
 from ..core.progress import bar, warn
 from ..face.deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, revision, tile_box, tile_path
 from ..face.manifest import MANIFEST, face_manifest, write_manifest
+from ..fit.analyse import OD_THRESHOLD, OUTLIER_MAPS
 from ..face.pyramid import Planes, build_levels, mask_levels
 from ..face.quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
 from ..fit.autobasis import BUILD_MARGIN_DB, RBF_BELOW_DB, SLACK_DB, basis_loo_psnr, choose_basis
@@ -55,6 +56,7 @@ class Options:
     jpeg_quality: int = None  # None: chosen per face (quality.auto_quality), from TILE_QUALITY or TABLE_QUALITY
     jpeg_chroma: str = "auto"  # of the relight tiles: 'auto' (see tile_chroma), '4:4:4' or '4:2:0' (halved each way)
     non_finite: str = "error"  # NaN or infinite samples of a float stack: 'error' or 'zero'
+    layers: tuple = ()  # analysis maps stored as layers of their own (fit.analyse.OUTLIER_MAPS)
 
 
 def build(source, out, options=Options(), timings=None):
@@ -71,7 +73,12 @@ def build(source, out, options=Options(), timings=None):
         raise InputError(out, f"JPEG quality must be 1-100, not {options.jpeg_quality}")
     if options.jpeg_chroma not in CHROMA:
         raise InputError(out, f"unknown JPEG chroma {options.jpeg_chroma!r} (known: {', '.join(CHROMA)})")
+    unknown = [name for name in options.layers if name not in OUTLIER_MAPS]
+    if unknown:
+        raise InputError(out, f"unknown layer {unknown[0]!r} (known: {', '.join(OUTLIER_MAPS)})")
     if is_fitted(source):
+        if options.layers:
+            raise InputError(source, "--layers needs the photographs (a stack): fitted input holds coefficients only")
         return _build_fitted(source, out, options, timings)
     if options.basis not in ("auto", None):
         _basis(source, options.basis)  # an unknown name fails before any reading
@@ -85,7 +92,8 @@ def build(source, out, options=Options(), timings=None):
     options = _resolved(options, basis)
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
-    return _build_with(StackSource(stack, basis, solve, options.band_rows), out, given_mask, options, timings, choice)
+    source = StackSource(stack, basis, solve, options.band_rows, options.layers)
+    return _build_with(source, out, given_mask, options, timings, choice)
 
 
 def _build_fitted(path, out, options, timings):
@@ -195,14 +203,15 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     os.makedirs(work)
     basis = source.basis
     nrelight = 3 * basis.images
-    planes = Planes(os.path.join(work, "level.f32"), source.height, source.width, nrelight + 6)
+    layers = _layers(basis, maps=options.layers)
+    planes = Planes(os.path.join(work, "level.f32"), source.height, source.width, _plane_count(layers))
     mean, sampled, stride = _fit_pass(source, planes)
     clock.lap("decode, fit, normals")
     mask = given_mask if given_mask is not None else auto_mask(mean)
     del mean
     scale, bias, rms = _ranges(sampled, _stored_pixels(mask, options.tile_size), stride, nrelight)
     del sampled
-    layers = _layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms))
+    layers = _layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms), options.layers)
     clock.lap("mask, quantisation ranges")
     levels = build_levels(planes, work)
     masks = mask_levels(mask)
@@ -258,7 +267,7 @@ def _ranges(samples, mask, stride, nrelight):
     for ys, rows in samples:
         inside = mask[ys][:, ::stride][:, : rows.shape[1]]
         picked.append(rows[inside])
-    values = np.concatenate(picked) if picked else np.zeros((1, nrelight + 6), np.float32)
+    values = np.concatenate(picked) if picked else np.zeros((1, samples[0][1].shape[-1]), np.float32)
     if len(values) == 0:
         values = np.concatenate([rows.reshape(-1, rows.shape[-1]) for _, rows in samples])
     scale, bias, rms = choose_ranges(values)
@@ -283,15 +292,22 @@ def _constant_images(basis, theta_max, scale, bias, rms):
     return [f"plane_{j}" for j in idle]
 
 
-def _layers(basis, constant=()):
+def _layers(basis, constant=(), maps=()):
     """Which pyramid images hold which planes, by layer name; ``constant``:
-    relight images left out (their planes are constants)."""
-    relight = [f"plane_{j}" for j in range(basis.images)]
-    return {
-        "relight": {"images": relight, "planes": slice(0, 3 * len(relight)), "constant": list(constant)},
-        "normals": {"images": ["normals"], "planes": slice(3 * len(relight), 3 * len(relight) + 3), "constant": []},
-        "albedo": {"images": ["albedo"], "planes": slice(3 * len(relight) + 3, 3 * len(relight) + 6), "constant": []},
-    }
+    relight images left out (their planes are constants); ``maps``: analysis
+    maps, each a grey image of its own (its value in all three planes), after
+    the normals and the albedo."""
+    first = 3 * basis.images
+    layers = {"relight": {"images": [f"plane_{j}" for j in range(basis.images)], "planes": slice(0, first),
+                          "constant": list(constant)}}
+    for k, name in enumerate(("normals", "albedo", *maps)):
+        layers[name] = {"images": [f"map_{name}" if k > 1 else name], "planes": slice(first + 3 * k, first + 3 * k + 3),
+                        "constant": []}
+    return layers
+
+
+def _plane_count(layers):
+    return max(layer["planes"].stop for layer in layers.values())
 
 
 def _stored_images(layers):
@@ -339,6 +355,12 @@ def _write_row(pool, folder, number, level, row, have, images, scale, bias, opti
         done.result()
 
 
+MAP_ENCODINGS = {
+    "lo": "grey: sum over the lights of the squared residual, linear luminance on a 0-1 scale",
+    "od": f"grey: how many lights depart from the Lambertian value by more than {OD_THRESHOLD} times the albedo",
+}
+
+
 def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, options, choice):
     basis = source.basis
     nrelight = 3 * basis.images
@@ -346,6 +368,8 @@ def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, option
                      "constant": layer["constant"]} for name, layer in layers.items()}
     planes["normals"]["encoding"] = "unit normal xyz (x right, y up, z toward the camera)"
     planes["albedo"]["encoding"] = f"rgb reflectance, {source.encoding} like the stack"
+    for name in options.layers:
+        planes[name]["encoding"] = MAP_ENCODINGS[name.split("-")[0]]
     if options.format == "jpg":
         for name, layer in planes.items():
             quality, full = layer_tiles(name, options.jpeg_quality, options.jpeg_chroma)

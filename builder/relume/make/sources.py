@@ -19,6 +19,7 @@ from ..core.imageio import decoded_type
 from ..core.lights import VIRTUAL_LIGHTS, light_directions
 from ..core.scratch import Scratch
 from ..face.coefficients import BAND_ROWS
+from ..fit.analyse import band_luminance, outlier_maps, relit_luminance
 from ..fit.derive import band_surface, colour_albedo
 from ..fit.pca import Projection, project_band
 from ..fit.solve import LUMA, fit_band
@@ -30,8 +31,8 @@ class StackSource:
     worker thread converts the samples to float and fits them (BLAS), while
     the calling thread ranks the bytes for the normals."""
 
-    def __init__(self, stack, basis, solve, rows=None):
-        self.stack, self.basis, self.solve = stack, basis, solve
+    def __init__(self, stack, basis, solve, rows=None, maps=()):
+        self.stack, self.basis, self.solve, self.maps = stack, basis, solve, tuple(maps)
         self.width, self.height, self.lights = stack.width, stack.height, stack.lights
         self.encoding, self.theta_max = stack.encoding, THETA_MAX
         self.rows = rows or band_rows(stack)
@@ -43,7 +44,7 @@ class StackSource:
         return math.ceil(self.height / self.rows)
 
     def bands(self):
-        """Yield (y0, y1, rows (h, W, planes + 6) float32, mean colour (h, W, 3)).
+        """Yield (y0, y1, rows (h, W, planes + 6 + 3 per map) float32, mean colour (h, W, 3)).
 
         The rows are a buffer reused by the next band: copy what you keep.
         """
@@ -53,16 +54,26 @@ class StackSource:
 
     def _fit(self, pool, band):
         n, h, w, _ = band.shape
-        rows = self.scratch.get("planes", (h, w, 3 * self.basis.images + 6), np.float32)
+        first = 3 * self.basis.images
+        rows = self.scratch.get("planes", (h, w, first + 6 + 3 * len(self.maps)), np.float32)
         if isinstance(self.solve, Projection):
-            fitted = pool.submit(lambda: project_band(band, self.peak, self.solve, rows.shape[-1] - 6, out=rows)[1])
+            fitted = pool.submit(lambda: project_band(band, self.peak, self.solve, first, out=rows)[1])
         else:
             fitted = pool.submit(lambda: fit_band(band, self.peak, self.basis, self.solve, out=rows)[1])
         normal, albedo_y = band_surface(band, self.peak, self.encoding, self.lights, self.scratch)
-        rows[..., -6:-3] = normal
+        rows[..., first : first + 3] = normal
         colour = fitted.result()
-        rows[..., -3:] = colour_albedo(albedo_y, colour, self.encoding)
+        rows[..., first + 3 : first + 6] = colour_albedo(albedo_y, colour, self.encoding)
+        if self.maps:
+            for k, value in enumerate(self._maps(band, rows[..., :first], normal, albedo_y)):
+                rows[..., first + 6 + 3 * k : first + 9 + 3 * k] = value[..., None]
         return rows, colour
+
+    def _maps(self, band, planes, normal, albedo_y):
+        """The analysis maps of a band, in ``self.maps``' order (each (h, W))."""
+        fit = relit_luminance(planes, self.basis, self.lights, self.encoding) if "lo-fit" in self.maps else None
+        found = outlier_maps(band_luminance(band, self.peak, self.encoding), self.lights, normal, albedo_y, fit=fit)
+        return [found[name] for name in self.maps]
 
     def records(self):
         """(fit, stack) records for the manifest."""
