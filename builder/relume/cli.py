@@ -127,6 +127,9 @@ def _parser():
                         "or set them to 0 and say so")
     b.add_argument("--layers", metavar="NAME,...", help="analysis maps stored as layers of the face too: "
                    + ", ".join(OUTLIER_MAPS) + " (see relume analyse)")
+    b.add_argument("--band", action="append", default=[], metavar="NAME=STACK",
+                   help="a spectral band (ir=IR.lp), repeatable: a stack of the same size with its own lights, "
+                        "stored as a relightable layer band:NAME, a plane per term")
     b.set_defaults(run=commands.build)
 
     a = sub.add_parser("analyse", help="a stack's analysis maps (outliers, statistics, terms, normals) as images")
@@ -157,6 +160,7 @@ def _parser():
     r.add_argument("--level", type=int, help="Deep Zoom level (default: full resolution)")
     r.add_argument("--layer", metavar="NAME", help="draw a layer as it is stored (an analysis map grey, from its "
                                                    "range; normals as a normal map) instead of relighting")
+    r.add_argument("--band", metavar="NAME", help="relight a spectral band of the face (relume build --band)")
     r.add_argument("--mode", default="relight", choices=MODES)
     r.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="a parameter of --mode, "
                    "repeatable (specular: " + ", ".join(f"{k}={v:g}" for k, v in MODES["specular"].params.items()) + ")")
@@ -185,6 +189,9 @@ def _parser():
     s.add_argument("--format", choices=("png", "jpg", "tif", "exr"),
                    help=f"default {SynthOptions.format}; {CaptureOptions.format} with --spheres")
     s.add_argument("--no-shadows", action="store_true")
+    s.add_argument("--bands", metavar="NAME,...", help="also grey stacks of spectral bands (e.g. ir,uv), each with "
+                                                    "its own free-hand lights in OUT/NAME; the first shows a hidden "
+                                                    "pattern (truth/pattern.png) that the others do not")
     s.add_argument("--seed", type=int, help=f"default {SynthOptions.seed}")
     s.add_argument("--spheres", type=int, default=0, choices=(0, 1, 2),
                    help="photographs of a capture session instead: the coin beside 1 or 2 mirror spheres "

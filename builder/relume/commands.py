@@ -3,6 +3,7 @@
 import argparse
 import dataclasses
 import os
+import re
 import sys
 
 import numpy as np
@@ -26,7 +27,10 @@ def build(args):
 
     out = args.out or default_face(args.stack)
     layers = tuple(n.strip() for n in (args.layers or "").split(",") if n.strip())
-    options = options_from(Options, args, layers=layers)
+    if any("=" not in given for given in args.band):
+        raise InputError(args.stack, f"--band takes NAME=STACK, not {next(g for g in args.band if '=' not in g)!r}")
+    bands = tuple(tuple(given.split("=", 1)) for given in args.band)
+    options = options_from(Options, args, layers=layers, bands=bands)
     if options.tile_size < 16 or options.tile_size & (options.tile_size - 1):
         raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {options.tile_size}")
     info = build(args.stack, out, options)
@@ -84,13 +88,18 @@ def render(args):
         raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
     light = light / np.linalg.norm(light)
     params = _mode_params(args)
-    if args.layer and (args.mode != "relight" or not is_tiled(args.face)):
-        raise InputError(args.face, "--layer draws a face's stored layer: a face folder, and no --mode")
+    if args.layer and (args.mode != "relight" or args.band or not is_tiled(args.face)):
+        raise InputError(args.face, "--layer draws a face's stored layer: a face folder, and no --mode or --band")
     if args.layer:
         from .face.manifest import read_face
         from .face.render import render_layer
 
         rgba = render_layer(read_face(args.face), args.layer, args.level)
+    elif args.band:
+        from .face.manifest import band_view, read_face
+        from .face.render import render
+
+        rgba = render(band_view(read_face(args.face), args.band), light, args.level, args.mode, params)
     elif not is_tiled(args.face):
         rgba = _render_file(args, light)
     else:
@@ -140,14 +149,18 @@ def synth(args):
 
     if args.spheres:
         return synth_capture(args)
-    options = options_from(SynthOptions, args, shadows=not args.no_shadows)
+    bands = tuple(b.strip() for b in (args.bands or "").split(",") if b.strip())
+    if any(not re.fullmatch(r"[a-z][a-z0-9]{0,15}", b) for b in bands) or len(set(bands)) < len(bands):
+        raise InputError(args.out, f"--bands: distinct names of lower-case letters and digits, not {args.bands!r}")
+    options = options_from(SynthOptions, args, shadows=not args.no_shadows, bands=bands)
     if options.format == "jpg" and options.bits != 8:
         raise InputError(args.out, "JPEG holds 8 bits only; use --format png or tif for 16 bits")
     if options.size < 16 or options.lights < 1:
         raise InputError(args.out, "--size must be at least 16 and --lights at least 1")
     synth(args.out, options, progress=lambda items, total: bar(items, total, "render"))
+    bands = f"; bands {', '.join(options.bands)} in {', '.join(b + '/' for b in options.bands)}" if options.bands else ""
     print(f"{args.out}: {options.lights} images of {options.size}x{options.size} ({options.light_set}), "
-          f"{options.test_lights} held-out in Test/, ground truth in truth/")
+          f"{options.test_lights} held-out in Test/, ground truth in truth/{bands}")
 
 
 def synth_capture(args):

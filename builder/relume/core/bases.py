@@ -105,6 +105,33 @@ YCC_BASES = {f"y{name}": Basis(f"y{name}", b.family, "ycc", b.terms, b.storage)
              for name, b in BASES.items() if b.colorspace == "rgb"}
 
 
+@dataclass(frozen=True)
+class GreyBasis:
+    """A polynomial basis fitted to a grey band (infrared, ultraviolet): one plane per term, in the
+    basis' storage order, three to an image (the last padded); every output channel is the same value."""
+
+    basis: Basis
+    colorspace = "grey"
+
+    def __getattr__(self, attr):  # name, family, terms, storage, weights: the basis' own
+        if attr == "basis":
+            raise AttributeError(attr)
+        return getattr(self.basis, attr)
+
+    @property
+    def images(self):
+        return math.ceil(self.terms / 3)
+
+    def plane_weights(self, lights, theta_max=THETA_MAX):
+        w = self.basis.weights(lights, theta_max)[:, list(self.storage)]
+        out = np.zeros((len(w), 3, 3 * self.images))
+        out[:, :, : self.terms] = w[:, None]
+        return out
+
+    def plane_offsets(self, lights):
+        return np.zeros((len(np.atleast_2d(lights)), 3))
+
+
 # OpenLIME drops the normalised RBF weights at or below this and renormalises the rest.
 RBF_CUT = 0.001
 TABLE_FAMILIES = {"rbf": "rbf", "bln": "bilinear"}

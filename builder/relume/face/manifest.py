@@ -9,7 +9,7 @@ turns either kind of face into one ``Face`` in Relume's convention.
 """
 
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace, field
 import json
 import math
 import os
@@ -17,7 +17,7 @@ import os
 import numpy as np
 
 from .. import __version__
-from ..core.bases import TableBasis, get_basis
+from ..core.bases import GreyBasis, TableBasis, get_basis
 from ..core.errors import InputError
 from .deepzoom import DeepZoomTiles, read_dzi, tile_path
 from .relighttable import openlime_table, relight_planes, table_basis
@@ -91,6 +91,16 @@ class Face:
         raise InputError(self.path, f"face has no level {number} (levels: {numbers})")
 
 
+def band_view(face, band):
+    """The face as a viewer of its spectral band ``band`` sees it: that band's layer relit in the relight
+    layer's place; InputError naming the face's bands if it has no such band."""
+    layer = face.layers.get(f"band:{band}")
+    if layer is None:
+        have = [name[5:] for name in face.layers if name.startswith("band:")]
+        raise InputError(face.path, f"has no band {band!r} ({'bands: ' + ', '.join(have) if have else 'no bands'})")
+    return replace(face, basis=layer.basis, layers={**face.layers, "relight": layer})
+
+
 def openlime_material(scale, bias):
     """Relume scale/bias to Relight's: (byte/255 - b) * s == byte/255 * S + B."""
     scale = np.asarray(scale, np.float64)
@@ -127,6 +137,8 @@ def face_manifest(basis, width, height, lights, theta_max, layers, levels, tiles
                 spec[key] = layer[key]
         if name == "relight":
             spec["rule"] = rule_spec(basis)
+        elif layer.get("rule") is not None:  # a spectral band's own
+            spec["rule"] = rule_spec(layer["rule"])
         if layer.get("constant"):
             spec["constant"] = list(layer["constant"])
         out_layers[name] = spec
@@ -153,6 +165,8 @@ def face_manifest(basis, width, height, lights, theta_max, layers, levels, tiles
 def rule_spec(basis):
     """A layer's weight rule as the manifest holds it: a polynomial basis by
     name, a data-driven one (``TableBasis``) in full."""
+    if isinstance(basis, GreyBasis):
+        return {"name": basis.name, "colorspace": "grey"}
     if not isinstance(basis, TableBasis):
         return basis.name
     spec = {"name": basis.name, "colorspace": basis.colorspace, "table": np.round(basis.table, 7).tolist()}
@@ -167,6 +181,8 @@ def rule_basis(spec):
     """The basis of a manifest's rule (``rule_spec``'s inverse)."""
     if isinstance(spec, str):
         return get_basis(spec)
+    if spec.get("colorspace") == "grey":
+        return GreyBasis(get_basis(spec["name"]))
     table = np.array(spec["table"], np.float64)
     if table.ndim != 3 or table.shape[2] != 3:
         raise ValueError(f"rule table has shape {table.shape}, expected (nodes, planes + 1, 3)")

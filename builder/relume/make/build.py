@@ -11,6 +11,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 import math
 import os
+import re
 import shutil
 import time
 
@@ -18,15 +19,15 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from ..core.atomic import folder_beside
-from ..core.bases import TABLE_FAMILIES, get_basis
+from ..core.bases import BASES, TABLE_FAMILIES, GreyBasis, get_basis
 from ..core.errors import InputError
 from ..core.imageio import write_tile
 from ..core.progress import bar, warn
 from ..face.deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, revision, tile_box, tile_path
 from ..face.manifest import MANIFEST, face_manifest, write_manifest
-from ..fit.analyse import OD_THRESHOLD, OUTLIER_MAPS
 from ..face.pyramid import Planes, build_levels, mask_levels
 from ..face.quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
+from ..fit.analyse import OD_THRESHOLD, OUTLIER_MAPS
 from ..fit.autobasis import BUILD_MARGIN_DB, RBF_BELOW_DB, SLACK_DB, basis_loo_psnr, choose_basis
 from ..fit.mask import auto_mask, file_mask
 from ..fit.pca import data_basis
@@ -57,6 +58,7 @@ class Options:
     jpeg_chroma: str = "auto"  # of the relight tiles: 'auto' (see tile_chroma), '4:4:4' or '4:2:0' (halved each way)
     non_finite: str = "error"  # NaN or infinite samples of a float stack: 'error' or 'zero'
     layers: tuple = ()  # analysis maps stored as layers of their own (fit.analyse.OUTLIER_MAPS)
+    bands: tuple = ()  # (name, stack) pairs: spectral bands, each a grey stack with its own lights
 
 
 def build(source, out, options=Options(), timings=None):
@@ -77,8 +79,9 @@ def build(source, out, options=Options(), timings=None):
     if unknown:
         raise InputError(out, f"unknown layer {unknown[0]!r} (known: {', '.join(OUTLIER_MAPS)})")
     if is_fitted(source):
-        if options.layers:
-            raise InputError(source, "--layers needs the photographs (a stack): fitted input holds coefficients only")
+        if options.layers or options.bands:
+            raise InputError(source, "--layers and --band need the photographs (a stack): fitted input holds "
+                                     "coefficients only")
         return _build_fitted(source, out, options, timings)
     if options.basis not in ("auto", None):
         _basis(source, options.basis)  # an unknown name fails before any reading
@@ -92,7 +95,8 @@ def build(source, out, options=Options(), timings=None):
     options = _resolved(options, basis)
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
-    source = StackSource(stack, basis, solve, options.band_rows, options.layers)
+    source = StackSource(stack, basis, solve, options.band_rows, options.layers,
+                         _band_stacks(stack, basis, options))
     return _build_with(source, out, given_mask, options, timings, choice)
 
 
@@ -113,6 +117,26 @@ def _build_with(source, out, given_mask, options, timings, choice=None):
     # fit, normals, tiles); BLAS threads on top of them halve the speed.
     with folder_beside(out) as tmp, threadpool_limits(limits=1, user_api="blas"):
         return _build_into(tmp, source, given_mask, options, _Clock(timings), choice)
+
+
+def _band_stacks(stack, basis, options):
+    """[(name, band stack, GreyBasis, its solve)] of the spectral bands: each fitted with the face's
+    polynomial basis (hsh3 where the face's is data-driven; ptm's terms for lptm) to its own lights."""
+    out = []
+    polynomial = get_basis("ptm" if basis.name == "lptm" else basis.name if basis.name in BASES else "hsh3")
+    for name, path in options.bands:
+        if not re.fullmatch(r"[a-z][a-z0-9]{0,15}", name) or name in [b[0] for b in out]:
+            raise InputError(path, f"--band {name}=: a band's name is distinct, lower-case letters and digits")
+        band = open_stack(path, options.encoding, options.non_finite)
+        if (band.width, band.height) != (stack.width, stack.height):
+            raise InputError(band.lp_path, f"band {name}'s images are {band.width}x{band.height}, the visible stack's "
+                                           f"{stack.width}x{stack.height}: register them to it first (relume prepare)")
+        grey = GreyBasis(polynomial)
+        solve = solver(grey.weights(band.lights), f"band {name}")
+        for note in solve.warnings:
+            warn(f"{band.lp_path}: {note}")
+        out.append((name, band, grey, solve))
+    return out
 
 
 def _resolved(options, basis):
@@ -203,7 +227,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     os.makedirs(work)
     basis = source.basis
     nrelight = 3 * basis.images
-    layers = _layers(basis, maps=options.layers)
+    layers = _layers(basis, maps=options.layers, bands=source.grey_bands)
     planes = Planes(os.path.join(work, "level.f32"), source.height, source.width, _plane_count(layers))
     mean, sampled, stride = _fit_pass(source, planes)
     clock.lap("decode, fit, normals")
@@ -211,7 +235,8 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     del mean
     scale, bias, rms = _ranges(sampled, _stored_pixels(mask, options.tile_size), stride, nrelight)
     del sampled
-    layers = _layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms), options.layers)
+    layers = _layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms), options.layers,
+                     source.grey_bands)
     clock.lap("mask, quantisation ranges")
     levels = build_levels(planes, work)
     masks = mask_levels(mask)
@@ -292,17 +317,23 @@ def _constant_images(basis, theta_max, scale, bias, rms):
     return [f"plane_{j}" for j in idle]
 
 
-def _layers(basis, constant=(), maps=()):
+def _layers(basis, constant=(), maps=(), bands=()):
     """Which pyramid images hold which planes, by layer name; ``constant``:
     relight images left out (their planes are constants); ``maps``: analysis
     maps, each a grey image of its own (its value in all three planes), after
-    the normals and the albedo."""
+    the normals and the albedo; ``bands``: (name, GreyBasis) of the spectral
+    bands, layers ``band:NAME`` after the maps."""
     first = 3 * basis.images
     layers = {"relight": {"images": [f"plane_{j}" for j in range(basis.images)], "planes": slice(0, first),
                           "constant": list(constant)}}
     for k, name in enumerate(("normals", "albedo", *maps)):
         layers[name] = {"images": [f"map_{name}" if k > 1 else name], "planes": slice(first + 3 * k, first + 3 * k + 3),
                         "constant": []}
+    start = first + 6 + 3 * len(maps)
+    for name, grey in bands:
+        layers[f"band:{name}"] = {"images": [f"{name}_{j}" for j in range(grey.images)],
+                                  "planes": slice(start, start + 3 * grey.images), "constant": [], "rule": grey}
+        start += 3 * grey.images
     return layers
 
 
@@ -370,6 +401,9 @@ def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, option
     planes["albedo"]["encoding"] = f"rgb reflectance, {source.encoding} like the stack"
     for name in options.layers:
         planes[name]["encoding"] = MAP_ENCODINGS[name.split("-")[0]]
+    for name, band, grey, _ in source.band_stacks:
+        planes[f"band:{name}"].update(rule=grey, encoding=f"grey band {name}: {grey.name} terms, one plane each, "
+                                                          f"fitted to its own {band.count} lights")
     if options.format == "jpg":
         for name, layer in planes.items():
             quality, full = layer_tiles(name, options.jpeg_quality, options.jpeg_chroma)

@@ -57,9 +57,11 @@ def layer_tiles(layer, quality, chroma):
     tiles' ``quality`` and ``chroma``: normals and albedo at no more than
     DERIVED_QUALITY; normals with full chroma (x, y and z are not a colour),
     albedo halved like a photograph's (a colour image: 0.3-0.7 dB for 0.87x
-    the bytes on a coin and the icon)."""
+    the bytes on a coin and the icon); a spectral band's like the relight tiles, with full chroma."""
     if layer == "relight":
         return quality, chroma == "4:4:4"
+    if layer.startswith("band:"):  # a spectral band's terms, three to an image: as the relight tiles, full chroma
+        return quality, True
     return min(quality, DERIVED_QUALITY), layer == "normals"
 
 

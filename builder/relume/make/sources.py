@@ -31,8 +31,9 @@ class StackSource:
     worker thread converts the samples to float and fits them (BLAS), while
     the calling thread ranks the bytes for the normals."""
 
-    def __init__(self, stack, basis, solve, rows=None, maps=()):
+    def __init__(self, stack, basis, solve, rows=None, maps=(), band_stacks=()):
         self.stack, self.basis, self.solve, self.maps = stack, basis, solve, tuple(maps)
+        self.band_stacks = list(band_stacks)  # [(name, Stack, GreyBasis, solve)]: spectral bands
         self.width, self.height, self.lights = stack.width, stack.height, stack.lights
         self.encoding, self.theta_max = stack.encoding, THETA_MAX
         self.rows = rows or band_rows(stack)
@@ -43,19 +44,27 @@ class StackSource:
     def band_count(self):
         return math.ceil(self.height / self.rows)
 
+    @property
+    def grey_bands(self):
+        return [(name, grey) for name, _, grey, _ in self.band_stacks]
+
     def bands(self):
         """Yield (y0, y1, rows (h, W, planes + 6 + 3 per map) float32, mean colour (h, W, 3)).
 
         The rows are a buffer reused by the next band: copy what you keep.
         """
         with ThreadPoolExecutor(max_workers=1) as pool:
-            for y0, y1, band in bands(self.stack, self.rows):
-                yield (y0, y1, *self._fit(pool, band))
+            spectral = [bands(stack, self.rows) for _, stack, _, _ in self.band_stacks]
+            for (y0, y1, band), *others in zip(bands(self.stack, self.rows), *spectral):
+                rows, colour = self._fit(pool, band)
+                self._fit_spectral(rows, [b for _, _, b in others])
+                yield y0, y1, rows, colour
 
     def _fit(self, pool, band):
         n, h, w, _ = band.shape
         first = 3 * self.basis.images
-        rows = self.scratch.get("planes", (h, w, first + 6 + 3 * len(self.maps)), np.float32)
+        spectral = sum(3 * grey.images for _, grey in self.grey_bands)
+        rows = self.scratch.get("planes", (h, w, first + 6 + 3 * len(self.maps) + spectral), np.float32)
         if isinstance(self.solve, Projection):
             fitted = pool.submit(lambda: project_band(band, self.peak, self.solve, first, out=rows)[1])
         else:
@@ -68,6 +77,18 @@ class StackSource:
             for k, value in enumerate(self._maps(band, rows[..., :first], normal, albedo_y)):
                 rows[..., first + 6 + 3 * k : first + 9 + 3 * k] = value[..., None]
         return rows, colour
+
+    def _fit_spectral(self, rows, samples):
+        """Each spectral band's terms into its planes after the maps (one plane a term, zeros to fill its
+        last image): a grey band's value, or a colour band's luminance."""
+        start = 3 * self.basis.images + 6 + 3 * len(self.maps)
+        for (_, stack, grey, solve), band in zip(self.band_stacks, samples):
+            fitted = fit_band(band, decoded_type(stack.bits)[1], grey.basis, solve)[0]
+            terms = fitted.reshape(*fitted.shape[:2], grey.terms, 3)
+            planes = terms[..., 0] if stack.channels == 1 else terms @ LUMA
+            rows[..., start : start + 3 * grey.images] = 0
+            rows[..., start : start + grey.terms] = planes
+            start += 3 * grey.images
 
     def _maps(self, band, planes, normal, albedo_y):
         """The analysis maps of a band, in ``self.maps``' order (each (h, W))."""
@@ -90,6 +111,7 @@ class FittedSource:
     when the file records none."""
 
     encoding = "srgb"  # fitted values are what a viewer displays
+    band_stacks = grey_bands = ()  # spectral bands need photographs
 
     def __init__(self, coefficients):
         self.coefficients = coefficients

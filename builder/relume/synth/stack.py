@@ -35,6 +35,7 @@ class SynthOptions:
     noise: float = 0.002
     legend: str = "RELVME - MONETA - AVG"
     seed: int = 1
+    bands: tuple = ()  # spectral bands, each a grey stack of its own lights in BAND/; the first shows the pattern
 
 
 @dataclass
@@ -167,6 +168,40 @@ def _shadow(height, light, steps=24):
     return cv2.GaussianBlur(lit, (0, 0), 0.7)
 
 
+def hidden_pattern(size):
+    """(size, size) float32 0-1: a cross and a ring drawn under the coin's surface, which only the first
+    spectral band of ``relume synth --bands`` shows (as an underdrawing shows in infrared)."""
+    pattern = np.zeros((size, size), np.uint8)
+    c, r = size // 2, int(0.2 * size)
+    cv2.circle(pattern, (c, c), r, 255, max(2, size // 48))
+    cv2.line(pattern, (c - r // 2, c - r // 2), (c + r // 2, c + r // 2), 255, max(2, size // 48))
+    cv2.line(pattern, (c - r // 2, c + r // 2), (c + r // 2, c - r // 2), 255, max(2, size // 48))
+    return cv2.GaussianBlur(pattern.astype(np.float32) / 255, (0, 0), max(1.0, size / 256))
+
+
+def _write_band(out, band, coin, options, rng, pattern):
+    """A grey stack of the coin in one spectral band, lit from its own free-hand lights, into ``out/band``;
+    its albedo (and the pattern it shows, if any) into truth/."""
+    grey = coin.albedo @ LUMA
+    if pattern:
+        shown = hidden_pattern(options.size) * coin.mask
+        grey = grey * (1 - 0.45 * shown)
+        write_frame(os.path.join(out, "truth", "pattern.png"), shown[..., None], 8)
+    scene = Coin(coin.height, coin.normals, np.repeat(grey[..., None], 3, axis=-1), coin.specular * 0.5,
+                 coin.shininess, coin.mask)
+    folder = os.path.join(out, band)
+    os.makedirs(folder, exist_ok=True)
+    lights = light_directions(options.lights, "free", options.seed + 7 * (1 + options.bands.index(band)))
+    names = [f"{band}{i + 1:03d}.{options.format}" for i in range(len(lights))]
+    for name, light in zip(names, lights):
+        image = _image(scene, *_shading(scene, light, options.shadows))[..., :1]
+        if options.noise:
+            image = image + rng.normal(0, options.noise, image.shape).astype(np.float32)
+        write_frame(os.path.join(folder, name), image, options.bits, encode=True)
+    write_lp(os.path.join(folder, "stack.lp"), names, lights)
+    write_frame(os.path.join(out, "truth", f"{band}-albedo.png"), grey[..., None], 8, encode=True)
+
+
 def write_frame(path, pixels, bits, encode=False):
     """Write (H, W, C) float pixels as an 8- or 16-bit image (float for .exr).
 
@@ -209,6 +244,8 @@ def synth(out, options=SynthOptions(), progress=lambda it, total: it):
     write_frame(os.path.join(truth, "normals.png"), coin.normals * 0.5 + 0.5, 8)
     write_frame(os.path.join(truth, "albedo.png"), coin.albedo, 8, encode=True)
     write_frame(os.path.join(truth, "mask.png"), coin.mask[..., None].astype(np.float32), 8)
+    for k, band in enumerate(options.bands):
+        _write_band(out, band, coin, options, rng, pattern=k == 0)
     bright, dark = outliers.bright, outliers.dark
     for name, count in (("outliers", bright + dark), ("outliers-bright", bright), ("outliers-dark", dark)):
         write_image(os.path.join(truth, f"{name}.png"), count[..., None])
