@@ -21,7 +21,7 @@ def session(tmp_path_factory):
     result = relume("synth", folder, "--size", 128, "--lights", 36, "--bands", "ir,uv")
     assert result.returncode == 0, result.stderr
     face = folder.parent / "coin.face"
-    result = relume("build", folder, "--out", face, "--basis", "hsh3", "--tile-size", 64,
+    result = relume("build", folder, "--out", face, "--basis", "hsh3", "--tile-size", 64, "--layers", "od",
                     "--band", f"ir={folder / 'ir'}", "--band", f"uv={folder / 'uv' / 'stack.lp'}")
     assert result.returncode == 0, result.stderr
     return folder, face
@@ -49,6 +49,25 @@ def test_only_the_band_that_holds_the_pattern_shows_it(session):
     assert correlation(band_view(face, "ir")) < -0.35  # the pattern darkens it (measured -0.46 at 256 px)
     for view in (face, band_view(face, "uv")):
         assert abs(correlation(view)) < 0.25  # measured 0.13-0.14
+
+
+def test_each_band_has_its_own_albedo_normals_and_maps(session):
+    """The infrared albedo holds the hidden pattern; the visible and ultraviolet ones do not."""
+    folder, face_dir = session
+    face = read_face(str(face_dir))
+    pattern, inside = truth(folder, "pattern"), truth(folder, "mask") > 0.5
+    true_normals = read_image(str(folder / "truth" / "normals.exr"))[..., :3]
+    score = {}
+    for band in (None, "ir", "uv"):
+        view = band_view(face, band) if band else face
+        assert "od" in view.layers
+        albedo = render_float(view, FRONT, mode="albedo")[0].mean(-1)
+        score[band] = np.corrcoef(albedo[inside], pattern[inside])[0, 1]
+        normals = render_float(view, FRONT, mode="normals")[0] * 2 - 1
+        cosine = (normals * true_normals).sum(-1) / np.linalg.norm(normals, axis=-1)
+        assert np.degrees(np.arccos(np.clip(cosine, -1, 1)))[inside].mean() < 3, band  # measured 1.6-1.7 at 256 px
+    assert score["ir"] < -0.6  # measured -0.83 at 256 px
+    assert abs(score[None]) < 0.15 and abs(score["uv"]) < 0.15  # measured 0.03, 0.02
 
 
 def test_a_band_relights_its_own_photographs(session):

@@ -92,13 +92,15 @@ class Face:
 
 
 def band_view(face, band):
-    """The face as a viewer of its spectral band ``band`` sees it: that band's layer relit in the relight
-    layer's place; InputError naming the face's bands if it has no such band."""
+    """The face as a viewer of its spectral band ``band`` sees it: that band's layers in the places of the
+    relight layer, the normals, the albedo and the maps; InputError naming the face's bands if it has no
+    such band."""
     layer = face.layers.get(f"band:{band}")
     if layer is None:
-        have = [name[5:] for name in face.layers if name.startswith("band:")]
+        have = [name[5:] for name in face.layers if name.startswith("band:") and name.count(":") == 1]
         raise InputError(face.path, f"has no band {band!r} ({'bands: ' + ', '.join(have) if have else 'no bands'})")
-    return replace(face, basis=layer.basis, layers={**face.layers, "relight": layer})
+    own = {name.split(":")[-1]: v for name, v in face.layers.items() if name.startswith(f"band:{band}:")}
+    return replace(face, basis=layer.basis, layers={**face.layers, **own, "relight": layer})
 
 
 def openlime_material(scale, bias):

@@ -226,14 +226,14 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     work = os.path.join(folder, ".work")
     os.makedirs(work)
     basis = source.basis
-    nrelight = 3 * basis.images
     layers = _layers(basis, maps=options.layers, bands=source.grey_bands)
     planes = Planes(os.path.join(work, "level.f32"), source.height, source.width, _plane_count(layers))
     mean, sampled, stride = _fit_pass(source, planes)
     clock.lap("decode, fit, normals")
     mask = given_mask if given_mask is not None else auto_mask(mean)
     del mean
-    scale, bias, rms = _ranges(sampled, _stored_pixels(mask, options.tile_size), stride, nrelight)
+    normals = [layer["planes"] for key, layer in layers.items() if key.split(":")[-1] == "normals"]
+    scale, bias, rms = _ranges(sampled, _stored_pixels(mask, options.tile_size), stride, normals)
     del sampled
     layers = _layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms), options.layers,
                      source.grey_bands)
@@ -283,7 +283,7 @@ def _stored_pixels(mask, size):
     return np.repeat(np.repeat(have, size, axis=0), size, axis=1)[: mask.shape[0], : mask.shape[1]]
 
 
-def _ranges(samples, mask, stride, nrelight):
+def _ranges(samples, mask, stride, normals):
     """Quantisation ranges from the sampled pixels that stored tiles hold
     (``mask``): the object and the backdrop around it. Ranges chosen on the
     object alone clip the backdrop's colour (the Relight sample on blue cloth:
@@ -297,9 +297,9 @@ def _ranges(samples, mask, stride, nrelight):
         values = np.concatenate([rows.reshape(-1, rows.shape[-1]) for _, rows in samples])
     scale, bias, rms = choose_ranges(values)
     # Normals keep a fixed encoding (-1..1) so that every viewer can decode them.
-    n = slice(nrelight, nrelight + 3)
-    scale[n], bias[n] = 2.0, -1.0
-    rms[n] = np.sqrt(np.mean((dequantise(quantise(values[:, n], 2.0, -1.0), 2.0, -1.0) - values[:, n]) ** 2, axis=0))
+    for n in normals:
+        scale[n], bias[n] = 2.0, -1.0
+        rms[n] = np.sqrt(np.mean((dequantise(quantise(values[:, n], 2.0, -1.0), 2.0, -1.0) - values[:, n]) ** 2, axis=0))
     return scale, bias, rms
 
 
@@ -331,9 +331,12 @@ def _layers(basis, constant=(), maps=(), bands=()):
                         "constant": []}
     start = first + 6 + 3 * len(maps)
     for name, grey in bands:
-        layers[f"band:{name}"] = {"images": [f"{name}_{j}" for j in range(grey.images)],
-                                  "planes": slice(start, start + 3 * grey.images), "constant": [], "rule": grey}
-        start += 3 * grey.images
+        parts = [("", [f"{name}_{j}" for j in range(grey.images)]), (":normals", [f"{name}_normals"]),
+                 (":albedo", [f"{name}_albedo"]), *((f":{m}", [f"{name}_map_{m}"]) for m in maps)]
+        for suffix, images in parts:
+            layers[f"band:{name}{suffix}"] = {"images": images, "planes": slice(start, start + 3 * len(images)),
+                                              "constant": [], **({"rule": grey} if not suffix else {})}
+            start += 3 * len(images)
     return layers
 
 
@@ -404,6 +407,10 @@ def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, option
     for name, band, grey, _ in source.band_stacks:
         planes[f"band:{name}"].update(rule=grey, encoding=f"grey band {name}: {grey.name} terms, one plane each, "
                                                           f"fitted to its own {band.count} lights")
+        planes[f"band:{name}:normals"]["encoding"] = planes["normals"]["encoding"] + f", from band {name}"
+        planes[f"band:{name}:albedo"]["encoding"] = f"grey reflectance of band {name}, {band.encoding} like its stack"
+        for m in options.layers:
+            planes[f"band:{name}:{m}"]["encoding"] = MAP_ENCODINGS[m.split("-")[0]] + f", of band {name}"
     if options.format == "jpg":
         for name, layer in planes.items():
             quality, full = layer_tiles(name, options.jpeg_quality, options.jpeg_chroma)

@@ -60,9 +60,10 @@ def layer_tiles(layer, quality, chroma):
     the bytes on a coin and the icon); a spectral band's like the relight tiles, with full chroma."""
     if layer == "relight":
         return quality, chroma == "4:4:4"
-    if layer.startswith("band:"):  # a spectral band's terms, three to an image: as the relight tiles, full chroma
+    kind = layer.split(":")
+    if len(kind) == 2:  # band:NAME, a spectral band's terms, three to an image: as the relight tiles, full chroma
         return quality, True
-    return min(quality, DERIVED_QUALITY), layer == "normals"
+    return min(quality, DERIVED_QUALITY), kind[-1] == "normals"
 
 
 def tile_format(basis, requested="auto"):

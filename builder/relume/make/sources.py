@@ -15,6 +15,7 @@ import os
 import numpy as np
 
 from ..core.bases import THETA_MAX
+from ..core.encoding import from_linear
 from ..core.imageio import decoded_type
 from ..core.lights import VIRTUAL_LIGHTS, light_directions
 from ..core.scratch import Scratch
@@ -63,7 +64,7 @@ class StackSource:
     def _fit(self, pool, band):
         n, h, w, _ = band.shape
         first = 3 * self.basis.images
-        spectral = sum(3 * grey.images for _, grey in self.grey_bands)
+        spectral = sum(band_planes(grey, self.maps) for _, grey in self.grey_bands)
         rows = self.scratch.get("planes", (h, w, first + 6 + 3 * len(self.maps) + spectral), np.float32)
         if isinstance(self.solve, Projection):
             fitted = pool.submit(lambda: project_band(band, self.peak, self.solve, first, out=rows)[1])
@@ -79,16 +80,28 @@ class StackSource:
         return rows, colour
 
     def _fit_spectral(self, rows, samples):
-        """Each spectral band's terms into its planes after the maps (one plane a term, zeros to fill its
-        last image): a grey band's value, or a colour band's luminance."""
+        """Each spectral band's planes after the maps (``band_planes``): its terms (one plane a term, zeros
+        to fill the last image; a colour band's luminance), its own normals and albedo by the same
+        photometric stereo, and the maps the face carries."""
         start = 3 * self.basis.images + 6 + 3 * len(self.maps)
         for (_, stack, grey, solve), band in zip(self.band_stacks, samples):
-            fitted = fit_band(band, decoded_type(stack.bits)[1], grey.basis, solve)[0]
+            peak = decoded_type(stack.bits)[1]
+            fitted = fit_band(band, peak, grey.basis, solve)[0]
             terms = fitted.reshape(*fitted.shape[:2], grey.terms, 3)
-            planes = terms[..., 0] if stack.channels == 1 else terms @ LUMA
-            rows[..., start : start + 3 * grey.images] = 0
-            rows[..., start : start + grey.terms] = planes
-            start += 3 * grey.images
+            planes = rows[..., start : start + band_planes(grey, self.maps)]
+            planes[..., : 3 * grey.images] = 0
+            planes[..., : grey.terms] = terms[..., 0] if stack.channels == 1 else terms @ LUMA
+            normal, albedo_y = band_surface(band, peak, stack.encoding, stack.lights, self.scratch)
+            first = 3 * grey.images
+            planes[..., first : first + 3] = normal
+            planes[..., first + 3 : first + 6] = from_linear(albedo_y, stack.encoding)[..., None]
+            if self.maps:
+                fit = (relit_luminance(planes[..., :first], grey, stack.lights, stack.encoding)
+                       if "lo-fit" in self.maps else None)
+                found = outlier_maps(band_luminance(band, peak, stack.encoding), stack.lights, normal, albedo_y, fit=fit)
+                for k, name in enumerate(self.maps):
+                    planes[..., first + 6 + 3 * k : first + 9 + 3 * k] = found[name][..., None]
+            start += band_planes(grey, self.maps)
 
     def _maps(self, band, planes, normal, albedo_y):
         """The analysis maps of a band, in ``self.maps``' order (each (h, W))."""
@@ -147,6 +160,12 @@ class FittedSource:
         fit = {"source": c.kind, "lights": lights, "warnings": []}
         # the file's name only: a face is published, its builder's folders are not
         return fit, {"source": os.path.basename(c.path.rstrip(os.sep)), "format": c.kind, "encoding": self.encoding}
+
+
+def band_planes(grey, maps):
+    """How many planes a spectral band of ``GreyBasis`` ``grey`` takes: its terms' images, its normals,
+    its albedo and one image per map."""
+    return 3 * grey.images + 6 + 3 * len(maps)
 
 
 def _weights(basis, lights, theta_max):
