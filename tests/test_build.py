@@ -287,3 +287,17 @@ def test_a_wrong_jpeg_choice_is_refused_before_reading(tmp_path, small_stack):
     with pytest.raises(InputError, match="JPEG quality"):
         build(str(small_stack), str(tmp_path / "f"), Options(jpeg_quality=0))
     assert not (tmp_path / "f").exists()
+
+
+def test_a_pixel_size_is_written_as_relight_writes_it_and_kept_when_retiled(small_stack, tmp_path):
+    from conftest import assert_refused, relume
+
+    face, again = tmp_path / "coin.face", tmp_path / "again.face"
+    assert relume("build", small_stack, "--out", face, "--basis", "hsh2", "--pixel-size", "0.025").returncode == 0
+    with open(face / "info.json") as f:
+        assert json.load(f)["pixelSizeInMM"] == 0.025
+    assert "0.025 mm a pixel: 2.4 x 2.4 mm" in relume("info", face).stdout
+    assert relume("build", face, "--out", again).returncode == 0
+    assert read_face(str(again)).info["pixelSizeInMM"] == 0.025
+    assert_refused(relume("build", small_stack, "--out", tmp_path / "x.face", "--pixel-size", "-1"), "--pixel-size")
+    assert not (tmp_path / "x.face").exists()

@@ -127,6 +127,8 @@ def _parser():
                         "or set them to 0 and say so")
     b.add_argument("--layers", metavar="NAME,...", help="analysis maps stored as layers of the face too: "
                    + ", ".join(OUTLIER_MAPS) + " (see relume analyse)")
+    b.add_argument("--pixel-size", type=float, metavar="MM", help="the size of a pixel on the object in mm, for "
+                   "measuring (written as pixelSizeInMM, as Relight and OpenLIME do; a re-tiled face keeps its own)")
     b.add_argument("--band", action="append", default=[], metavar="NAME=STACK",
                    help="a spectral band (ir=IR.lp), repeatable: a stack of the same size with its own lights, "
                         "stored as a relightable layer band:NAME, a plane per term")

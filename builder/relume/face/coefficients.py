@@ -33,6 +33,7 @@ class Coefficients:
         luminance as PTM's LRGB does (converted by ``planes``).
     covered: (H, W) bool, the pixels that hold data, or None for all.
     lights: (N, 3) capture lights if the file records them, else None.
+    pixel_size: mm a pixel, if the file records it (Relight's pixelSizeInMM).
     """
 
     path: str
@@ -47,6 +48,7 @@ class Coefficients:
     colour: str = "ratio"
     covered: np.ndarray = None
     lights: np.ndarray = None
+    pixel_size: float = None
 
     def planes(self, y0, y1):
         """(y1 - y0, W, P) float32 planes of rows y0..y1 in Relume's convention;

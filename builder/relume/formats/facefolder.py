@@ -31,4 +31,4 @@ def read(path):
     kind = "Relume face" if "relume" in face.info else "Relight/OpenLIME face"
     return Coefficients(face.path, kind, face.basis, face.width, face.height, lambda y0, y1: data[y0:y1],
                         layer.scale, layer.bias, face.theta_max, covered=None if covered.all() else covered,
-                        lights=face_lights(face.info))
+                        lights=face_lights(face.info), pixel_size=face.info.get("pixelSizeInMM"))

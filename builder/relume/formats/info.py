@@ -37,7 +37,9 @@ def print_info(face):
     """What a face holds, one line per topic."""
     summary = face_summary(face)
     print(f"face      {face.path}")
-    print(f"size      {face.width} x {face.height} px")
+    mm = summary["pixel_size_mm"]
+    print(f"size      {face.width} x {face.height} px" + (f", {mm:g} mm a pixel: {face.width * mm:.1f} x "
+                                                         f"{face.height * mm:.1f} mm" if mm else ""))
     stored = face.info.get("colorspace", face.basis.colorspace)
     colorspace = face.basis.colorspace + ("" if stored == face.basis.colorspace else f" from the file's {stored}")
     print(f"basis     {face.basis.name} ({face.basis.family}, {colorspace}, {face.basis.terms} terms), "
@@ -81,6 +83,7 @@ def face_summary(face):
         "layer_tiles": {k: v["tiles"] for k, v in r.get("layers", {}).items() if v.get("tiles")},
         "bits_per_pixel": 8 * total / (face.width * face.height),
         "relit_psnr_estimate": r.get("quantisation", {}).get("relit_psnr_estimate"),
+        "pixel_size_mm": face.info.get("pixelSizeInMM"),
         "warnings": r.get("fit", {}).get("warnings", []),
     }
 

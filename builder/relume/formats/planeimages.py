@@ -41,4 +41,5 @@ def read(path):
         planes.append(np.rint(pixels[..., :3] * 255).astype(np.uint8))
     data = np.concatenate(planes, axis=-1)
     return Coefficients(folder, "Relight face (plane images)", basis, width, height, lambda y0, y1: data[y0:y1],
-                        layer.scale, layer.bias, OPENLIME_THETA_MAX, lights=face_lights(info))
+                        layer.scale, layer.bias, OPENLIME_THETA_MAX, lights=face_lights(info),
+                        pixel_size=info.get("pixelSizeInMM"))

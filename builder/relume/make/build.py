@@ -59,6 +59,7 @@ class Options:
     non_finite: str = "error"  # NaN or infinite samples of a float stack: 'error' or 'zero'
     layers: tuple = ()  # analysis maps stored as layers of their own (fit.analyse.OUTLIER_MAPS)
     bands: tuple = ()  # (name, stack) pairs: spectral bands, each a grey stack with its own lights
+    pixel_size: float = None  # mm a pixel on the object, for measurement (pixelSizeInMM in the manifest)
 
 
 def build(source, out, options=Options(), timings=None):
@@ -75,6 +76,9 @@ def build(source, out, options=Options(), timings=None):
         raise InputError(out, f"JPEG quality must be 1-100, not {options.jpeg_quality}")
     if options.jpeg_chroma not in CHROMA:
         raise InputError(out, f"unknown JPEG chroma {options.jpeg_chroma!r} (known: {', '.join(CHROMA)})")
+    if options.pixel_size is not None and not 0 < options.pixel_size <= 100:
+        raise InputError(out, f"--pixel-size is the size of a pixel in mm, above 0 and at most 100, not "
+                              f"{options.pixel_size:g}")
     unknown = [name for name in options.layers if name not in OUTLIER_MAPS]
     if unknown:
         raise InputError(out, f"unknown layer {unknown[0]!r} (known: {', '.join(OUTLIER_MAPS)})")
@@ -251,6 +255,9 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     shutil.rmtree(work)
     info = _manifest(source, mask, given_mask, layers, scale, bias, rms, level_info, options, choice)
     info["relume"]["revision"] = revision(folder)
+    pixel_size = options.pixel_size or source.pixel_size
+    if pixel_size:
+        info["pixelSizeInMM"] = pixel_size  # Relight's and OpenLIME's field
     for _, name, _ in _stored_images(layers):
         with open(os.path.join(folder, f"{name}.dzi"), "w") as f:
             f.write(dzi_xml(source.width, source.height, options.format, options.tile_size, OVERLAP))

@@ -32,6 +32,8 @@ class StackSource:
     worker thread converts the samples to float and fits them (BLAS), while
     the calling thread ranks the bytes for the normals."""
 
+    pixel_size = None  # a stack does not say; relume build --pixel-size does
+
     def __init__(self, stack, basis, solve, rows=None, maps=(), band_stacks=()):
         self.stack, self.basis, self.solve, self.maps = stack, basis, solve, tuple(maps)
         self.band_stacks = list(band_stacks)  # [(name, Stack, GreyBasis, solve)]: spectral bands
@@ -128,7 +130,7 @@ class FittedSource:
 
     def __init__(self, coefficients):
         self.coefficients = coefficients
-        self.basis = coefficients.basis
+        self.basis, self.pixel_size = coefficients.basis, coefficients.pixel_size
         self.width, self.height = coefficients.width, coefficients.height
         self.theta_max = coefficients.theta_max
         self.virtual = coefficients.lights is None
