@@ -3,8 +3,9 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { join } from 'node:path';
 
-import { testSite } from './harness.mjs';
+import { relume, testSite } from './harness.mjs';
 
 const site = testSite('relume-kiosk-');
 
@@ -356,5 +357,40 @@ test('a story takes the focus, Escape closes it, and reduced motion skips the an
   assert.ok(Math.abs(view.zoom - 2) < 1e-6, JSON.stringify(view));
   await page.keyboard.press('Escape');
   await page.waitForFunction(() => document.querySelector('.story').hidden);
+  await context.close();
+});
+
+test("the website's study panel switches a face's spectral bands, a link keeps the band, and the kiosk draws visible light", async () => {
+  // beta's obverse rebuilt with an infrared band (a session of the same size), last: the other tests see it as built
+  const session = join(site.work, 'banded');
+  relume('synth', session, '--size', 128, '--lights', 16, '--test-lights', 0, '--bands', 'ir');
+  const face = join(site.work, 'site', 'faces', 'beta-obverse');
+  relume('build', session, '--out', face, '--basis', 'hsh3', '--band', `ir=${join(session, 'ir')}`);
+  const { context, page, errors } = await open('?website', '#/coin/beta/obverse');
+  await idle(page);
+  await page.locator('details.study summary').click();
+  const bands = page.locator('details.study select.bands');
+  assert.deepEqual(await bands.locator('option').allTextContents(), ['Visible light', 'IR']);
+  await bands.selectOption('ir');
+  await idle(page);
+  assert.equal(await page.evaluate(() => window.relume.viewer.band), 'ir');
+  if (process.env.RELUME_SHOTS) await page.screenshot({ path: `${process.env.RELUME_SHOTS}/website-band.png` });
+  await page.waitForFunction(() => location.hash.includes('band=ir'));
+  const link = await page.evaluate(() => location.href);
+  const again = await context.newPage();
+  await again.goto(link);
+  await again.waitForFunction(() => window.relume?.viewer?.band === 'ir');
+  assert.equal(await again.locator('details.study select.bands').inputValue(), 'ir');
+  await page.locator('details.study select.bands').selectOption('');
+  await idle(page);
+  assert.equal(await page.evaluate(() => window.relume.viewer.band), null);
+  await page.waitForFunction(() => !location.hash.includes('band='));
+  const kiosk = await context.newPage();
+  await kiosk.goto(`${site.server.url}#/coin/beta/obverse?band=ir`);
+  await kiosk.waitForFunction(() => window.relume?.viewer?.face);
+  await kiosk.evaluate(() => window.relume.viewer.whenIdle());
+  assert.equal(await kiosk.evaluate(() => window.relume.viewer.band), null);
+  assert.equal(await kiosk.locator('select.bands').count(), 0);
+  assert.deepEqual(errors, []);
   await context.close();
 });

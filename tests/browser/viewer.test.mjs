@@ -32,10 +32,11 @@ after(async () => {
 });
 
 /** PSNR (dB) over the pixels both images cover, and how many those are. */
-async function psnrAgainstRender(page, light, mode = 'relight', target = { face, server }, params = {}, level = []) {
+async function psnrAgainstRender(page, light, mode = 'relight', target = { face, server }, params = {}, level = [], band = null) {
   const reference = join(target.face, `reference-${Date.now()}.png`);
   const given = Object.entries(params).flatMap(([key, value]) => ['--param', `${key}=${value}`]);
-  relume('render', target.face, '--light', ...light, '--mode', mode, ...given, ...level, '-o', reference);
+  relume('render', target.face, '--light', ...light, '--mode', mode, ...given, ...level, ...(band ? ['--band', band] : []),
+    '-o', reference);
   const ours = await canvasPixels(page);
   const theirs = await page.evaluate(async (url) => {
     const bitmap = await createImageBitmap(await (await fetch(url)).blob(),
@@ -146,6 +147,38 @@ test('faces of the other bases (rbf, bln, lptm) draw the modes as relume render 
     } finally {
       tableServer.stop();
     }
+  }
+});
+
+test('a spectral band draws what relume render --band draws: relit, and from its own albedo and normals', async (t) => {
+  const stack = join(work, 'bands');
+  relume('synth', stack, '--size', 128, '--lights', 25, '--test-lights', 1, '--bands', 'ir');
+  const banded = join(work, 'bands.face');
+  relume('build', stack, '--out', banded, '--tile-size', TILE, '--basis', 'hsh3', '--band', `ir=${join(stack, 'ir')}`);
+  const bandServer = await serve(banded);
+  try {
+    const { context, page, errors } = await openFacePage(browser, bandServer.url, { width: 128, height: 128 });
+    assert.deepEqual(await page.evaluate(() => window.viewer.face.bands), ['ir']);
+    for (const [mode, light] of [['relight', [0.4, -0.3, 0.87]], ['albedo', [0, 0, 1]], ['specular', [-0.5, 0.2, 0.84]]]) {
+      await page.evaluate(([l, m]) => {
+        window.viewer.setBand('ir');
+        window.viewer.setMode(m);
+        window.viewer.setLight(...l);
+        return window.viewer.whenIdle();
+      }, [light, mode]);
+      const { psnr, pixels } = await psnrAgainstRender(page, light, mode, { face: banded, server: bandServer }, {}, [], 'ir');
+      t.diagnostic(`band ir, ${mode}: ${psnr.toFixed(1)} dB over ${pixels} pixels`);
+      assert.ok(pixels > 128 * 128 * 0.5 && psnr >= 45, `band ir, ${mode}: PSNR ${psnr.toFixed(1)} dB`);
+    }
+    await page.evaluate(() => { window.viewer.setBand(null); window.viewer.setMode('relight'); return window.viewer.whenIdle(); });
+    const { psnr } = await psnrAgainstRender(page, [-0.5, 0.2, 0.84], 'relight', { face: banded, server: bandServer });
+    assert.ok(psnr >= 45, `visible again: PSNR ${psnr.toFixed(1)} dB`);
+    const refused = await page.evaluate(() => { try { window.viewer.setBand('uv'); return null; } catch (e) { return e.message; } });
+    assert.match(refused, /no band uv \(bands: ir\)/);
+    assert.deepEqual(errors, []);
+    await context.close();
+  } finally {
+    bandServer.stop();
   }
 });
 

@@ -50,6 +50,16 @@ test("a show's mode and parameters are read as numbers, and the mode rides in th
   assert.ok(samePlace(route, { ...route, mode: undefined }));
 });
 
+test('a spectral band rides in the route, and a malformed name is dropped', () => {
+  const route = { screen: 'coin', coin: 'alpha', side: 'obverse', mode: 'albedo', band: 'ir' };
+  assert.equal(formatRoute(route), '#/coin/alpha/obverse?mode=albedo&band=ir');
+  assert.deepEqual(parseRoute(formatRoute(route)), route);
+  for (const bad of ['IR', '1r', 'ir uv', '<b>', 'a'.repeat(17)]) {
+    assert.equal(parseRoute(`#/coin/alpha/obverse?band=${encodeURIComponent(bad)}`).band, undefined, bad);
+  }
+  assert.ok(samePlace(route, { ...route, band: undefined }));
+});
+
 test("a mode's parameters ride in the route beside it, and a malformed set is dropped", () => {
   const route = { screen: 'coin', coin: 'alpha', side: 'obverse', mode: 'specular', params: { ks: 0.2, exponent: 40 } };
   assert.equal(formatRoute(route), '#/coin/alpha/obverse?mode=specular&params=ks:0.2,exponent:40');

@@ -175,15 +175,15 @@ class App {
   // --- light and view ---
 
   /**
-   * The light, view, mode and the mode's parameters that are not its defaults,
-   * of the coin on screen (to carry them into a route); none while a face opens.
+   * The light, view, mode, the mode's parameters that are not its defaults and
+   * the spectral band, of the coin on screen (to carry them into a route); none while a face opens.
    */
   lightAndView() {
     const showing = ['coin', 'hotspot'].includes(this.route.screen) && this.coinScreen.faceShown;
     if (!showing || !this.viewer.camera) return {};
     const { mode } = this.viewer;
     const params = Object.fromEntries(Object.entries(this.viewer.params[mode]).filter(([k, v]) => v !== MODES[mode].params[k]));
-    return { light: this.viewer.light, view: this.viewer.view, mode, params };
+    return { light: this.viewer.light, view: this.viewer.view, mode, params, band: this.viewer.band ?? undefined };
   }
 
   /** Keep the URL's light and view current, so that a link reopens this very view. */

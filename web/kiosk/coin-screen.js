@@ -16,7 +16,7 @@ export const ENHANCEMENTS = ['relight', 'specular', 'shading'];
 /** Whether `viewer` can draw its open face in `mode`: the mode's layers stored, the browser able. */
 export function drawsMode(viewer, mode) {
   const face = viewer.face;
-  return Object.hasOwn(MODES, mode) && Boolean(face) && MODES[mode].layers.every((l) => face.layers[l])
+  return Object.hasOwn(MODES, mode) && Boolean(face) && viewer.layersOf(mode).every((l) => face.layers[l])
     && (!MODES[mode].field || viewer.drawsFields());
 }
 
@@ -29,7 +29,10 @@ export class CoinScreen {
     this.reopen = null;
     this.reopenAttempts = 0;
     this.hotspots = new HotspotOverlay(app.viewer, (spot) => this.hotspotButton(spot));
-    this.study = app.mode === 'website' ? new StudyPanel(app, (mode) => this.setMode(mode)) : null;
+    this.study = app.mode === 'website' ? new StudyPanel(app, (mode) => this.setMode(mode), (band) => {
+      this.setBand(band);
+      this.setMode(app.viewer.mode, app.viewer.params[app.viewer.mode]);
+    }) : null;
   }
 
   /** Whether the face in the viewer is the one asked for, open (not being opened). */
@@ -71,6 +74,7 @@ export class CoinScreen {
     }
     if (route.view) app.viewer.setView(route.view);
     if (route.light) app.viewer.setLight(...route.light);
+    this.setBand(this.study && app.viewer.face.bands.includes(route.band) ? route.band : null); // the kiosk: visible light
     try {
       this.setMode(this.shows(route.mode) ? route.mode : 'relight', route.params);
     } catch {
@@ -87,6 +91,18 @@ export class CoinScreen {
   /** Whether the face on screen can be drawn in `mode` (a curator's show may ask for any): its layers stored, the browser able. */
   draws(mode) {
     return drawsMode(this.app.viewer, mode);
+  }
+
+  /** Draw the face's spectral band `band` (null: visible light), in relight where its mode needs what the band lacks. */
+  setBand(band) {
+    const { viewer } = this.app;
+    if (band === viewer.band) return;
+    try {
+      viewer.setBand(band);
+    } catch {
+      viewer.setMode('relight');
+      viewer.setBand(band);
+    }
   }
 
   /** Show the face in `mode` (with `params`, a curator's), and the buttons that switch it. */

@@ -5,11 +5,11 @@
 //   #/category/ID                       a category's coins
 //   #/coin/ID/SIDE                      a coin face
 //   #/coin/ID/SIDE/hotspot/HID          a hotspot's story over its face
-//   ...?lang=fr&light=x,y,z&view=zoom,cx,cy,rotation&mode=specular&params=ks:0.2,exponent:40
+//   ...?lang=fr&light=x,y,z&view=zoom,cx,cy,rotation&mode=specular&params=ks:0.2,exponent:40&band=ir
 
 import { linkParams } from '../viewer/modes.js';
 
-/** {screen, category?, coin?, side?, hotspot?, lang?, light?, view?, mode?, params?} of a location hash. */
+/** {screen, category?, coin?, side?, hotspot?, lang?, light?, view?, mode?, params?, band?} of a location hash. */
 export function parseRoute(hash) {
   const [path, query = ''] = hash.replace(/^#/, '').split('?');
   const parts = path.split('/').filter(Boolean).map(decodeURIComponent);
@@ -28,6 +28,7 @@ export function parseRoute(hash) {
   if (/^[a-z-]{1,32}$/.test(params.get('mode') ?? '')) route.mode = params.get('mode'); // the coin screen shows only those it knows
   const given = linkParams(params.get('params'));
   if (route.mode && given && Object.keys(given).length) route.params = given; // the viewer checks them (a wrong one: the defaults)
+  if (/^[a-z][a-z0-9]{0,15}$/.test(params.get('band') ?? '')) route.band = params.get('band'); // the face says if it has it
   return route;
 }
 
@@ -49,13 +50,15 @@ export function formatRoute(route) {
   if (route.mode && route.mode !== 'relight') params.set('mode', route.mode);
   const given = Object.entries(route.mode ? route.params ?? {} : {});
   if (given.length) params.set('params', given.map(([key, value]) => `${key}:${round(value, 4)}`).join(','));
+  if (route.band) params.set('band', route.band);
   const query = params.toString().replaceAll('%2C', ',').replaceAll('%3A', ':');
   return `#${path}${query ? `?${query}` : ''}`;
 }
 
-/** Whether two routes show the same screen (language, light, view and mode aside). */
+/** Whether two routes show the same screen (language, light, view, mode and band aside). */
 export function samePlace(a, b) {
-  const place = (r) => formatRoute({ ...r, lang: undefined, light: undefined, view: undefined, mode: undefined, params: undefined });
+  const place = (r) => formatRoute({ ...r, lang: undefined, light: undefined, view: undefined, mode: undefined, params: undefined,
+    band: undefined });
   return place(a) === place(b);
 }
 

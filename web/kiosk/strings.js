@@ -13,7 +13,7 @@ const STRINGS = {
     stillLoading: 'Part of the image is still loading', cannotShow: "This coin's image cannot be shown right now.",
     noCollection: 'The collection cannot be shown right now.', moreHotspots: 'and {n} more on the coin: zoom in to find them',
     enhance: 'How the coin is shown', 'mode-relight': 'Natural light', 'mode-specular': 'Shine', 'mode-shading': 'Relief only',
-    study: 'For study: every rendering mode', studyMode: 'Rendering mode', 'mode-normals': 'Normals', 'mode-albedo': 'Albedo', 'mode-diffuse-gain': 'Diffuse gain', 'mode-unsharp-image': 'Unsharp mask', 'mode-unsharp-luminance': 'Unsharp mask, luminance', 'mode-unsharp-coefficients': 'Unsharp mask, coefficients', 'mode-unsharp-normals': 'Unsharp mask, normals', 'mode-detail': 'Multi-light detail',
+    study: 'For study: every rendering mode', studyMode: 'Rendering mode', studyBand: 'Spectral band', bandVisible: 'Visible light', 'mode-normals': 'Normals', 'mode-albedo': 'Albedo', 'mode-diffuse-gain': 'Diffuse gain', 'mode-unsharp-image': 'Unsharp mask', 'mode-unsharp-luminance': 'Unsharp mask, luminance', 'mode-unsharp-coefficients': 'Unsharp mask, coefficients', 'mode-unsharp-normals': 'Unsharp mask, normals', 'mode-detail': 'Multi-light detail',
   },
   fr: {
     language: 'Français', home: 'Accueil', back: 'Retour', categories: 'Collections', coins: 'Monnaies',
@@ -26,7 +26,7 @@ const STRINGS = {
     stillLoading: "Une partie de l'image est encore en cours de chargement", cannotShow: "L'image de cette monnaie ne peut pas être affichée pour le moment.",
     noCollection: 'La collection ne peut pas être affichée pour le moment.', moreHotspots: 'et {n} autres sur la monnaie\u00a0: zoomez pour les trouver',
     enhance: 'Affichage de la monnaie', 'mode-relight': 'Lumière naturelle', 'mode-specular': 'Éclat', 'mode-shading': 'Relief seul',
-    study: 'Pour l\'étude\u00a0: tous les modes de rendu', studyMode: 'Mode de rendu', 'mode-normals': 'Normales', 'mode-albedo': 'Albédo', 'mode-diffuse-gain': 'Gain diffus', 'mode-unsharp-image': 'Masque flou', 'mode-unsharp-luminance': 'Masque flou, luminance', 'mode-unsharp-coefficients': 'Masque flou, coefficients', 'mode-unsharp-normals': 'Masque flou, normales', 'mode-detail': 'Détail multi-lumière',
+    study: 'Pour l\'étude\u00a0: tous les modes de rendu', studyMode: 'Mode de rendu', studyBand: 'Bande spectrale', bandVisible: 'Lumière visible', 'mode-normals': 'Normales', 'mode-albedo': 'Albédo', 'mode-diffuse-gain': 'Gain diffus', 'mode-unsharp-image': 'Masque flou', 'mode-unsharp-luminance': 'Masque flou, luminance', 'mode-unsharp-coefficients': 'Masque flou, coefficients', 'mode-unsharp-normals': 'Masque flou, normales', 'mode-detail': 'Détail multi-lumière',
   },
   de: {
     language: 'Deutsch', home: 'Start', back: 'Zurück', categories: 'Sammlungen', coins: 'Münzen',
@@ -39,7 +39,7 @@ const STRINGS = {
     stillLoading: 'Ein Teil des Bildes wird noch geladen', cannotShow: 'Das Bild dieser Münze kann gerade nicht angezeigt werden.',
     noCollection: 'Die Sammlung kann gerade nicht angezeigt werden.', moreHotspots: 'und {n} weitere auf der Münze: zum Finden hineinzoomen',
     enhance: 'Darstellung der Münze', 'mode-relight': 'Natürliches Licht', 'mode-specular': 'Glanz', 'mode-shading': 'Nur Relief',
-    study: 'Für die Forschung: alle Darstellungsarten', studyMode: 'Darstellungsart', 'mode-normals': 'Normalen', 'mode-albedo': 'Albedo', 'mode-diffuse-gain': 'Diffuse Verstärkung', 'mode-unsharp-image': 'Unscharfmaske', 'mode-unsharp-luminance': 'Unscharfmaske, Luminanz', 'mode-unsharp-coefficients': 'Unscharfmaske, Koeffizienten', 'mode-unsharp-normals': 'Unscharfmaske, Normalen', 'mode-detail': 'Mehrlicht-Details',
+    study: 'Für die Forschung: alle Darstellungsarten', studyMode: 'Darstellungsart', studyBand: 'Spektralband', bandVisible: 'Sichtbares Licht', 'mode-normals': 'Normalen', 'mode-albedo': 'Albedo', 'mode-diffuse-gain': 'Diffuse Verstärkung', 'mode-unsharp-image': 'Unscharfmaske', 'mode-unsharp-luminance': 'Unscharfmaske, Luminanz', 'mode-unsharp-coefficients': 'Unscharfmaske, Koeffizienten', 'mode-unsharp-normals': 'Unscharfmaske, Normalen', 'mode-detail': 'Mehrlicht-Details',
   },
 };
 

@@ -1,6 +1,7 @@
 // The website's panel for scholars, under a coin's details: every mode the
-// face can be drawn in, and each of its parameters as a slider. The choice
-// rides in the route (mode=...&params=key:value,...), so a link reopens it.
+// face can be drawn in, each of its parameters as a slider, and the face's
+// spectral bands. The choice rides in the route (mode=...&params=key:value,...
+// &band=...), so a link reopens it.
 // The kiosk shows only its named enhancements (coin-screen.js), never this.
 
 import { MODES } from '../viewer/modes.js';
@@ -10,10 +11,11 @@ import { formatNumber, say } from './strings.js';
 const STEPS = 1000; // a slider's steps across its range
 
 export class StudyPanel {
-  /** app: the App; choose(mode, params): show the face so (the coin screen's setMode). */
-  constructor(app, choose) {
+  /** app: the App; choose(mode, params): show the face so (the coin screen's setMode); band(name or null): draw that band. */
+  constructor(app, choose, band) {
     this.app = app;
     this.choose = choose;
+    this.band = band;
     this.element = h('details', '', 'study');
   }
 
@@ -34,8 +36,30 @@ export class StudyPanel {
       app.rememberLightAndView();
     };
     const sliders = Object.entries(app.viewer.params[mode]).map(([key, value]) => this.slider(mode, key, value));
-    this.element.replaceChildren(summary, select, ...sliders);
+    this.element.replaceChildren(summary, select, ...sliders, ...this.bands());
     return this.element;
+  }
+
+  /** A picker of the face's spectral bands, with visible light first; none for a face without bands. */
+  bands() {
+    const { app } = this;
+    const names = app.viewer.face?.bands ?? [];
+    if (!names.length) return [];
+    const select = h('select', '', 'bands');
+    select.setAttribute('aria-label', say(app.lang, 'studyBand'));
+    for (const name of ['', ...names]) {
+      const option = h('option', name ? name.toUpperCase() : say(app.lang, 'bandVisible'));
+      option.value = name;
+      option.selected = name === (app.viewer.band ?? '');
+      select.appendChild(option);
+    }
+    select.onchange = () => {
+      this.band(select.value || null);
+      app.rememberLightAndView();
+    };
+    const label = h('label', '', 'param');
+    label.append(h('span', say(app.lang, 'studyBand')), select);
+    return [label];
   }
 
   slider(mode, key, value) {

@@ -54,6 +54,9 @@ export function checkRelume(info, file = 'info.json') {
   f.object('relume.layers', r.layers);
   f.object('relume.layers.relight', r.layers.relight);
   for (const [name, layer] of Object.entries(r.layers)) checkLayer(f, `relume.layers.${name}`, layer);
+  for (const [name, layer] of Object.entries(r.layers)) {
+    if (name !== 'relight' && layer.rule !== undefined) checkBandRule(f, `relume.layers.${name}`, layer);
+  }
   if (table) checkTableRule(f, 'relume.layers.relight.rule', r.layers.relight.rule, basis, terms);
   const images = basis === 'lptm' ? terms / 3 + 1 : table ? Math.ceil(terms / 3) : terms;
   f.list('relume.layers.relight.images', r.layers.relight.images, images, images, `images for ${basis}`);
@@ -174,6 +177,17 @@ function checkLayer(f, at, layer) {
     f.list(`${at}.constant`, layer.constant, 0, images.length, 'images');
     layer.constant.forEach((name, j) => f.oneOf(`${at}.constant[${j}]`, name, images, `one of ${at}.images`));
   }
+}
+
+/** A spectral band's rule: a polynomial fitted to a grey band, one plane a term in its storage order. */
+function checkBandRule(f, at, layer) {
+  const rule = f.object(`${at}.rule`, layer.rule);
+  const basis = f.oneOf(`${at}.rule.name`, rule.name, Object.keys(POLYNOMIAL_TERMS));
+  f.oneOf(`${at}.rule.colorspace`, rule.colorspace, ['grey']);
+  const terms = POLYNOMIAL_TERMS[basis];
+  f.permutation(`${at}.rule.storage`, rule.storage, terms);
+  const images = Math.ceil(terms / 3);
+  f.list(`${at}.images`, layer.images, images, images, `images for a grey ${basis} band`);
 }
 
 /** A data-driven rule: its table (nodes of terms + 1 RGB rows), and its nodes' lights (rbf) or grid (bln). */

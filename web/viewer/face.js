@@ -9,6 +9,8 @@
 // are constants: scale 0). A layer's `rule` says how a light becomes its value:
 // a basis name for the relightable layer (weights of that basis, summed over
 // its planes) or, for a data-driven basis (rbf, bln), its table (tablerule.js);
+// {grey, basis, storage} for a spectral band's relightable layer (`band:NAME`,
+// listed in `bands`; its normals, albedo and maps are `band:NAME:normals`, ...);
 // null for a plain layer (normals, albedo: the dequantised texel). Every field
 // is checked first (checks.js). `revision`, when the manifest has one,
 // versions every tile URL (?v=): a server may cache tiles for good, and a
@@ -52,17 +54,23 @@ export function relumeFace(base, info, file = 'info.json') {
     const constant = new Set(spec.constant ?? []);
     const stored = spec.images.flatMap((image, j) => (constant.has(image) ? [] : [j]));
     // Relume's manifest: the relight layer's weights come from relume.basis (a
-    // polynomial) or its rule's table (data-driven); the other layers are plain.
+    // polynomial) or its rule's table (data-driven); a band's by its own rule; the others are plain.
     const table = TABLE_RULES.includes(r.basis); // its rule checked by checkRelume
-    const rule = name === 'relight' ? (table ? tableRule(spec.rule) : r.basis) : null;
+    const rule = name === 'relight' ? (table ? tableRule(spec.rule) : r.basis) : bandRule(spec.rule);
     layers[name] = { rule, images: spec.images, scale: spec.scale, bias: spec.bias, stored };
   }
+  const bands = Object.keys(layers).filter((name) => /^band:[^:]+$/.test(name)).map((name) => name.slice(5));
   const levels = r.levels.map((l) => level(l.level, l.width, l.height, r.tile_size, (col, row) => l.tiles[row]?.[col] === '1'));
   return {
     base, width: info.width, height: info.height, format: info.format,
     basis: r.basis, family: info.type, storage: r.storage, colorspace: info.colorspace, thetaMax: r.theta_max,
-    tileSize: r.tile_size, overlap: r.overlap, levels, layers, revision: r.revision,
+    tileSize: r.tile_size, overlap: r.overlap, levels, layers, bands, revision: r.revision,
   };
+}
+
+/** A spectral band's rule (a polynomial fitted to a grey band, one plane a term: checkRelume checked it), or null. */
+function bandRule(spec) {
+  return spec ? { grey: true, basis: spec.name, storage: spec.storage } : null;
 }
 
 /** pyramid: plane_0.dzi parsed (parseDzi), or a tarzoom layout (tarzoom.js: its own level sizes, tile URLs and tiles present). */
@@ -87,7 +95,7 @@ export function openlimeFace(base, info, pyramid, file = 'info.json') {
     colorspace: info.colorspace ?? 'rgb', thetaMax: OPENLIME_THETA_MAX,
     tileSize: pyramid.tileSize, overlap: pyramid.overlap, levels,
     layers: { relight: { rule: table ? tableRule(relightRuleSpec(info)) : basis, images, scale, bias, stored: range(images.length) } },
-    tarzoom,
+    bands: [], tarzoom,
   };
 }
 

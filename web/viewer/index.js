@@ -50,6 +50,7 @@ export class Viewer {
     this.face = null;
     this.camera = null;
     this.mode = options.mode ?? 'relight';
+    this.band = null; // a spectral band's name: its layers stand in for the visible ones
     this.params = Object.fromEntries(Object.entries(MODES).map(([name, m]) => [name, { ...m.params }])); // relume render's defaults
     this.objectLight = normalise(options.light ?? DEFAULT_LIGHT);
     this.frameRequested = false;
@@ -109,7 +110,8 @@ export class Viewer {
     this.close();
     this.say(null);
     this.face = face;
-    if (!MODES[this.mode].layers.every((l) => face.layers[l])) this.mode = 'relight'; // this face lacks the mode's layers
+    if (this.band && !face.bands.includes(this.band)) this.band = null;
+    if (!this.layersOf(this.mode).every((l) => face.layers[l])) this.mode = 'relight'; // this face lacks the mode's layers
     this.camera = new Camera(face);
     this.cache = new TextureCache(this.options.cacheBytes ?? 256 * 2 ** 20, (key, tex) => {
       this.renderer.release(tex.texture);
@@ -178,7 +180,7 @@ export class Viewer {
 
   setMode(name, params = {}) {
     if (!Object.hasOwn(MODES, name)) throw new Error(`unknown mode ${name} (known: ${Object.keys(MODES).join(', ')})`);
-    const { layers } = MODES[name];
+    const layers = this.layersOf(name);
     if (this.face && !layers.every((l) => this.face.layers[l])) {
       throw new Error(`this face has no ${layers.join(' and ')} layer for mode ${name}`);
     }
@@ -188,6 +190,27 @@ export class Viewer {
     this.params[name] = checkedParams(name, params);
     this.mode = name;
     this.update();
+  }
+
+  /** Draw a spectral band of the face (relume build --band), or the visible light with null. */
+  setBand(name) {
+    if (name !== null && !this.face?.bands.includes(name)) {
+      throw new Error(`this face has no band ${name} (bands: ${this.face?.bands.join(', ') || 'none'})`);
+    }
+    const before = this.band;
+    this.band = name;
+    if (!this.layersOf(this.mode).every((l) => this.face.layers[l])) {
+      this.band = before;
+      throw new Error(`band ${name} has no ${this.layersOf(this.mode).join(' and ')} layer for mode ${this.mode}`);
+    }
+    this.update();
+  }
+
+  /** The face's layers a mode reads, in binding order: the band's own where a band is drawn. */
+  layersOf(mode) {
+    const band = this.band;
+    if (!band) return MODES[mode].layers;
+    return MODES[mode].layers.map((name) => (name === 'relight' ? `band:${band}` : `band:${band}:${name}`));
   }
 
   /**
@@ -285,7 +308,7 @@ export class Viewer {
     if (!this.face) return;
     const dpr = window.devicePixelRatio || 1;
     const p = plan(this.face, this.camera.visiblePolygon(), this.camera.view.center, this.camera.scale() * dpr);
-    const { layers } = MODES[this.mode];
+    const layers = this.layersOf(this.mode);
     this.targets = p.targets;
     this.keep = new Set(p.wanted.flatMap((t) => layers.map((l) => layerKey(l, t))));
     const jobs = [];
@@ -304,7 +327,7 @@ export class Viewer {
   }
 
   loaded(key, bitmaps) {
-    const { images, stored } = this.face.layers[key.slice(0, key.indexOf(':'))];
+    const { images, stored } = this.face.layers[key.slice(0, key.lastIndexOf(':'))]; // a band's layer names hold colons
     const texture = this.renderer.upload(bitmaps, stored, images.length);
     for (const b of bitmaps) b.close();
     this.cache.put(key, texture, texture.bytes, this.keep);
@@ -331,7 +354,8 @@ export class Viewer {
   frame() {
     this.frameRequested = false;
     if (!this.face || !this.renderer) return;
-    const { layers, shader } = MODES[this.mode];
+    const { shader } = MODES[this.mode];
+    const layers = this.layersOf(this.mode);
     const ready = (tile) => layers.every((l) => this.cache.has(layerKey(l, tile)));
     const items = drawList(this.face, this.targets, ready).map(({ tile, rect }) => ({
       rect,
@@ -355,14 +379,14 @@ export class Viewer {
    */
   shading(light = this.objectLight) {
     const face = this.face;
-    const layers = MODES[this.mode].layers.map((name) => face.layers[name]);
+    const layers = this.layersOf(this.mode).map((name) => face.layers[name]);
     const relit = layers.find((l) => l.rule !== null);
     const plain = layers.find((l) => l.rule === null);
     const { matrices, bias } = relit ? relightUniforms(face, relit, light) : { matrices: new Float32Array(0), bias: [0, 0, 0] };
     const colour = relit ? imageUniforms(relit, 0) : { scale: [1, 1, 1], bias: [0, 0, 0] };
     const layer = plain ? imageUniforms(plain, 0) : { scale: [1, 1, 1], bias: [0, 0, 0] };
     return {
-      images: relit ? relit.images.length : 0, matrices, bias, lrgb: face.colorspace === 'lrgb',
+      images: relit ? relit.images.length : 0, matrices, bias, lrgb: face.colorspace === 'lrgb' && !relit?.rule?.grey,
       colourScale: colour.scale, colourBias: colour.bias, layerScale: layer.scale, layerBias: layer.bias,
       light, params: modeUniforms(this.mode, this.params[this.mode], face.family),
     };
@@ -380,8 +404,9 @@ export class Viewer {
   /** The relight layer's uniforms at the nodes of a grid, for a mode that relights each pixel at its normal. */
   normalTable() {
     const face = this.face;
-    const texture = this.renderer.tableTexture(face, () => uniformTable(face, face.layers.relight));
-    return { texture, grid: gridSize(face.layers.relight) };
+    const relight = face.layers[this.layersOf('relight')[0]];
+    const texture = this.renderer.tableTexture(relight, () => uniformTable(face, relight));
+    return { texture, grid: gridSize(relight) };
   }
 
   isIdle() {

@@ -74,6 +74,7 @@ function legendre(l, m, x, sinX) {
  * GLSL wants), times the colour image for 'lrgb' (see imageUniforms).
  */
 export function relightUniforms(face, layer, light) {
+  if (layer.rule?.grey) return greyUniforms(face, layer, light);
   if (layer.rule && typeof layer.rule === 'object') return tableUniforms(layer, light);
   const w = basisWeights(layer.rule, light, face.thetaMax);
   const stored = face.storage.map((k) => w[k]);
@@ -88,6 +89,24 @@ export function relightUniforms(face, layer, light) {
     for (let out = 0; out < 3; out++) {
       const weight = weigh(p, out);
       matrices[9 * j + 3 * channel + out] = weight * layer.scale[p];
+      bias[out] += weight * layer.bias[p];
+    }
+  }
+  return { matrices, bias };
+}
+
+// A spectral band (bases.py's GreyBasis): plane p holds stored term p, three to an image (the last
+// padded); every output channel takes the same sum.
+function greyUniforms(face, layer, light) {
+  const { basis, storage } = layer.rule;
+  const w = basisWeights(basis, light, face.thetaMax);
+  const images = layer.scale.length / 3;
+  const matrices = new Float32Array(9 * images);
+  const bias = [0, 0, 0];
+  for (let p = 0; p < storage.length; p++) {
+    const weight = w[storage[p]];
+    for (let out = 0; out < 3; out++) {
+      matrices[9 * Math.floor(p / 3) + 3 * (p % 3) + out] = weight * layer.scale[p];
       bias[out] += weight * layer.bias[p];
     }
   }

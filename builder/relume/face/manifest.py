@@ -168,7 +168,7 @@ def rule_spec(basis):
     """A layer's weight rule as the manifest holds it: a polynomial basis by
     name, a data-driven one (``TableBasis``) in full."""
     if isinstance(basis, GreyBasis):
-        return {"name": basis.name, "colorspace": "grey"}
+        return {"name": basis.name, "colorspace": "grey", "storage": list(basis.storage)}
     if not isinstance(basis, TableBasis):
         return basis.name
     spec = {"name": basis.name, "colorspace": basis.colorspace, "table": np.round(basis.table, 7).tolist()}
