@@ -233,8 +233,16 @@ def _reported(out, tmp=None):
     except OSError as e:
         if tmp and not _about_output(e, tmp):
             raise
-        reason = e.strerror or str(e).replace(tmp or out, out)
-        raise OutputError(out, f"cannot write ({reason})") from None
+        raise OutputError(out, f"cannot write ({_reason(e, tmp or out, out)})") from None
+
+
+def _reason(error, hidden, out):
+    """Why a write failed, in a few words: shutil.copytree's error lists every file that failed, each
+    with its reason; the first reason says it (a full disk fails them all alike)."""
+    if isinstance(error, shutil.Error) and error.args and isinstance(error.args[0], list) and error.args[0]:
+        why = str(error.args[0][0][-1])
+        return re.sub(r"^\[Errno \d+\] ", "", why).split(":")[0]
+    return error.strerror or str(error).replace(hidden, out)
 
 
 def _about_output(error, tmp):

@@ -93,14 +93,14 @@ def build(source, out, options=Options(), timings=None):
         raise InputError(source, f"--planes is for the data-driven bases ({', '.join(TABLE_FAMILIES)}), "
                                  f"not {options.basis or DEFAULT_BASIS}")
     stack = open_stack(source, options.encoding, options.non_finite)
+    bands = _band_stacks(stack, options)  # checked before the visible stack is read
     given_mask = _given_mask(options.mask, stack)
     _check_destination(out)
     basis, solve, choice = _fitted_rule(stack, given_mask, options)
     options = _resolved(options, basis)
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
-    source = StackSource(stack, basis, solve, options.band_rows, options.layers,
-                         _band_stacks(stack, basis, options))
+    source = StackSource(stack, basis, solve, options.band_rows, options.layers, _band_fits(bands, basis))
     return _build_with(source, out, given_mask, options, timings, choice)
 
 
@@ -123,11 +123,9 @@ def _build_with(source, out, given_mask, options, timings, choice=None):
         return _build_into(tmp, source, given_mask, options, _Clock(timings), choice)
 
 
-def _band_stacks(stack, basis, options):
-    """[(name, band stack, GreyBasis, its solve)] of the spectral bands: each fitted with the face's
-    polynomial basis (hsh3 where the face's is data-driven; ptm's terms for lptm) to its own lights."""
+def _band_stacks(stack, options):
+    """[(name, band stack)] of the spectral bands, each a stack of the visible one's size."""
     out = []
-    polynomial = get_basis("ptm" if basis.name == "lptm" else basis.name if basis.name in BASES else "hsh3")
     for name, path in options.bands:
         if not re.fullmatch(r"[a-z][a-z0-9]{0,15}", name) or name in [b[0] for b in out]:
             raise InputError(path, f"--band {name}=: a band's name is distinct, lower-case letters and digits")
@@ -135,6 +133,16 @@ def _band_stacks(stack, basis, options):
         if (band.width, band.height) != (stack.width, stack.height):
             raise InputError(band.lp_path, f"band {name}'s images are {band.width}x{band.height}, the visible stack's "
                                            f"{stack.width}x{stack.height}: register them to it first (relume prepare)")
+        out.append((name, band))
+    return out
+
+
+def _band_fits(bands, basis):
+    """[(name, band stack, GreyBasis, its solve)]: each band fitted with the face's polynomial basis (hsh3
+    where the face's is data-driven; ptm's terms for lptm) to its own lights."""
+    polynomial = get_basis("ptm" if basis.name == "lptm" else basis.name if basis.name in BASES else "hsh3")
+    out = []
+    for name, band in bands:
         grey = GreyBasis(polynomial)
         solve = solver(grey.weights(band.lights), f"band {name}")
         for note in solve.warnings:
