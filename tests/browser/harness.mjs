@@ -3,7 +3,8 @@
 
 import { spawn, spawnSync } from 'node:child_process';
 import { after, before } from 'node:test';
-import { mkdtempSync, rmSync } from 'node:fs';
+import assert from 'node:assert/strict';
+import { mkdtempSync, rmSync, unlinkSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 
@@ -118,4 +119,35 @@ export function testSite(prefix) {
     rmSync(site.work, { recursive: true, force: true });
   });
   return site;
+}
+
+/**
+ * PSNR (dB) of the page's canvas against `relume render` of `target.face` (served by `target.server`) at
+ * `light` in `mode`, over the pixels both cover, and how many those are.
+ */
+export async function renderPsnr(page, light, mode, target, params = {}, level = [], band = null) {
+  const reference = join(target.face, `reference-${Date.now()}.png`);
+  const given = Object.entries(params).flatMap(([key, value]) => ['--param', `${key}=${value}`]);
+  relume('render', target.face, '--light', ...light, '--mode', mode, ...given, ...level, ...(band ? ['--band', band] : []),
+    '-o', reference);
+  const ours = await canvasPixels(page);
+  const theirs = await page.evaluate(async (url) => {
+    const bitmap = await createImageBitmap(await (await fetch(url)).blob(),
+      { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
+    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+    const context = canvas.getContext('2d');
+    context.drawImage(bitmap, 0, 0);
+    return Array.from(context.getImageData(0, 0, bitmap.width, bitmap.height).data);
+  }, `${target.server.url}face/${reference.split('/').pop()}`);
+  unlinkSync(reference);
+  let sum = 0;
+  let count = 0;
+  for (let i = 0; i < theirs.length; i += 4) {
+    if (theirs[i + 3] !== 255) continue;
+    assert.equal(ours.data[i + 3], 255, `pixel ${i / 4} covered by the face but not drawn`);
+    for (let c = 0; c < 3; c++) sum += (ours.data[i + c] - theirs[i + c]) ** 2;
+    count += 3;
+  }
+  const mse = sum / count;
+  return { psnr: mse === 0 ? Infinity : 10 * Math.log10((255 * 255) / mse), pixels: count / 3 };
 }

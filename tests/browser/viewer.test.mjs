@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { copyFileSync, existsSync, readFileSync, readdirSync, rmSync, unlinkSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
-import { canvasPixels, launch, openFacePage, relume, serve, tempDir } from './harness.mjs';
+import { canvasPixels, launch, openFacePage, relume, renderPsnr, serve, tempDir } from './harness.mjs';
 
 const SIZE = 256;
 const TILE = 32;
@@ -31,32 +31,9 @@ after(async () => {
   rmSync(work, { recursive: true, force: true });
 });
 
-/** PSNR (dB) over the pixels both images cover, and how many those are. */
-async function psnrAgainstRender(page, light, mode = 'relight', target = { face, server }, params = {}, level = [], band = null) {
-  const reference = join(target.face, `reference-${Date.now()}.png`);
-  const given = Object.entries(params).flatMap(([key, value]) => ['--param', `${key}=${value}`]);
-  relume('render', target.face, '--light', ...light, '--mode', mode, ...given, ...level, ...(band ? ['--band', band] : []),
-    '-o', reference);
-  const ours = await canvasPixels(page);
-  const theirs = await page.evaluate(async (url) => {
-    const bitmap = await createImageBitmap(await (await fetch(url)).blob(),
-      { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
-    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-    const context = canvas.getContext('2d');
-    context.drawImage(bitmap, 0, 0);
-    return Array.from(context.getImageData(0, 0, bitmap.width, bitmap.height).data);
-  }, `${target.server.url}face/${reference.split('/').pop()}`);
-  unlinkSync(reference);
-  let sum = 0;
-  let count = 0;
-  for (let i = 0; i < theirs.length; i += 4) {
-    if (theirs[i + 3] !== 255) continue;
-    assert.equal(ours.data[i + 3], 255, `pixel ${i / 4} covered by the face but not drawn`);
-    for (let c = 0; c < 3; c++) sum += (ours.data[i + c] - theirs[i + c]) ** 2;
-    count += 3;
-  }
-  const mse = sum / count;
-  return { psnr: mse === 0 ? Infinity : 10 * Math.log10((255 * 255) / mse), pixels: count / 3 };
+/** PSNR (dB) against `relume render` (harness.mjs's renderPsnr), of the coin face by default. */
+function psnrAgainstRender(page, light, mode = 'relight', target = { face, server }, ...rest) {
+  return renderPsnr(page, light, mode, target, ...rest);
 }
 
 test('a light set through the API draws what relume render draws', async (t) => {

@@ -3,7 +3,7 @@
 //   const viewer = new Viewer(container, options);
 //   await viewer.open('face/info.json');
 //   viewer.setLight(x, y[, z]); viewer.setView({zoom, center, rotation});
-//   viewer.setMode('specular', {kd, ks, exponent}); await viewer.whenIdle();
+//   viewer.setMode('specular', {kd, ks, exponent}); viewer.setBand('ir'); await viewer.whenIdle();
 //
 // Tiles that fail are fetched again until they arrive (see loader.js): the
 // coarser level stays drawn meanwhile, `whenIdle()` waits, and after a few
@@ -17,10 +17,10 @@ import { TextureCache } from './cache.js';
 import { Camera } from './camera.js';
 import { openFace, tileUrl } from './face.js';
 import { Input } from './input.js';
-import { imageUniforms, lightFromDisc, relightUniforms, rotateLight } from './light.js';
+import { layerUniforms, lightFromDisc, normalise, rotateLight } from './light.js';
 import { TileLoader } from './loader.js';
 import { gridSize, uniformTable } from './atnormal.js';
-import { MODES, checkedParams, detailLights, modeUniforms, taps } from './modes.js';
+import { MODES, checkedParams, detailLights, modeLayers, modeUniforms, taps } from './modes.js';
 import { texCoords, tileKey } from './pyramid.js';
 import { Renderer } from './renderer.js';
 import { addStylesheet, fetchResource, loadShaders } from './resources.js';
@@ -197,20 +197,15 @@ export class Viewer {
     if (name !== null && !this.face?.bands.includes(name)) {
       throw new Error(`this face has no band ${name} (bands: ${this.face?.bands.join(', ') || 'none'})`);
     }
-    const before = this.band;
+    const layers = modeLayers(this.mode, name);
+    if (!layers.every((l) => this.face.layers[l])) throw new Error(`band ${name} has no ${layers.join(' and ')} layer for mode ${this.mode}`);
     this.band = name;
-    if (!this.layersOf(this.mode).every((l) => this.face.layers[l])) {
-      this.band = before;
-      throw new Error(`band ${name} has no ${this.layersOf(this.mode).join(' and ')} layer for mode ${this.mode}`);
-    }
     this.update();
   }
 
   /** The face's layers a mode reads, in binding order: the band's own where a band is drawn. */
   layersOf(mode) {
-    const band = this.band;
-    if (!band) return MODES[mode].layers;
-    return MODES[mode].layers.map((name) => (name === 'relight' ? `band:${band}` : `band:${band}:${name}`));
+    return modeLayers(mode, this.band);
   }
 
   /**
@@ -372,24 +367,10 @@ export class Viewer {
     this.settle();
   }
 
-  /**
-   * The uniforms of the mode's layers, each by its rule: the layer with a
-   * basis is relit at the light (the shader's one dot product), a plain one
-   * (rule null) is only dequantised.
-   */
+  /** The relight pass's uniforms of the mode's layers at `light` (light.js's layerUniforms), with the mode's. */
   shading(light = this.objectLight) {
-    const face = this.face;
-    const layers = this.layersOf(this.mode).map((name) => face.layers[name]);
-    const relit = layers.find((l) => l.rule !== null);
-    const plain = layers.find((l) => l.rule === null);
-    const { matrices, bias } = relit ? relightUniforms(face, relit, light) : { matrices: new Float32Array(0), bias: [0, 0, 0] };
-    const colour = relit ? imageUniforms(relit, 0) : { scale: [1, 1, 1], bias: [0, 0, 0] };
-    const layer = plain ? imageUniforms(plain, 0) : { scale: [1, 1, 1], bias: [0, 0, 0] };
-    return {
-      images: relit ? relit.images.length : 0, matrices, bias, lrgb: face.colorspace === 'lrgb' && !relit?.rule?.grey,
-      colourScale: colour.scale, colourBias: colour.bias, layerScale: layer.scale, layerBias: layer.bias,
-      light, params: modeUniforms(this.mode, this.params[this.mode], face.family),
-    };
+    const layers = this.layersOf(this.mode).map((name) => this.face.layers[name]);
+    return { ...layerUniforms(this.face, layers, light), params: modeUniforms(this.mode, this.params[this.mode], this.face.family) };
   }
 
   /** A neighbourhood mode's first pass: its FIELD_* branch and blur radius (device px); else null. */
@@ -464,9 +445,4 @@ function element(tag, className, parent) {
   e.className = className;
   parent.appendChild(e);
   return e;
-}
-
-function normalise([x, y, z]) {
-  const n = Math.hypot(x, y, z) || 1;
-  return [x / n, y / n, z / n];
 }

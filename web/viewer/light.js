@@ -123,12 +123,34 @@ function planeWeight(colorspace, stored) {
   return (p, out) => (p % 3 === out ? stored[Math.floor(p / 3)] : 0);
 }
 
+/**
+ * The relight pass's uniforms of a mode's layers at `light`, each by its rule: the layer with a
+ * rule is relit (the shader's one dot product), a plain one (rule null) only dequantised.
+ */
+export function layerUniforms(face, layers, light) {
+  const relit = layers.find((l) => l.rule !== null);
+  const plain = layers.find((l) => l.rule === null);
+  const { matrices, bias } = relit ? relightUniforms(face, relit, light) : { matrices: new Float32Array(0), bias: [0, 0, 0] };
+  const colour = relit ? imageUniforms(relit, 0) : { scale: [1, 1, 1], bias: [0, 0, 0] };
+  const layer = plain ? imageUniforms(plain, 0) : { scale: [1, 1, 1], bias: [0, 0, 0] };
+  return {
+    images: relit ? relit.images.length : 0, matrices, bias, lrgb: face.colorspace === 'lrgb' && !relit?.rule?.grey,
+    colourScale: colour.scale, colourBias: colour.bias, layerScale: layer.scale, layerBias: layer.bias, light,
+  };
+}
+
 /** Dequantisation of one image (3 planes) as a vec3 scale and bias. */
 export function imageUniforms(layer, image = 0) {
   return {
     scale: layer.scale.slice(3 * image, 3 * image + 3),
     bias: layer.bias.slice(3 * image, 3 * image + 3),
   };
+}
+
+/** A vector of length one in the direction of [x, y, z] (a zero vector stays as it is). */
+export function normalise([x, y, z]) {
+  const n = Math.hypot(x, y, z) || 1;
+  return [x / n, y / n, z / n];
 }
 
 /** The unit light for a point (dx, dy) of the unit disc (y up); outside it, on the rim. */

@@ -33,6 +33,12 @@ export const MODES = freeze({
   },
 });
 
+/** The face's layers `mode` reads, in binding order; with a spectral `band`, that band's own (face.js names them). */
+export function modeLayers(mode, band = null) {
+  const { layers } = MODES[mode];
+  return band ? layers.map((name) => (name === 'relight' ? `band:${band}` : `band:${band}:${name}`)) : layers;
+}
+
 // The detail mode's lights (neighbourhood.py's detail_lights): raking lights a third of a turn apart
 // (follow 0), or the current light and the light turned 40 degrees either way (follow 1), or in between.
 const DETAIL_AZIMUTHS = [90, 210, 330];
