@@ -76,9 +76,8 @@ class StackSource:
         rows[..., first : first + 3] = normal
         colour = fitted.result()
         rows[..., first + 3 : first + 6] = colour_albedo(albedo_y, colour, self.encoding)
-        if self.maps:
-            for k, value in enumerate(self._maps(band, rows[..., :first], normal, albedo_y)):
-                rows[..., first + 6 + 3 * k : first + 9 + 3 * k] = value[..., None]
+        self._put_maps(rows[..., first + 6 :], band, self.peak, self.stack, self.basis, rows[..., :first], normal,
+                       albedo_y)
         return rows, colour
 
     def _fit_spectral(self, rows, samples):
@@ -97,19 +96,18 @@ class StackSource:
             first = 3 * grey.images
             planes[..., first : first + 3] = normal
             planes[..., first + 3 : first + 6] = from_linear(albedo_y, stack.encoding)[..., None]
-            if self.maps:
-                fit = (relit_luminance(planes[..., :first], grey, stack.lights, stack.encoding)
-                       if "lo-fit" in self.maps else None)
-                found = outlier_maps(band_luminance(band, peak, stack.encoding), stack.lights, normal, albedo_y, fit=fit)
-                for k, name in enumerate(self.maps):
-                    planes[..., first + 6 + 3 * k : first + 9 + 3 * k] = found[name][..., None]
+            self._put_maps(planes[..., first + 6 :], band, peak, stack, grey, planes[..., :first], normal, albedo_y)
             start += band_planes(grey, self.maps)
 
-    def _maps(self, band, planes, normal, albedo_y):
-        """The analysis maps of a band, in ``self.maps``' order (each (h, W))."""
-        fit = relit_luminance(planes, self.basis, self.lights, self.encoding) if "lo-fit" in self.maps else None
-        found = outlier_maps(band_luminance(band, self.peak, self.encoding), self.lights, normal, albedo_y, fit=fit)
-        return [found[name] for name in self.maps]
+    def _put_maps(self, out, band, peak, stack, basis, planes, normal, albedo_y):
+        """The face's analysis maps of one band of ``stack`` (the visible one or a spectral band) into
+        ``out`` (h, W, 3 per map), each grey: its value in three planes."""
+        if not self.maps:
+            return
+        fit = relit_luminance(planes, basis, stack.lights, stack.encoding) if "lo-fit" in self.maps else None
+        found = outlier_maps(band_luminance(band, peak, stack.encoding), stack.lights, normal, albedo_y, fit=fit)
+        for k, name in enumerate(self.maps):
+            out[..., 3 * k : 3 * k + 3] = found[name][..., None]
 
     def records(self):
         """(fit, stack) records for the manifest."""
