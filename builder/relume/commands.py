@@ -62,15 +62,14 @@ def analyse(args):
 
 
 def profile(args):
-    from .face.profile import plot, profile_of, write_csv
+    from .face.profile import plot, profiles_of, write_csv
 
     if not 0 <= args.radius <= 1000:
         raise InputError(args.output, f"--radius must be from 0 to 1000 px, not {args.radius:g}")
     if not args.output.lower().endswith(".png"):
         raise InputError(args.output, "-o must name a .png file")
     points = [tuple(args.at)] + ([tuple(args.vs)] if args.vs else [])
-    found = [profile_of(args.source, x, y, args.radius) for x, y in points]
-    profiles, captured = [p for p, _ in found], found[0][1]
+    profiles, captured = profiles_of(args.source, points, args.radius)
     disc = f" (r {args.radius:g})" if args.radius else ""
     plot(args.output, profiles, [f"{x:g}, {y:g}{disc}" for x, y in points], captured)
     if args.csv:

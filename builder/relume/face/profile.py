@@ -76,12 +76,13 @@ def stack_profile(stack, x, y, radius=0.0, count=GRID):
     return out
 
 
-def face_profile(face, x, y, radius=0.0, count=GRID):
+def face_profile(face, x, y, radius=0.0, count=GRID, level=None):
     """(count, count, 3) the profile of a face's point by its own relighting rule, the mean of the
-    disc's relit pixels (NaN outside the hemisphere)."""
+    disc's relit pixels (NaN outside the hemisphere); ``level``: its full-resolution relight bytes
+    (``read_level``), when already read."""
     layer = face.layers["relight"]
     rows, cols, inside = disc(face.width, face.height, x, y, radius, face.path)
-    texels, covered = read_level(face, "relight")
+    texels, covered = level or read_level(face, "relight")
     if not covered[rows, cols][inside].any():
         raise InputError(face.path, f"--at {x:g} {y:g} has no stored tile (it is background)")
     pick = (texels[rows, cols][inside & covered[rows, cols]].astype(np.float32) / 255)[:, None]  # (D, 1, P)
@@ -92,14 +93,17 @@ def face_profile(face, x, y, radius=0.0, count=GRID):
     return out
 
 
-def profile_of(source, x, y, radius=0.0):
-    """(profile (GRID, GRID, C), captured lights (N, 3) or None) of a stack or a face folder."""
+def profiles_of(source, points, radius=0.0):
+    """([profile (GRID, GRID, C)] of each (x, y) of ``points``, captured lights (N, 3) or None) of a
+    stack or a face folder, opened (and a face's level read) once."""
     from ..fit.stack import open_stack
 
     if os.path.isdir(source) and os.path.exists(os.path.join(source, "info.json")):
-        return face_profile(read_face(source), x, y, radius), None
+        face = read_face(source)
+        level = read_level(face, "relight")
+        return [face_profile(face, x, y, radius, level=level) for x, y in points], None
     stack = open_stack(source)
-    return stack_profile(stack, x, y, radius), stack.lights
+    return [stack_profile(stack, x, y, radius) for x, y in points], stack.lights
 
 
 def write_csv(path, profiles):
