@@ -74,15 +74,16 @@ function legendre(l, m, x, sinX) {
  * GLSL wants), times the colour image for 'lrgb' (see imageUniforms).
  */
 export function relightUniforms(face, layer, light) {
-  if (layer.rule?.grey) return greyUniforms(face, layer, light);
-  if (layer.rule && typeof layer.rule === 'object') return tableUniforms(layer, light);
-  const w = basisWeights(layer.rule, light, face.thetaMax);
-  const stored = face.storage.map((k) => w[k]);
+  const grey = layer.rule?.grey; // a spectral band's rule: a polynomial, its own storage, one plane a term
+  if (layer.rule && typeof layer.rule === 'object' && !grey) return tableUniforms(layer, light);
+  const colorspace = grey ? 'grey' : face.colorspace;
+  const w = basisWeights(grey ? layer.rule.basis : layer.rule, light, face.thetaMax);
+  const stored = (grey ? layer.rule.storage : face.storage).map((k) => w[k]);
   const images = layer.scale.length / 3;
   const matrices = new Float32Array(9 * images);
-  const ycc = face.colorspace === 'ycc';
+  const ycc = colorspace === 'ycc';
   const bias = ycc ? YCC_CHROMA.map(([cb, cr]) => -0.5 * (cb + cr)) : [0, 0, 0];
-  const weigh = planeWeight(face.colorspace, stored);
+  const weigh = planeWeight(colorspace, stored);
   for (let p = 0; p < 3 * images; p++) {
     const j = Math.floor(p / 3);
     const channel = p % 3;
@@ -95,29 +96,13 @@ export function relightUniforms(face, layer, light) {
   return { matrices, bias };
 }
 
-// A spectral band (bases.py's GreyBasis): plane p holds stored term p, three to an image (the last
-// padded); every output channel takes the same sum.
-function greyUniforms(face, layer, light) {
-  const { basis, storage } = layer.rule;
-  const w = basisWeights(basis, light, face.thetaMax);
-  const images = layer.scale.length / 3;
-  const matrices = new Float32Array(9 * images);
-  const bias = [0, 0, 0];
-  for (let p = 0; p < storage.length; p++) {
-    const weight = w[storage[p]];
-    for (let out = 0; out < 3; out++) {
-      matrices[9 * Math.floor(p / 3) + 3 * (p % 3) + out] = weight * layer.scale[p];
-      bias[out] += weight * layer.bias[p];
-    }
-  }
-  return { matrices, bias };
-}
-
 // (plane, output channel) -> weight. rgb: plane p feeds output p % 3; lrgb:
 // every output gets the luminance planes (the colour image, planes 0-2, is
 // multiplied, not summed); ycc: every output gets each image's first plane,
-// image 0's other two are Cb and Cr, the rest hold nothing.
+// image 0's other two are Cb and Cr, the rest hold nothing; grey (a spectral
+// band, bases.py's GreyBasis): every output gets plane p's term, the padding nothing.
 function planeWeight(colorspace, stored) {
+  if (colorspace === 'grey') return (p) => stored[p] ?? 0;
   if (colorspace === 'lrgb') return (p) => (p < 3 ? 0 : stored[p - 3]);
   if (colorspace === 'ycc') return (p, out) => (p % 3 === 0 ? stored[p / 3] : p < 3 ? YCC_CHROMA[out][p - 1] : 0);
   return (p, out) => (p % 3 === out ? stored[Math.floor(p / 3)] : 0);

@@ -11,7 +11,7 @@ import numpy as np
 from ..core.imageio import read_image
 from ..fit.analyse import OD_THRESHOLD, analyse, parse_maps
 from ..fit.stack import open_stack
-from .common import Section, decode_only, synth_case, table
+from .common import Section, decode_only, synth_case, table, truth_mask
 from .metrics import rank_correlation
 
 THRESHOLDS = (0.02, 0.05, 0.1, 0.2, 0.3, 0.5)
@@ -26,15 +26,17 @@ def outliers(ctx):
              + synth_case(ctx.work, "relume synth JPEG", size=size, lights=49, format="jpg"))
     rows = []
     for name, folder, _ in cases:
-        stack, truth, mask = open_stack(folder), {}, read_image(os.path.join(folder, "truth", "mask.png"))[..., 0] > 0.5
+        stack, truth = open_stack(folder), {}
+        mask = truth_mask(folder, stack)
         for file in set(TRUTH.values()):
             truth[file] = read_image(os.path.join(folder, "truth", f"{file}.png"), dtype=np.uint16)[..., 0][mask]
         start = time.perf_counter()
         found = analyse(stack, parse_maps(",".join(TRUTH)))
         seconds = time.perf_counter() - start
         score = {k: rank_correlation(v[mask], truth[TRUTH[k]]) for k, v in found.items()}
-        by_threshold = [rank_correlation(analyse(stack, parse_maps("od"), threshold=t)["od"][mask],
-                                         truth["outliers"]) for t in THRESHOLDS]
+        counts = {t: found["od"] if t == OD_THRESHOLD else analyse(stack, parse_maps("od"), threshold=t)["od"]
+                  for t in THRESHOLDS}
+        by_threshold = [rank_correlation(counts[t][mask], truth["outliers"]) for t in THRESHOLDS]
         rows.append((name, *(f"{v:.3f}" for v in by_threshold), *(f"{score[k]:.3f}" for k in TRUTH if k != "od"),
                      f"{seconds / decode_only(folder):.1f}"))
     header = ("stack", *(f"od at {t:g}" for t in THRESHOLDS), f"od-bright ({OD_THRESHOLD:g})",

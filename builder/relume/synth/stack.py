@@ -179,27 +179,36 @@ def hidden_pattern(size):
     return cv2.GaussianBlur(pattern.astype(np.float32) / 255, (0, 0), max(1.0, size / 256))
 
 
-def _write_band(out, band, coin, options, rng, pattern):
-    """A grey stack of the coin in one spectral band, lit from its own free-hand lights, into ``out/band``;
-    its albedo (and the pattern it shows, if any) into truth/."""
-    grey = coin.albedo @ LUMA
-    if pattern:
+def _write_band(out, k, coin, options, rng):
+    """Spectral band ``k`` of ``options.bands``: a grey stack of the coin lit from its own free-hand lights,
+    into ``out/NAME``; its albedo (and for the first band the pattern it shows) into truth/."""
+    band, grey = options.bands[k], coin.albedo @ LUMA
+    if k == 0:
         shown = hidden_pattern(options.size) * coin.mask
         grey = grey * (1 - 0.45 * shown)
         write_frame(os.path.join(out, "truth", "pattern.png"), shown[..., None], 8)
     scene = Coin(coin.height, coin.normals, np.repeat(grey[..., None], 3, axis=-1), coin.specular * 0.5,
                  coin.shininess, coin.mask)
-    folder = os.path.join(out, band)
-    os.makedirs(folder, exist_ok=True)
-    lights = light_directions(options.lights, "free", options.seed + 7 * (1 + options.bands.index(band)))
+    lights = light_directions(options.lights, "free", options.seed + 7 * (1 + k))
     names = [f"{band}{i + 1:03d}.{options.format}" for i in range(len(lights))]
-    for name, light in zip(names, lights):
-        image = _image(scene, *_shading(scene, light, options.shadows))[..., :1]
+    _write_stack(os.path.join(out, band), "stack.lp", names, lights, scene, options, rng, channels=1)
+    write_frame(os.path.join(out, "truth", f"{band}-albedo.png"), grey[..., None], 8, encode=True)
+
+
+def _write_stack(folder, lp, names, lights, scene, options, rng, channels=3, counts=None,
+                 progress=lambda it, total: it):
+    """``scene`` under each light written into ``folder`` as a camera writes it (noise, encoding, bit
+    depth; ``channels`` of them), and its light file ``lp``; ``counts`` (OutlierCounts) adds each light."""
+    os.makedirs(folder, exist_ok=True)
+    for name, light in progress(list(zip(names, lights)), len(names)):
+        shading = _shading(scene, light, options.shadows)
+        if counts is not None:
+            counts.add(*shading)
+        image = _image(scene, *shading)[..., :channels]
         if options.noise:
             image = image + rng.normal(0, options.noise, image.shape).astype(np.float32)
         write_frame(os.path.join(folder, name), image, options.bits, encode=True)
-    write_lp(os.path.join(folder, "stack.lp"), names, lights)
-    write_frame(os.path.join(out, "truth", f"{band}-albedo.png"), grey[..., None], 8, encode=True)
+    write_lp(os.path.join(folder, lp), names, lights)
 
 
 def write_frame(path, pixels, bits, encode=False):
@@ -223,29 +232,21 @@ def synth(out, options=SynthOptions(), progress=lambda it, total: it):
         raise ValueError("JPEG holds 8 bits only")
     rng = np.random.default_rng(options.seed)
     coin = make_coin(options.size, options.legend, options.seed)
-    os.makedirs(os.path.join(out, "Test"), exist_ok=True)
     os.makedirs(os.path.join(out, "truth"), exist_ok=True)
     lights = light_directions(options.lights, options.light_set, options.seed)
     test = light_directions(options.test_lights, "free", options.seed + 100, min_elevation=20)
     outliers = OutlierCounts(coin)
-    for folder, lp, dirs in ((out, "stack.lp", lights), (os.path.join(out, "Test"), "dirs.lp", test)):
+    sets = ((out, "stack.lp", lights, outliers), (os.path.join(out, "Test"), "dirs.lp", test, None))
+    for folder, lp, dirs, counts in sets:
         names = [f"image{i + 1:03d}.{options.format}" for i in range(len(dirs))]
-        for name, light in progress(list(zip(names, dirs)), len(names)):
-            shading = _shading(coin, light, options.shadows)
-            if folder == out:
-                outliers.add(*shading)
-            image = _image(coin, *shading)
-            if options.noise:
-                image = image + rng.normal(0, options.noise, image.shape).astype(np.float32)
-            write_frame(os.path.join(folder, name), image, options.bits, encode=True)
-        write_lp(os.path.join(folder, lp), names, dirs)
+        _write_stack(folder, lp, names, dirs, coin, options, rng, counts=counts, progress=progress)
     truth = os.path.join(out, "truth")
     write_frame(os.path.join(truth, "normals.exr"), coin.normals, 32)
     write_frame(os.path.join(truth, "normals.png"), coin.normals * 0.5 + 0.5, 8)
     write_frame(os.path.join(truth, "albedo.png"), coin.albedo, 8, encode=True)
     write_frame(os.path.join(truth, "mask.png"), coin.mask[..., None].astype(np.float32), 8)
-    for k, band in enumerate(options.bands):
-        _write_band(out, band, coin, options, rng, pattern=k == 0)
+    for k in range(len(options.bands)):
+        _write_band(out, k, coin, options, rng)
     bright, dark = outliers.bright, outliers.dark
     for name, count in (("outliers", bright + dark), ("outliers-bright", bright), ("outliers-dark", dark)):
         write_image(os.path.join(truth, f"{name}.png"), count[..., None])
