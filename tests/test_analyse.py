@@ -10,6 +10,7 @@ from conftest import assert_refused, relume
 from relume.bench.metrics import rank_correlation
 from relume.core.bases import get_basis
 from relume.core.imageio import read_image
+from relume.face.false_colour import false_colour
 from relume.fit.analyse import analyse, parse_maps
 from relume.fit.solve import LUMA
 from relume.fit.stack import open_stack
@@ -102,6 +103,25 @@ def test_the_coefficients_relight_the_luminance(coin, maps):
         assert -10 * np.log10(mse) > 24, i
 
 
+def test_a_data_driven_basis_gives_its_principal_components_as_a_face_stores_them(coin, tmp_path):
+    from relume.face.manifest import read_face
+    from relume.face.render import read_level
+
+    face_dir = tmp_path / "rbf.face"
+    assert relume("build", coin, "--out", face_dir, "--basis", "rbf", "--format", "png").returncode == 0
+    face = read_face(str(face_dir))
+    texels, covered = read_level(face, "relight")
+    layer = face.layers["relight"]
+    found = analyse(open_stack(str(coin)), parse_maps("coefficient:0,coefficient:2", "rbf"), basis="rbf")
+    for k in (0, 2):
+        stored = texels[..., k] / 255 * layer.scale[k] + layer.bias[k]
+        steps = np.abs(stored - found[f"coefficient:{k}"])[covered] / (layer.scale[k] / 255)
+        # 8-bit rounding, and the few values the face's quantisation range clips
+        assert np.median(steps) <= 0.5 and (steps > 1).mean() < 0.01, (np.median(steps), (steps > 1).mean())
+    with pytest.raises(ValueError, match="lo-fit fits a polynomial basis"):
+        analyse(open_stack(str(coin)), parse_maps("lo-fit", "bln"), basis="bln")
+
+
 def _coefficient(coin, k):
     stack = open_stack(str(coin))
     return analyse(stack, parse_maps(f"coefficient:{k}"))[f"coefficient:{k}"]
@@ -124,7 +144,8 @@ def test_a_grey_stack_is_analysed(tmp_path):
     (("--maps", "od,nope"), ("--maps", "unknown map 'nope'", "percentile:P")),
     (("--maps", "coefficient:9"), ("coefficient:9", "terms 0 to 8")),
     (("--maps", "percentile:120"), ("percentile:120", "0 to 100")),
-    (("--maps", "coefficient:1", "--basis", "rbf"), ("--basis",)),
+    (("--maps", "lo-fit", "--basis", "rbf"), ("lo-fit fits a polynomial basis", "not rbf")),
+    (("--maps", "coefficient:18", "--basis", "bln"), ("coefficient:18", "terms 0 to 17")),
     (("--threshold", "0"), ("--threshold",)),
 ])
 def test_bad_requests_are_one_line_and_write_nothing(coin, tmp_path, args, words):
@@ -160,6 +181,31 @@ def test_a_face_carries_outlier_maps_as_layers(coin, tmp_path):
     drawn = tmp_path / "od.png"
     assert relume("render", face_dir, "--layer", "od", "-o", drawn).returncode == 0
     assert np.array_equal(read_image(str(drawn), dtype=np.uint8)[..., 0][covered], texels[..., 0][covered])
+    # in false colour: the stored fraction of its range, between the scale's ends
+    coloured = tmp_path / "od-colour.png"
+    result = relume("render", face_dir, "--mode", "map", "--layer", "od", "--param", "low=0.2", "--param", "high=0.7",
+                    "-o", coloured)
+    assert result.returncode == 0, result.stderr
+    expected = np.rint(false_colour((texels[..., 0] / 255 - 0.2) / 0.5) * 255)
+    got = read_image(str(coloured), dtype=np.uint8)[..., :3].astype(int)
+    assert np.abs(got - expected)[covered].max() <= 1
+    assert len(np.unique(got[covered].reshape(-1, 3), axis=0)) > 20  # a scale, not one colour
+
+
+@pytest.mark.parametrize("args, words", [
+    (("--mode", "map"), ("--mode map draws an analysis map", "--layer NAME")),
+    (("--mode", "map", "--layer", "nope"), ("no map 'nope'", "maps: od, lo")),
+    (("--mode", "map", "--layer", "relight"), ("no map 'relight'",)),
+    (("--mode", "specular", "--layer", "od"), ("--layer draws a face's stored layer",)),
+    (("--mode", "map", "--layer", "od", "--param", "high=2"), ("map's high must be a number from 0 to 1",)),
+])
+def test_a_map_render_that_cannot_be_is_one_line(coin, tmp_path_factory, args, words):
+    face_dir = tmp_path_factory.getbasetemp() / "mapped.face"
+    if not face_dir.exists():
+        assert relume("build", coin, "--out", face_dir, "--basis", "hsh2", "--layers", "od,lo", "--tile-size", "64").returncode == 0
+    out = face_dir.parent / "refused.png"
+    assert_refused(relume("render", face_dir, *args, "-o", out), *words)
+    assert not out.exists()
 
 
 @pytest.mark.parametrize("args, words", [

@@ -90,6 +90,10 @@ def test_render_draws_a_band(session, tmp_path):
     drawn = read_image(str(tmp_path / "ir.png"))
     assert drawn.shape[:2] == (128, 128) and np.allclose(drawn[..., 0], drawn[..., 1], atol=1 / 255)
     assert_refused(relume("render", face_dir, "--band", "xray", "-o", tmp_path / "x.png"), "no band 'xray'", "ir, uv")
+    # a band's stored layer, by its own name or the band's
+    for args, name in ((["--band", "ir", "--layer", "od"], "a.png"), (["--layer", "band:ir:od"], "b.png")):
+        assert relume("render", face_dir, *args, "-o", tmp_path / name).returncode == 0
+    assert np.array_equal(read_image(str(tmp_path / "a.png")), read_image(str(tmp_path / "b.png")))
     assert not (tmp_path / "x.png").exists()
 
 
@@ -124,3 +128,36 @@ def test_a_colour_band_is_fitted_on_its_luminance(session, tmp_path):
     assert relume("build", folder, "--out", out, "--basis", "hsh2", "--band", f"ir={colour}").returncode == 0
     grey = render_float(band_view(read_face(str(out)), "ir"), FRONT)[0]
     assert np.allclose(grey[..., 0], grey[..., 1]) and grey.max() > 0.3
+
+
+def test_a_false_colour_composite_puts_each_source_in_its_channel(session, tmp_path):
+    folder, face_dir = session
+    light = ["0", "0", "1"]
+    drawn = {}
+    for name, args in {"composite": ["--composite", "ir,red,uv"], "ir": ["--band", "ir"], "uv": ["--band", "uv"],
+                       "visible": []}.items():
+        out = tmp_path / f"{name}.png"
+        result = relume("render", face_dir, "--light", *light, *args, "-o", out)
+        assert result.returncode == 0, result.stderr
+        drawn[name] = read_image(str(out), dtype=np.uint8).astype(int)
+    composite = drawn["composite"]
+    covered = composite[..., 3] == 255
+    # a grey band's relit value is its luminance; red is the visible image's own
+    for k, (source, channel) in enumerate([("ir", 0), ("visible", 0), ("uv", 0)]):
+        assert np.abs(composite[..., k] - drawn[source][..., channel])[covered].max() <= 1, source
+    # the hidden pattern, only the infrared band's, is in the red channel alone (measured as for the bands above)
+    pattern, inside = truth(folder, "pattern"), truth(folder, "mask") > 0.5
+    correlations = [np.corrcoef(composite[..., k][inside], pattern[inside])[0, 1] for k in range(3)]
+    assert correlations[0] < -0.35 and max(abs(c) for c in correlations[1:]) < 0.25, correlations
+
+
+@pytest.mark.parametrize("args, words", [
+    (("--composite", "ir,red"), ("--composite takes three sources", "ir, uv, visible, red, green, blue")),
+    (("--composite", "ir,red,xray"), ("not 'ir,red,xray'",)),
+    (("--composite", "ir,red,green", "--band", "ir"), ("--composite draws three relit images", "no --mode, --band")),
+    (("--composite", "ir,red,green", "--mode", "specular"), ("--composite draws three relit images",)),
+])
+def test_a_composite_that_cannot_be_is_one_line(session, tmp_path, args, words):
+    _, face_dir = session
+    assert_refused(relume("render", face_dir, *args, "-o", tmp_path / "c.png"), *words)
+    assert not (tmp_path / "c.png").exists()

@@ -82,10 +82,15 @@ def test_malformed_xml_names_the_line_and_column(collection):
 def test_each_kind_of_error_names_its_line(collection, old, new, needle, message):
     """Schema errors (the first three) and cross-checks alike."""
     edit(collection, old, new)
-    code, lines = validate(collection)
-    assert code == 2
-    line = line_of(collection, needle)
-    assert any(l.startswith(f"{collection}:{line}:") and message in l for l in lines), (line, lines)
+    assert_problem_at(collection, needle, message)
+
+
+def assert_problem_at(path, needle, message):
+    """relume validate fails, with ``message`` at the line of ``path`` that holds ``needle``."""
+    code, lines = validate(path)
+    assert code == 2, lines
+    line = line_of(path, needle)
+    assert any(l.startswith(f"{path}:{line}:") and message in l for l in lines), (line, lines)
 
 
 @pytest.mark.parametrize("show", ['mode="specular" params="ks=0.2 exponent=40"', 'mode="diffuse-gain" params="gain=2.5"',

@@ -83,6 +83,21 @@ def test_a_face_profile_is_what_render_draws_at_that_light(coin, points):
         assert np.allclose(profile[i, j], drawn, atol=1e-4), (i, j)
 
 
+def test_a_face_profile_reads_only_the_tiles_under_its_disc(coin, tmp_path):
+    """A broken tile elsewhere does not matter; the one under the point is named."""
+    import shutil
+
+    face_dir = tmp_path / "face"
+    shutil.copytree(coin[1], face_dir)
+    face = read_face(str(face_dir))
+    finest = face.levels[-1].number
+    broken = face_dir / "plane_0_files" / str(finest) / "3_3.jpg"  # the tile of pixels 192-255 both ways
+    broken.write_bytes(b"not a jpeg")
+    assert relume("profile", face_dir, "--at", 100, 100, "--radius", 3, "-o", tmp_path / "p.png").returncode == 0
+    result = relume("profile", face_dir, "--at", 200, 200, "-o", tmp_path / "q.png")
+    assert result.returncode == 2 and "3_3.jpg" in result.stderr, result.stderr
+
+
 def test_one_point_writes_one_profile(coin, points, tmp_path):
     (x, y), _ = points
     result = relume("profile", coin[0], "--at", x, y, "-o", tmp_path / "one.png", "--csv", tmp_path / "one.csv")

@@ -9,7 +9,8 @@ import pytest
 from relume.core.imageio import read_tile
 from relume.face.atnormal import grid_size, uniform_table
 from relume.face.deepzoom import tile_box, tile_path
-from relume.face.manifest import read_face
+from relume.face.false_colour import STOPS
+from relume.face.manifest import map_view, read_face
 from relume.face.modes import MODES, mode_params
 from relume.face.neighbourhood import detail_lights, taps
 from relume.face.render import render
@@ -44,7 +45,7 @@ def gl():
 @pytest.fixture(scope="module", params=["hsh3", "hsh4", "ptm", "lptm", "hsh1", "rbf", "bln"])
 def face(request, small_stack, tmp_path_factory):
     out = tmp_path_factory.mktemp("parity") / f"{request.param}.face"
-    build(str(small_stack), str(out), Options(basis=request.param, tile_size=32))
+    build(str(small_stack), str(out), Options(basis=request.param, tile_size=32, layers=("od",)))
     return read_face(str(out))
 
 
@@ -76,6 +77,7 @@ def shader_render(gl, face, light, number, mode, params=None):
         field.use(FIELD_UNIT)
         blurred.use(BLURRED_UNIT)
         program["u_mode"].value = recipe.shader
+    program["u_scale"].write(STOPS.astype("f4").tobytes())
     fbo = ctx.simple_framebuffer(size, components=4)
     draw_tiles(gl, face, level, recipe, fbo)
     pixels = np.frombuffer(fbo.read(components=4), np.uint8).reshape(level.height, level.width, 4)[::-1]
@@ -171,6 +173,7 @@ def set_shading(program, face, light, mode, params=None):
     program["u_light"].value = tuple(light)
     program["u_params"].value = recipe.uniforms(mode_params(recipe, params), face.basis.family)
     program["u_mode"].value = recipe.shader
+    program["u_scale"].write(STOPS.astype("f4").tobytes())
     # every sampler on a unit of its own, as the viewer binds them: samplers of two types on one unit draw nothing
     program["u_table"].value = TABLE_UNIT
     program["u_field"].value = FIELD_UNIT
@@ -183,6 +186,7 @@ def set_shading(program, face, light, mode, params=None):
 
 def assert_parity(gl, face, light, number, mode, params=None):
     light = np.asarray(light, np.float64) / np.linalg.norm(light)
+    face = map_view(face, "od") if mode == "map" else face
     expected = render(face, light, number, mode, params)
     got = shader_render(gl, face, light, number, mode, params)
     covered = expected[..., 3] == 255

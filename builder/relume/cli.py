@@ -80,7 +80,7 @@ def _put_back(args):
 
 def _parser():
     from .capture.prepare import PrepareOptions
-    from .core.bases import BASES, BASIS_NAMES
+    from .core.bases import BASES, BASIS_NAMES, TABLE_FAMILIES
     from .core.encoding import ENCODINGS
     from .core.lights import LIGHT_SETS
     from .face.deepzoom import FORMATS
@@ -142,7 +142,8 @@ def _parser():
                         "all but those two)")
     a.add_argument("--threshold", type=float, default=OD_THRESHOLD, metavar="T",
                    help=f"od: a light is an outlier past T times the pixel's albedo (default {OD_THRESHOLD:g})")
-    a.add_argument("--basis", default="hsh3", choices=BASES, help="the basis of lo-fit and coefficient:K")
+    a.add_argument("--basis", default="hsh3", choices=(*BASES, *TABLE_FAMILIES),
+                   help="the basis of lo-fit (a polynomial) and coefficient:K (rbf, bln: principal components)")
     a.add_argument("--encoding", choices=ENCODINGS, help="how the images encode light (default: from their metadata)")
     a.set_defaults(run=commands.analyse)
 
@@ -161,8 +162,12 @@ def _parser():
     r.add_argument("-o", "--output", required=True, help="PNG to write")
     r.add_argument("--level", type=int, help="Deep Zoom level (default: full resolution)")
     r.add_argument("--layer", metavar="NAME", help="draw a layer as it is stored (an analysis map grey, from its "
-                                                   "range; normals as a normal map) instead of relighting")
+                                                   "range; normals as a normal map; a band's with --band) instead of relighting; with --mode map, "
+                                                   "an analysis map in false colour (--param low=0 high=1: the scale's "
+                                                   "ends as fractions of its range)")
     r.add_argument("--band", metavar="NAME", help="relight a spectral band of the face (relume build --band)")
+    r.add_argument("--composite", metavar="R,G,B", help="a false-colour composite: three of the face's bands, visible "
+                                                        "(its luminance), red, green, blue, one a channel (e.g. ir,red,green)")
     r.add_argument("--mode", default="relight", choices=MODES)
     r.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="a parameter of --mode, "
                    "repeatable (specular: " + ", ".join(f"{k}={v:g}" for k, v in MODES["specular"].params.items()) + ")")

@@ -57,7 +57,11 @@ def analyse(args):
     if not 0 < args.threshold < 10:
         raise InputError(args.out, f"--threshold must be above 0 and below 10, not {args.threshold:g}")
     stack = open_stack(args.stack, args.encoding or "auto")
-    names = write_maps(args.out, analyse(stack, maps, args.threshold, args.basis), maps)
+    try:
+        found = analyse(stack, maps, args.threshold, args.basis)
+    except ValueError as e:
+        raise InputError(args.out, f"--maps: {e}") from None
+    names = write_maps(args.out, found, maps)
     print(f"{args.out}: {', '.join(names)} ({stack.width}x{stack.height}, {stack.count} lights)")
 
 
@@ -80,34 +84,63 @@ def profile(args):
 
 def render(args):
     from .core.imageio import write_image
-    from .formats import is_tiled
 
     light = np.array(args.light, np.float64)
     if not np.all(np.isfinite(light)) or np.linalg.norm(light) < 1e-9:
         raise InputError(args.output, f"--light must be a finite non-zero vector, not {' '.join(map(str, args.light))}")
-    light = light / np.linalg.norm(light)
-    params = _mode_params(args)
-    if args.layer and (args.mode != "relight" or args.band or not is_tiled(args.face)):
-        raise InputError(args.face, "--layer draws a face's stored layer: a face folder, and no --mode or --band")
+    rgba = _rendered(args, light / np.linalg.norm(light), _mode_params(args))
+    write_image(args.output, rgba)
+    print(f"{args.output}: {rgba.shape[1]}x{rgba.shape[0]}")
+
+
+def _rendered(args, light, params):
+    """(H, W, 4) uint8 of what ``relume render``'s arguments ask for."""
+    from .formats import is_tiled
+
+    if args.composite:
+        return _render_composite(args, light)
+    if args.mode == "map" and not (args.layer and is_tiled(args.face)):
+        raise InputError(args.face, "--mode map draws an analysis map of a face folder in false colour: "
+                                    "--layer NAME (relume build --layers lo,od)")
+    if args.layer and (args.mode not in ("relight", "map") or not is_tiled(args.face)):
+        raise InputError(args.face, "--layer draws a face's stored layer (a face folder, no --mode; a band's with "
+                                    "--band), or its map in false colour with --mode map")
+    if args.mode == "map":
+        from .face.manifest import band_view, map_view, read_face
+        from .face.render import render
+
+        face = read_face(args.face)
+        return render(map_view(band_view(face, args.band) if args.band else face, args.layer), light, args.level,
+                      args.mode, params)
     if args.layer:
         from .face.manifest import read_face
         from .face.render import render_layer
 
-        rgba = render_layer(read_face(args.face), args.layer, args.level)
-    elif args.band:
+        name = f"band:{args.band}:{args.layer}" if args.band else args.layer
+        return render_layer(read_face(args.face), name, args.level)
+    if args.band:
         from .face.manifest import band_view, read_face
         from .face.render import render
 
-        rgba = render(band_view(read_face(args.face), args.band), light, args.level, args.mode, params)
-    elif not is_tiled(args.face):
-        rgba = _render_file(args, light)
-    else:
-        from .face.manifest import read_face
-        from .face.render import render
+        return render(band_view(read_face(args.face), args.band), light, args.level, args.mode, params)
+    if not is_tiled(args.face):
+        return _render_file(args, light)
+    from .face.manifest import read_face
+    from .face.render import render
 
-        rgba = render(read_face(args.face), light, args.level, args.mode, params)
-    write_image(args.output, rgba)
-    print(f"{args.output}: {rgba.shape[1]}x{rgba.shape[0]}")
+    return render(read_face(args.face), light, args.level, args.mode, params)
+
+
+def _render_composite(args, light):
+    from .face.composite import parse_composite, render_composite
+    from .face.manifest import read_face
+    from .formats import is_tiled
+
+    if args.mode != "relight" or args.band or args.layer or args.param or not is_tiled(args.face):
+        raise InputError(args.face, "--composite draws three relit images of a face folder: no --mode, --band, "
+                                    "--layer or --param")
+    face = read_face(args.face)
+    return render_composite(face, parse_composite(face, args.composite), light, args.level)
 
 
 def _mode_params(args):

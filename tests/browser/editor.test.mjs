@@ -23,11 +23,12 @@ after(async () => {
   rmSync(work.dir, { recursive: true, force: true });
 });
 
-/** A fresh copy of the test collection, its editor started and open in a page at the route `hash`. */
-async function opened(name, hash = '') {
+/** A fresh copy of the test collection (changed by `prepare(xml, folder)`), its editor started and open in a page at the route `hash`. */
+async function opened(name, hash = '', prepare = () => {}) {
   const folder = join(work.dir, name);
   cpSync(join(work.dir, 'pristine'), folder, { recursive: true });
   const xml = join(folder, 'collection.xml');
+  prepare(xml, folder);
   const editor = await edit(xml, join(work.dir, `${name}-site`));
   const context = await work.browser.newContext({ viewport: { width: 1400, height: 900 }, deviceScaleFactor: 1 });
   const page = await context.newPage();
@@ -414,6 +415,28 @@ test('an image added to a hotspot is copied beside the XML under a safe name and
     assert.match(src, /^media\/[a-z0-9_-]+\.png$/);
     assert.deepEqual(readFileSync(join(e.folder, src)), bytes);
     assert.match(relume('validate', e.xml), /valid/);
+  } finally {
+    await e.close();
+  }
+});
+
+test('a show written in the editor names the map and the band the coin is shown in', async () => {
+  const e = await opened('mapped', '#/coin/alpha/obverse/hotspot/alpha-centre', (xml, folder) => {
+    relume('synth', join(folder, 'session'), '--size', 128, '--lights', 16, '--test-lights', 0, '--bands', 'ir');
+    writeFileSync(xml, readFileSync(xml, 'utf8').replace('<source stack="stacks/alpha-obverse"/>',
+      '<source stack="session" layers="od"><band name="ir" stack="session/ir"/></source>'));
+  });
+  try {
+    await faceShown(e.page);
+    await e.page.locator('select[data-control=band]').selectOption('ir');
+    await e.page.locator('select[data-control=mode]').selectOption('map:od');
+    await e.page.click('button[data-action=show-use]');
+    await e.page.waitForFunction(() => window.relumeEditor.draft.model.hotspot.get('alpha-centre').show?.layer === 'od');
+    await save(e.page);
+    const show = readFileSync(e.xml, 'utf8').match(/<show [^>]*>/)[0];
+    for (const attribute of ['mode="map"', 'layer="od"', 'band="ir"']) assert.ok(show.includes(attribute), show);
+    assert.match(relume('validate', e.xml), /valid/);
+    assert.deepEqual(e.errors, []);
   } finally {
     await e.close();
   }

@@ -123,12 +123,13 @@ export function testSite(prefix) {
 
 /**
  * PSNR (dB) of the page's canvas against `relume render` of `target.face` (served by `target.server`) at
- * `light` in `mode`, over the pixels both cover, and how many those are.
+ * `light` in `mode` (`extra`: more of its arguments, e.g. --level N, --layer NAME), over the pixels both
+ * cover, and how many those are.
  */
-export async function renderPsnr(page, light, mode, target, params = {}, level = [], band = null) {
+export async function renderPsnr(page, light, mode, target, params = {}, extra = [], band = null) {
   const reference = join(target.face, `reference-${Date.now()}.png`);
   const given = Object.entries(params).flatMap(([key, value]) => ['--param', `${key}=${value}`]);
-  relume('render', target.face, '--light', ...light, '--mode', mode, ...given, ...level, ...(band ? ['--band', band] : []),
+  relume('render', target.face, '--light', ...light, '--mode', mode, ...given, ...extra, ...(band ? ['--band', band] : []),
     '-o', reference);
   const ours = await canvasPixels(page);
   const theirs = await page.evaluate(async (url) => {

@@ -128,7 +128,8 @@ test("the website's study panel draws every mode the face has, its sliders move 
   const panel = page.locator('details.study');
   await panel.locator('summary').click();
   const modes = await panel.locator('select option').evaluateAll((options) => options.map((o) => o.value));
-  assert.deepEqual(new Set(modes), new Set(await page.evaluate(async () => Object.keys((await import('/viewer/modes.js')).MODES))));
+  const every = await page.evaluate(async () => Object.keys((await import('/viewer/modes.js')).MODES));
+  assert.deepEqual(new Set(modes), new Set(every.filter((m) => m !== 'map'))); // a face without analysis maps (study.test.mjs has one)
   await panel.locator('select').selectOption('diffuse-gain');
   await idle(page);
   assert.equal(await page.evaluate(() => window.relume.viewer.mode), 'diffuse-gain');
@@ -208,9 +209,10 @@ test('after the idle timeout a countdown, then a full reset into the attract loo
   assert.equal(state.view.zoom, 1);
   assert.ok(state.featured.includes('alpha-obverse'));
   const before = await page.evaluate(() => window.relume.viewer.light);
-  await page.waitForTimeout(400);
-  const later = await page.evaluate(() => window.relume.viewer.light);
-  assert.notDeepEqual(later, before, 'the attract loop sweeps the light');
+  // a loaded machine may skip frames for a while: the light must move within seconds, not by a given frame
+  const swept = await page.waitForFunction((b) => window.relume.viewer.light.some((v, k) => v !== b[k]), before, { timeout: 5000 })
+    .then(() => true, () => false);
+  assert.ok(swept, 'the attract loop sweeps the light');
   await page.touchscreen.tap(400, 400);
   await page.waitForFunction(() => document.querySelector('.attract').hidden);
   assert.ok(await visible(page, 'Two coins to test the kiosk.'));
@@ -370,7 +372,7 @@ test("the website's study panel switches a face's spectral bands, a link keeps t
   await idle(page);
   await page.locator('details.study summary').click();
   const bands = page.locator('details.study select.bands');
-  assert.deepEqual(await bands.locator('option').allTextContents(), ['Visible light', 'IR']);
+  assert.deepEqual(await bands.locator('option').allTextContents(), ['Visible light', 'IR', 'False-colour composite']);
   await bands.selectOption('ir');
   await idle(page);
   assert.equal(await page.evaluate(() => window.relume.viewer.band), 'ir');

@@ -111,7 +111,7 @@ test('faces of the other bases (rbf, bln, lptm) draw the modes as relume render 
       const light = [-0.7, -0.2, 0.69];
       // every mode where the basis takes its own path through the shader (a table: rbf; a product: lptm);
       // bln's own grid through the modes that relight at other lights
-      const all = await page.evaluate(async () => Object.keys((await import('./viewer/modes.js')).MODES));
+      const all = await page.evaluate(async () => Object.keys((await import('./viewer/modes.js')).MODES).filter((m) => m !== 'map')); // no maps here
       const modes = ['rbf', 'lptm'].includes(basis) ? all : ['diffuse-gain', 'unsharp-normals', 'detail'];
       for (const mode of modes) {
         await page.evaluate(([l, m]) => { window.viewer.setLight(...l); window.viewer.setMode(m); return window.viewer.whenIdle(); }, [light, mode]);
@@ -127,11 +127,12 @@ test('faces of the other bases (rbf, bln, lptm) draw the modes as relume render 
   }
 });
 
-test('a spectral band draws what relume render --band draws: relit, and from its own albedo and normals', async (t) => {
+test('a spectral band, an analysis map and a false-colour composite draw what relume render draws', async (t) => {
   const stack = join(work, 'bands');
   relume('synth', stack, '--size', 128, '--lights', 25, '--test-lights', 1, '--bands', 'ir');
   const banded = join(work, 'bands.face');
-  relume('build', stack, '--out', banded, '--tile-size', TILE, '--basis', 'hsh3', '--band', `ir=${join(stack, 'ir')}`);
+  relume('build', stack, '--out', banded, '--tile-size', TILE, '--basis', 'hsh3', '--band', `ir=${join(stack, 'ir')}`,
+    '--layers', 'od');
   const bandServer = await serve(banded);
   try {
     const { context, page, errors } = await openFacePage(browser, bandServer.url, { width: 128, height: 128 });
@@ -147,9 +148,21 @@ test('a spectral band draws what relume render --band draws: relit, and from its
       t.diagnostic(`band ir, ${mode}: ${psnr.toFixed(1)} dB over ${pixels} pixels`);
       assert.ok(pixels > 128 * 128 * 0.5 && psnr >= 45, `band ir, ${mode}: PSNR ${psnr.toFixed(1)} dB`);
     }
+    for (const [band, params] of [[null, { low: 0.1, high: 0.6 }], ['ir', {}]]) { // the map in false colour, a band's own
+      await page.evaluate(([b, p]) => { window.viewer.setBand(b); window.viewer.setMap('od'); window.viewer.setMode('map', p); return window.viewer.whenIdle(); }, [band, params]);
+      const { psnr } = await psnrAgainstRender(page, [0, 0, 1], 'map', { face: banded, server: bandServer }, params, ['--layer', 'od'], band);
+      t.diagnostic(`map od of ${band ?? 'visible light'}: ${psnr.toFixed(1)} dB`);
+      assert.ok(psnr >= 45, `map od of ${band}: PSNR ${psnr.toFixed(1)} dB`);
+    }
     await page.evaluate(() => { window.viewer.setBand(null); window.viewer.setMode('relight'); return window.viewer.whenIdle(); });
     const { psnr } = await psnrAgainstRender(page, [-0.5, 0.2, 0.84], 'relight', { face: banded, server: bandServer });
     assert.ok(psnr >= 45, `visible again: PSNR ${psnr.toFixed(1)} dB`);
+    for (const sources of [['ir', 'red', 'green'], ['blue', 'ir', 'visible']]) { // false colour: a pass a channel
+      await page.evaluate((s) => { window.viewer.setLight(0.3, 0.2, 0.93); window.viewer.setComposite(s); return window.viewer.whenIdle(); }, sources);
+      const { psnr } = await psnrAgainstRender(page, [0.3, 0.2, 0.93], 'relight', { face: banded, server: bandServer }, {}, ['--composite', sources.join()]);
+      t.diagnostic(`composite ${sources}: ${psnr.toFixed(1)} dB`);
+      assert.ok(psnr >= 45, `composite ${sources}: PSNR ${psnr.toFixed(1)} dB`);
+    }
     const refused = await page.evaluate(() => { try { window.viewer.setBand('uv'); return null; } catch (e) { return e.message; } });
     assert.match(refused, /no band uv \(bands: ir\)/);
     assert.deepEqual(errors, []);

@@ -7,7 +7,9 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 
 import { OPENLIME_THETA_MAX, PTM_STORAGE, openlimeFace, openlimeLevels } from '../../web/viewer/face.js';
-import { MODES, checkedParams, detailLights, modeUniforms } from '../../web/viewer/modes.js';
+import { PASS_COMPOSITE, PICKS, compositeLayers, pick } from '../../web/viewer/composite.js';
+import { STOPS, falseColour } from '../../web/viewer/false-colour.js';
+import { MODES, checkedParams, detailLights, modeLayers, modeUniforms } from '../../web/viewer/modes.js';
 
 const constants = JSON.parse(readFileSync(new URL('../vectors/constants.json', import.meta.url), 'utf8'));
 const shader = readFileSync(new URL('../../web/shaders/relight.frag', import.meta.url), 'utf8');
@@ -64,6 +66,29 @@ test("a mode's parameters are its defaults and the given ones, each checked", ()
 test("the modes table is the builder's, exactly", () => {
   assert.deepEqual(MODES, constants.modes);
   assert.deepEqual(Object.keys(MODES), Object.keys(constants.modes)); // and in the same order
+});
+
+test("the false-colour scale is the builder's, and the shader has room for all of it", () => {
+  assert.deepEqual(STOPS, constants.false_colour);
+  assert.equal(Number(shader.match(/^#define SCALE_STOPS (\d+)/m)[1]), STOPS.length);
+  assert.deepEqual(falseColour(0), STOPS[0]);
+  assert.deepEqual(falseColour(2), STOPS.at(-1)); // clamped
+  falseColour(1.5 / 16).forEach((v, c) => assert.ok(Math.abs(v - (STOPS[1][c] + STOPS[2][c]) / 2) < 1e-12));
+});
+
+test("a composite's picks are the builder's, and its pass is a branch of the shader no mode or field has", () => {
+  assert.deepEqual(PICKS, constants.composite_picks);
+  assert.equal(Number(shader.match(/^#define PASS_COMPOSITE (\d+)/m)[1]), PASS_COMPOSITE);
+  const taken = [...shader.matchAll(/^#define (?:MODE|FIELD)_\w+ (\d+)\s*$/gm)].map(([, n]) => Number(n));
+  assert.ok(taken.length > 10 && !taken.includes(PASS_COMPOSITE));
+  assert.deepEqual(compositeLayers(['ir', 'red', 'visible']), ['band:ir', 'relight', 'relight']);
+  assert.deepEqual(['ir', 'red', 'green', 'blue', 'visible'].map(pick), [3, 0, 1, 2, 3]);
+});
+
+test("the map mode reads the map chosen, a band's own with a band", () => {
+  assert.deepEqual(modeLayers('map', null, 'od'), ['od']);
+  assert.deepEqual(modeLayers('map', 'ir', 'od'), ['band:ir:od']);
+  assert.deepEqual(modeLayers('specular', 'ir', 'od'), ['band:ir', 'band:ir:normals']);
 });
 
 test("the shader's MODE_* branches are the recipes' shader numbers", () => {

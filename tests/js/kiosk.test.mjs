@@ -29,7 +29,7 @@ test('the demo collection reads into coins, faces, hotspots and languages', () =
   assert.deepEqual(aurelia.weight, { value: 3.4, unit: 'g' });
   const legend = demo.hotspot.get('aurelia-legend');
   assert.deepEqual(legend.region, { kind: 'rect', x: 150, y: 24, width: 212, height: 72 });
-  assert.deepEqual(legend.show, { light: [0.1, 0.9, 0.42], zoom: 2.5, center: [256, 70], rotation: undefined, mode: 'shading', params: {} });
+  assert.deepEqual(legend.show, { light: [0.1, 0.9, 0.42], zoom: 2.5, center: [256, 70], rotation: undefined, mode: 'shading', params: {}, layer: undefined, band: undefined });
   assert.equal(legend.media[0].src, 'media/legend.svg');
   assert.deepEqual(demo.hotspot.get('aurelia-reverse-field').region.points[2], [330, 330]);
   assert.deepEqual(demo.idle, { timeout: 90, countdown: 10 });

@@ -13,9 +13,9 @@ import { escapeAttribute, escapeText } from './source.js';
 import { TextsPanel } from './texts.js';
 import { word } from './words.js';
 
-// The modes a <show> may name (collection.xsd): natural light and the enhancements.
+// The modes a <show> may name (collection.xsd): natural light, the enhancements, and an analysis map.
 const SHOW_MODES = ['relight', 'specular', 'shading', 'diffuse-gain', 'unsharp-image', 'unsharp-luminance',
-  'unsharp-coefficients', 'unsharp-normals', 'detail'];
+  'unsharp-coefficients', 'unsharp-normals', 'detail', 'map'];
 const ID = /^[A-Za-z_][\w.-]*$/;
 const MIN_SHOW_Z = 0.01;
 
@@ -132,7 +132,10 @@ export class Inspector {
   }
 
   tryShow(show) {
-    if (show.mode && drawsMode(this.app.viewer, show.mode)) this.app.viewer.setMode(show.mode, show.params);
+    const { viewer } = this.app;
+    viewer.setBand(viewer.face?.bands.includes(show.band) ? show.band : null);
+    if (show.layer && viewer.face?.maps.includes(show.layer)) viewer.setMap(show.layer);
+    if (show.mode && drawsMode(viewer, show.mode)) viewer.setMode(show.mode, show.params);
     showMe(this.app.viewer, show, reducedMotion());
     this.tools();
   }
@@ -147,6 +150,7 @@ export class Inspector {
       light: showLight(viewer.light).map((v) => fixed(v, 3)).join(' '), zoom: fixed(zoom, 2),
       center: center.map((v) => fixed(v, 0)).join(' '), rotation: Math.round(rotation * 10) ? fixed(rotation, 1) : null,
       mode: mode === 'relight' ? null : mode, params: params.length ? params.map(([k, v]) => `${k}=${fixed(v, 3)}`).join(' ') : null,
+      layer: mode === 'map' ? viewer.map : null, band: viewer.band,
     };
     const show = childElements(spot()).find((e) => e.localName === 'show');
     if (show) this.draft.setAttributes(show, attributes, 'show me');
@@ -330,12 +334,43 @@ export class Inspector {
     const label = tools.appendChild(h('label', `${word('mode')} `));
     const select = label.appendChild(document.createElement('select'));
     select.dataset.control = 'mode';
-    for (const mode of SHOW_MODES.filter((m) => drawsMode(viewer, m))) {
+    for (const mode of SHOW_MODES.filter((m) => m !== 'map' && drawsMode(viewer, m))) {
       select.appendChild(Object.assign(document.createElement('option'), { value: mode, textContent: mode, selected: mode === viewer.mode }));
     }
-    select.onchange = () => viewer.setMode(select.value);
-    el.tools.replaceChildren(tools);
+    for (const map of viewer.face?.maps ?? []) { // a map, as <show mode="map" layer="od"> names it
+      const selected = viewer.mode === 'map' && viewer.map === map;
+      select.appendChild(Object.assign(document.createElement('option'), { value: `map:${map}`, textContent: `map ${map}`, selected }));
+    }
+    select.onchange = () => {
+      const [mode, map] = select.value.split(':');
+      if (map) viewer.setMap(map);
+      viewer.setMode(mode);
+    };
+    el.tools.replaceChildren(tools, ...this.bandPicker());
     if (this.app.faceShown) el.hint.textContent = faceEditor.tool ? word('drawHint') : word('keysHint');
+  }
+
+  /** The face's spectral bands to show the coin in (none for a face without). */
+  bandPicker() {
+    const { viewer } = this.app;
+    const bands = viewer.face?.bands ?? [];
+    if (!bands.length) return [];
+    const label = h('label', `${word('band')} `);
+    const select = label.appendChild(document.createElement('select'));
+    select.dataset.control = 'band';
+    for (const band of ['', ...bands]) {
+      select.appendChild(Object.assign(document.createElement('option'), { value: band, textContent: band || word('visible'), selected: band === (viewer.band ?? '') }));
+    }
+    select.onchange = () => {
+      try {
+        viewer.setBand(select.value || null);
+      } catch {
+        viewer.setMode('relight'); // the band lacks what the mode draws
+        viewer.setBand(select.value || null);
+      }
+      this.tools();
+    };
+    return [label];
   }
 }
 

@@ -13,7 +13,7 @@ const WORDS = {
   'field-date': 'Date', 'field-mint': 'Mint', 'field-material': 'Material', 'field-credits': 'Credits',
   'field-story': 'Story', 'field-caption': 'Caption', 'field-transcript': 'Transcript',
   showMe: 'Show me', showTry: 'Try it', showUse: 'Use this view', showRemove: 'Remove', showNone: 'No "show me" yet: move the light and the view, then use this view.',
-  mode: 'Mode', media: 'Media', addMedia: 'Add image, audio or video', removeMedia: 'Remove',
+  mode: 'Mode', band: 'Band', visible: 'visible light', media: 'Media', addMedia: 'Add image, audio or video', removeMedia: 'Remove',
   weight: 'Weight', diameter: 'Diameter', unit: 'unit', inCategories: 'In categories', faces: 'Faces', source: 'Source',
   id: 'Id', create: 'Create', cancel: 'Cancel', sourceNone: '(none)',
   problems: 'Problems', valid: 'Valid: relume validate finds nothing wrong', line: 'line', source_view: 'XML',

@@ -183,7 +183,8 @@ class App {
     if (!showing || !this.viewer.camera) return {};
     const { mode } = this.viewer;
     const params = Object.fromEntries(Object.entries(this.viewer.params[mode]).filter(([k, v]) => v !== MODES[mode].params[k]));
-    return { light: this.viewer.light, view: this.viewer.view, mode, params, band: this.viewer.band ?? undefined };
+    return { light: this.viewer.light, view: this.viewer.view, mode, params, band: this.viewer.band ?? undefined,
+      ...this.coinScreen.study?.linkState() };
   }
 
   /** Keep the URL's light and view current, so that a link reopens this very view. */

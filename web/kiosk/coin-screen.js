@@ -2,6 +2,7 @@
 // while it fails), the coin's details, and the hotspots on the coin.
 
 import { h, reducedMotion } from './dom.js';
+import { mapLegend } from './map-legend.js';
 import { HotspotOverlay, MAX_BUTTONS } from './overlay.js';
 import { pathUrl } from './routes.js';
 import { formatNumber, say } from './strings.js';
@@ -29,7 +30,7 @@ export class CoinScreen {
     this.reopen = null;
     this.reopenAttempts = 0;
     this.hotspots = new HotspotOverlay(app.viewer, (spot) => this.hotspotButton(spot));
-    this.study = app.mode === 'website' ? new StudyPanel(app, (mode) => this.setMode(mode), (band) => {
+    this.study = app.mode === 'website' ? new StudyPanel(app, (mode, params) => this.setMode(mode, params), (band) => {
       this.setBand(band);
       this.setMode(app.viewer.mode, app.viewer.params[app.viewer.mode]);
     }) : null;
@@ -43,6 +44,7 @@ export class CoinScreen {
   /** Show the coin (and the story) of a 'coin' or 'hotspot' route. */
   async show(route) {
     const { app } = this;
+    this.latest = route;
     const coin = app.model.coin.get(route.coin);
     const side = coin.faces[route.side] ? route.side : 'obverse';
     this.details(coin, side);
@@ -71,10 +73,14 @@ export class CoinScreen {
       if (this.openFace !== key) return; // another route came meanwhile (or the app ended)
       this.shownFace = key;
       this.reopenAttempts = 0;
+    } else if (!this.faceShown) {
+      return; // the call that opens this face shows it, at the latest route
     }
+    route = this.latest;
     if (route.view) app.viewer.setView(route.view);
     if (route.light) app.viewer.setLight(...route.light);
     this.setBand(this.study && app.viewer.face.bands.includes(route.band) ? route.band : null); // the kiosk: visible light
+    this.study?.open(route);
     try {
       this.setMode(this.shows(route.mode) ? route.mode : 'relight', route.params);
     } catch {
@@ -115,14 +121,24 @@ export class CoinScreen {
       b.dataset.mode = m;
       b.setAttribute('aria-pressed', String(m === mode));
       b.onclick = () => {
+        app.viewer.setComposite(null); // the website's composite ends: the visitor asked for this
+        if (!this.study) this.setBand(null); // the kiosk's visible light, after a curator's band
         this.setMode(m);
         app.rememberLightAndView();
       };
       return b;
     });
+    this.showLegend();
     app.el.enhance.setAttribute('aria-label', say(app.lang, 'enhance'));
     app.el.enhance.replaceChildren(...(buttons.length > 1 ? buttons : []));
     if (this.study) app.el.details.appendChild(this.study.render(mode, Object.keys(MODES).filter((m) => this.shows(m))));
+  }
+
+  /** The map's colour scale on the kiosk's stage while a map is drawn (the website's is in its study panel). */
+  showLegend() {
+    const { viewer, el, lang } = this.app;
+    el.legend.hidden = this.study !== null || viewer.mode !== 'map' || viewer.composite !== null;
+    el.legend.replaceChildren(...(el.legend.hidden ? [] : [mapLegend(viewer, lang, true)]));
   }
 
   /** Open the face again after a while (it failed: the server or the network may be back). */
@@ -212,5 +228,6 @@ export class CoinScreen {
     this.openFace = this.shownFace = null;
     this.stopReopening();
     this.hotspots.destroy();
+    this.study?.destroy();
   }
 }

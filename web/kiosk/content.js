@@ -80,6 +80,7 @@ function readHotspot(h, coin, side) {
       light: numbers('light'), zoom: show.hasAttribute('zoom') ? Number(show.getAttribute('zoom')) : undefined,
       center: numbers('center'), rotation: show.hasAttribute('rotation') ? Number(show.getAttribute('rotation')) : undefined,
       mode: show.getAttribute('mode') ?? undefined, params: modeParams(show.getAttribute('params')),
+      layer: show.getAttribute('layer') ?? undefined, band: show.getAttribute('band') ?? undefined,
     } : null,
   };
 }

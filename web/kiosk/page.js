@@ -28,6 +28,7 @@ export function buildPage(root, { demo }, actions) {
   page.hint = el('p', 'hint', stage);
   page.flip = el('button', 'flip', stage, { type: 'button', onclick: actions.flip });
   page.enhance = el('div', 'enhance', stage, { role: 'group' });
+  page.legend = el('div', 'map-legend', stage, { hidden: true });
   page.details = el('aside', 'details', coin);
   page.story = el('aside', 'story', coin);
   page.story.hidden = true;

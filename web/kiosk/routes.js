@@ -6,10 +6,11 @@
 //   #/coin/ID/SIDE                      a coin face
 //   #/coin/ID/SIDE/hotspot/HID          a hotspot's story over its face
 //   ...?lang=fr&light=x,y,z&view=zoom,cx,cy,rotation&mode=specular&params=ks:0.2,exponent:40&band=ir
+//   ...&mode=map&map=od&probe=x,y;x,y&ruler=x,y;x,y&composite=ir,red,green    the website's study view (image px)
 
 import { linkParams } from '../viewer/modes.js';
 
-/** {screen, category?, coin?, side?, hotspot?, lang?, light?, view?, mode?, params?, band?} of a location hash. */
+/** {screen, category?, coin?, side?, hotspot?, lang?, light?, view?, mode?, params?, band?, map?, probe?, ruler?, composite?} of a location hash. */
 export function parseRoute(hash) {
   const [path, query = ''] = hash.replace(/^#/, '').split('?');
   const parts = path.split('/').filter(Boolean).map(decodeURIComponent);
@@ -29,6 +30,13 @@ export function parseRoute(hash) {
   const given = linkParams(params.get('params'));
   if (route.mode && given && Object.keys(given).length) route.params = given; // the viewer checks them (a wrong one: the defaults)
   if (/^[a-z][a-z0-9]{0,15}$/.test(params.get('band') ?? '')) route.band = params.get('band'); // the face says if it has it
+  if (/^[a-z][a-z0-9-]{0,31}$/.test(params.get('map') ?? '')) route.map = params.get('map');
+  const probe = points(params.get('probe'), 1, 2);
+  if (probe) route.probe = probe;
+  const ruler = points(params.get('ruler'), 2, 2);
+  if (ruler) route.ruler = ruler;
+  const composite = (params.get('composite') ?? '').split(',');
+  if (composite.length === 3 && composite.every((s) => /^[a-z][a-z0-9]{0,15}$/.test(s))) route.composite = composite; // the face says
   return route;
 }
 
@@ -51,14 +59,19 @@ export function formatRoute(route) {
   const given = Object.entries(route.mode ? route.params ?? {} : {});
   if (given.length) params.set('params', given.map(([key, value]) => `${key}:${round(value, 4)}`).join(','));
   if (route.band) params.set('band', route.band);
-  const query = params.toString().replaceAll('%2C', ',').replaceAll('%3A', ':');
+  if (route.map && route.mode === 'map') params.set('map', route.map);
+  if (route.composite) params.set('composite', route.composite.join(','));
+  for (const key of ['probe', 'ruler']) {
+    if (route[key]?.length) params.set(key, route[key].map((p) => p.map((v) => round(v, 1)).join(',')).join(';'));
+  }
+  const query = params.toString().replaceAll('%2C', ',').replaceAll('%3A', ':').replaceAll('%3B', ';');
   return `#${path}${query ? `?${query}` : ''}`;
 }
 
 /** Whether two routes show the same screen (language, light, view, mode and band aside). */
 export function samePlace(a, b) {
   const place = (r) => formatRoute({ ...r, lang: undefined, light: undefined, view: undefined, mode: undefined, params: undefined,
-    band: undefined });
+    band: undefined, map: undefined, probe: undefined, ruler: undefined, composite: undefined });
   return place(a) === place(b);
 }
 
@@ -75,6 +88,12 @@ function numbers(text, count) {
   if (!text) return null;
   const values = text.split(',').map(Number);
   return values.length === count && values.every(Number.isFinite) ? values : null;
+}
+
+/** [[x, y], ...] of 'x,y;x,y' with from `least` to `most` points, or null. */
+function points(text, least, most) {
+  const list = (text ?? '').split(';').map((pair) => numbers(pair, 2));
+  return list.length >= least && list.length <= most && list.every(Boolean) ? list : null;
 }
 
 function round(value, digits) {

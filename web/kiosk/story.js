@@ -76,7 +76,13 @@ export class Story {
   /** Move the light and view to the curator's choice, smoothly (at once for reduced motion), in its mode. */
   showMe(show) {
     this.stopShowMe();
-    if (show.mode && this.app.coinScreen.draws(show.mode)) this.app.coinScreen.setMode(show.mode, show.params);
+    const screen = this.app.coinScreen;
+    const { viewer } = this.app;
+    if (show.band && viewer.face?.bands.includes(show.band)) screen.setBand(show.band); // the curator's: on the kiosk too
+    if (show.layer && viewer.face?.maps.includes(show.layer)) {
+      try { viewer.setMap(show.layer); } catch { /* the band has no such map: the mode falls back below */ }
+    }
+    if (show.mode && screen.draws(show.mode)) screen.setMode(show.mode, show.params);
     this.stopGlide = showMe(this.app.viewer, show, reducedMotion(), this.app.lifetime);
   }
 

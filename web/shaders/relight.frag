@@ -13,6 +13,7 @@ precision highp float;
 precision highp sampler2DArray;
 
 #define MAX_IMAGES 16
+#define SCALE_STOPS 17
 #define MODE_RELIGHT 0
 #define MODE_NORMALS 1
 #define MODE_SPECULAR 2
@@ -24,10 +25,12 @@ precision highp sampler2DArray;
 #define MODE_UNSHARP_COEFFICIENTS 8
 #define MODE_UNSHARP_NORMALS 9
 #define MODE_DETAIL 10
+#define MODE_MAP 11
 #define FIELD_RELIT_CLAMPED 20
 #define FIELD_RELIT 21
 #define FIELD_NORMALS 22
 #define FIELD_LUMINANCE 23
+#define PASS_COMPOSITE 30
 #define SHADING_GREY 0.8
 #define LUMA vec3(0.299, 0.587, 0.114)
 #define EPSILON 1e-4
@@ -47,6 +50,7 @@ uniform vec3 u_light;          // unit light, object space
 uniform vec4 u_params;         // the mode's numbers (modes.js: modeUniforms); specular: kd, ks * s, exponent / d
 uniform highp sampler2D u_table;  // diffuse-gain: the relight uniforms at u_grid^2 lights (web/viewer/atnormal.js)
 uniform int u_grid;
+uniform vec3 u_scale[SCALE_STOPS];  // map: the false-colour scale's stops (false_colour.py)
 uniform highp sampler2D u_field;    // a neighbourhood mode's last pass: its field, and the field blurred
 uniform highp sampler2D u_blurred;  // (blur.frag), premultiplied by coverage; one texel per fragment
 
@@ -152,6 +156,15 @@ void main() {
     vec3 c = relit();
     float ratio = max(dot(c, LUMA), 0.0) / max(dot(relitAtNormal(plain(u_layer1)), LUMA), EPSILON);
     rgb = c * pow(max(ratio, EPSILON), u_params.x - 1.0);
+  } else if (u_mode == PASS_COMPOSITE) { // one source of a false-colour composite (composite.py), into its channel
+    vec3 c = clamp(relit(), 0.0, 1.0);
+    int p = int(u_params.x);
+    rgb = vec3(p == 3 ? dot(c, LUMA) : c[p]);
+  } else if (u_mode == MODE_MAP) {       // layers: a map; its stored fraction between the scale's ends
+    float t = (texture(u_layer0, vec3(v_uv, 0.0)).r - u_params.x) / max(u_params.y - u_params.x, EPSILON);
+    float x = clamp(t, 0.0, 1.0) * float(SCALE_STOPS - 1);
+    int low = min(int(x), SCALE_STOPS - 2);
+    rgb = mix(u_scale[low], u_scale[low + 1], x - float(low));
   } else {                               // MODE_RELIGHT, layers: relight
     rgb = relit();
   }

@@ -60,6 +60,13 @@ export function checkRelume(info, file = 'info.json') {
   if (table) checkTableRule(f, 'relume.layers.relight.rule', r.layers.relight.rule, basis, terms);
   const images = basis === 'lptm' ? terms / 3 + 1 : table ? Math.ceil(terms / 3) : terms;
   f.list('relume.layers.relight.images', r.layers.relight.images, images, images, `images for ${basis}`);
+  checkMeasure(f, info);
+  if (r.mask?.coverage !== undefined) f.number('relume.mask.coverage', r.mask.coverage, 0, 1);
+}
+
+/** The pixel size a page measures by (Relight/OpenLIME's field), where the manifest has one. */
+function checkMeasure(f, info) {
+  if (info.pixelSizeInMM !== undefined) f.number('pixelSizeInMM', info.pixelSizeInMM, 1e-6, 1e3);
 }
 
 /** Checks Relight/OpenLIME's info.json and the plane_0.dzi read by parseDzi. */
@@ -83,6 +90,7 @@ export function checkOpenlime(info, dzi, file = 'info.json', dziFile = 'plane_0.
     if (lights.length % 3) f.fail('lights', 'x, y, z for each light (a multiple of 3 numbers)', lights);
   }
   if (table) checkRelightTable(f, info, type, nplanes);
+  checkMeasure(f, info);
   if (!dzi) return; // its tiles' layout is checked once read (a tarzoom face's: checkTarzoom)
   const d = new Fields(dziFile);
   d.whole('TileSize', dzi.tileSize, ...TILE_SIZE);

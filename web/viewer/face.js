@@ -11,6 +11,9 @@
 // its planes) or, for a data-driven basis (rbf, bln), its table (tablerule.js);
 // {grey, basis, storage} for a spectral band's relightable layer (`band:NAME`,
 // listed in `bands`; its normals, albedo and maps are `band:NAME:normals`, ...);
+// the analysis maps (relume build --layers: lo, od, ...) are listed in `maps`;
+// `pixelSizeInMM` (Relight's field, relume build --pixel-size) and the mask's
+// `coverage` (a fraction of the frame) let a page measure;
 // null for a plain layer (normals, albedo: the dequantised texel). Every field
 // is checked first (checks.js). `revision`, when the manifest has one,
 // versions every tile URL (?v=): a server may cache tiles for good, and a
@@ -60,11 +63,13 @@ export function relumeFace(base, info, file = 'info.json') {
     layers[name] = { rule, images: spec.images, scale: spec.scale, bias: spec.bias, stored };
   }
   const bands = Object.keys(layers).filter((name) => /^band:[^:]+$/.test(name)).map((name) => name.slice(5));
+  const maps = Object.keys(layers).filter((name) => !layers[name].rule && !/^(band:|normals$|albedo$)/.test(name));
   const levels = r.levels.map((l) => level(l.level, l.width, l.height, r.tile_size, (col, row) => l.tiles[row]?.[col] === '1'));
   return {
     base, width: info.width, height: info.height, format: info.format,
     basis: r.basis, family: info.type, storage: r.storage, colorspace: info.colorspace, thetaMax: r.theta_max,
-    tileSize: r.tile_size, overlap: r.overlap, levels, layers, bands, revision: r.revision,
+    tileSize: r.tile_size, overlap: r.overlap, levels, layers, bands, maps, revision: r.revision,
+    pixelSizeInMM: info.pixelSizeInMM ?? null, coverage: r.mask?.coverage ?? null,
   };
 }
 
@@ -95,7 +100,7 @@ export function openlimeFace(base, info, pyramid, file = 'info.json') {
     colorspace: info.colorspace ?? 'rgb', thetaMax: OPENLIME_THETA_MAX,
     tileSize: pyramid.tileSize, overlap: pyramid.overlap, levels,
     layers: { relight: { rule: table ? tableRule(relightRuleSpec(info)) : basis, images, scale, bias, stored: range(images.length) } },
-    bands: [], tarzoom,
+    bands: [], maps: [], tarzoom, pixelSizeInMM: info.pixelSizeInMM ?? null, coverage: null,
   };
 }
 

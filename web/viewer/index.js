@@ -13,15 +13,17 @@
 // Data flows one way: input -> camera and light -> scheduler -> loader ->
 // texture cache -> renderer. A frame is drawn only when something changed.
 
+import { viewerActions } from './actions.js';
 import { TextureCache } from './cache.js';
 import { Camera } from './camera.js';
+import { checkComposite, drawsComposite } from './composite.js';
 import { openFace, tileUrl } from './face.js';
 import { Input } from './input.js';
-import { layerUniforms, lightFromDisc, normalise, rotateLight } from './light.js';
+import { normalise, rotateLight } from './light.js';
 import { TileLoader } from './loader.js';
-import { gridSize, uniformTable } from './atnormal.js';
-import { MODES, checkedParams, detailLights, modeLayers, modeUniforms, taps } from './modes.js';
+import { MODES, checkedParams, modeLayers } from './modes.js';
 import { texCoords, tileKey } from './pyramid.js';
+import { drawnLayers, frameRecipe, modeShading } from './recipe.js';
 import { Renderer } from './renderer.js';
 import { addStylesheet, fetchResource, loadShaders } from './resources.js';
 import { drawList, plan } from './scheduler.js';
@@ -51,6 +53,8 @@ export class Viewer {
     this.camera = null;
     this.mode = options.mode ?? 'relight';
     this.band = null; // a spectral band's name: its layers stand in for the visible ones
+    this.map = null; // the analysis map the map mode draws (face.maps)
+    this.composite = null; // [red, green, blue] sources of a false-colour composite drawn instead of the mode
     this.params = Object.fromEntries(Object.entries(MODES).map(([name, m]) => [name, { ...m.params }])); // relume render's defaults
     this.objectLight = normalise(options.light ?? DEFAULT_LIGHT);
     this.frameRequested = false;
@@ -59,7 +63,7 @@ export class Viewer {
     this.stalled = false;
     this.build();
     this.resize();
-    this.input = new Input(container, this.actions());
+    this.input = new Input(container, viewerActions(this, () => normalise(options.light ?? DEFAULT_LIGHT)));
     this.observer = new ResizeObserver(() => this.resize());
     this.observer.observe(container);
     this.onOnline = () => this.loader?.nudge({ force: true });
@@ -111,6 +115,8 @@ export class Viewer {
     this.say(null);
     this.face = face;
     if (this.band && !face.bands.includes(this.band)) this.band = null;
+    if (!face.maps.includes(this.map)) this.map = face.maps[0] ?? null;
+    if (this.composite && !drawsComposite(face, this.composite)) this.composite = null;
     if (!this.layersOf(this.mode).every((l) => face.layers[l])) this.mode = 'relight'; // this face lacks the mode's layers
     this.camera = new Camera(face);
     this.cache = new TextureCache(this.options.cacheBytes ?? 256 * 2 ** 20, (key, tex) => {
@@ -197,15 +203,38 @@ export class Viewer {
     if (name !== null && !this.face?.bands.includes(name)) {
       throw new Error(`this face has no band ${name} (bands: ${this.face?.bands.join(', ') || 'none'})`);
     }
-    const layers = modeLayers(this.mode, name);
+    const layers = modeLayers(this.mode, name, this.map);
     if (!layers.every((l) => this.face.layers[l])) throw new Error(`band ${name} has no ${layers.join(' and ')} layer for mode ${this.mode}`);
     this.band = name;
     this.update();
   }
 
+  /** Which analysis map of the face (face.maps: lo, od, ...) the map mode draws, the band's own where a band is drawn. */
+  setMap(name) {
+    if (!this.face?.maps.includes(name)) throw new Error(`this face has no map ${name} (maps: ${this.face?.maps.join(', ') || 'none'})`);
+    const [layer] = modeLayers('map', this.band, name);
+    if (!this.face.layers[layer]) throw new Error(`band ${this.band} has no map ${name}`);
+    this.map = name;
+    this.update();
+  }
+
+  /** Draw a false-colour composite of three sources (composite.js: bands, visible, red, green, blue), or the mode with null. */
+  setComposite(sources) {
+    if (sources !== null) checkComposite(this.face, sources);
+    this.composite = sources && [...sources];
+    this.update();
+  }
+
+  /** [low, high]: the map mode's scale ends in the map's own units (its layer's dequantisation). */
+  mapRange() {
+    const { scale, bias } = this.face.layers[this.layersOf('map')[0]];
+    const { low, high } = this.params.map;
+    return [bias[0] + low * scale[0], bias[0] + high * scale[0]];
+  }
+
   /** The face's layers a mode reads, in binding order: the band's own where a band is drawn. */
   layersOf(mode) {
-    return modeLayers(mode, this.band);
+    return modeLayers(mode, this.band, this.map);
   }
 
   /**
@@ -241,38 +270,6 @@ export class Viewer {
 
   // --- internals ---
 
-  actions() {
-    const screenLight = () => rotateLight(this.objectLight, -(this.camera?.view.rotation ?? 0) * RADIANS);
-    const fromScreen = (light) => rotateLight(light, (this.camera?.view.rotation ?? 0) * RADIANS);
-    const centre = () => [this.camera.viewport.width / 2, this.camera.viewport.height / 2];
-    const withCamera = (f) => (...args) => { if (this.camera) f(...args); };
-    return {
-      light: ([dx, dy]) => this.setLight(...fromScreen(lightFromDisc(dx, dy))),
-      lightBy: ([ddx, ddy]) => {
-        const [x, y] = screenLight();
-        this.setLight(...fromScreen(lightFromDisc(x + ddx, y + ddy)));
-      },
-      gesture: withCamera((g) => {
-        const before = this.camera.view.rotation;
-        this.camera.gesture(g);
-        this.turnLight(this.camera.view.rotation - before);
-        this.viewChanged();
-      }),
-      zoomAt: withCamera((factor, at) => { this.camera.zoomAt(factor, at); this.viewChanged(); }),
-      zoomBy: withCamera((factor) => { this.camera.zoomAt(factor, centre()); this.viewChanged(); }),
-      pan: withCamera(([dx, dy]) => {
-        const c = centre();
-        this.camera.set(this.camera.anchored(this.camera.view, this.camera.screenToImage(c), [c[0] + dx, c[1] + dy]));
-        this.viewChanged();
-      }),
-      rotateBy: withCamera((degrees) => this.setView({ rotation: this.camera.view.rotation + degrees })),
-      reset: withCamera(() => {
-        this.setView(this.camera.home());
-        this.setLight(...normalise(this.options.light ?? DEFAULT_LIGHT));
-      }),
-    };
-  }
-
   // Rotating the coin on screen turns the object-space light with it, so that
   // the light stays put on screen.
   turnLight(degrees) {
@@ -303,7 +300,7 @@ export class Viewer {
     if (!this.face) return;
     const dpr = window.devicePixelRatio || 1;
     const p = plan(this.face, this.camera.visiblePolygon(), this.camera.view.center, this.camera.scale() * dpr);
-    const layers = this.layersOf(this.mode);
+    const layers = [...new Set(drawnLayers(this))];
     this.targets = p.targets;
     this.keep = new Set(p.wanted.flatMap((t) => layers.map((l) => layerKey(l, t))));
     const jobs = [];
@@ -349,45 +346,23 @@ export class Viewer {
   frame() {
     this.frameRequested = false;
     if (!this.face || !this.renderer) return;
-    const { shader } = MODES[this.mode];
-    const layers = this.layersOf(this.mode);
+    const layers = drawnLayers(this);
     const ready = (tile) => layers.every((l) => this.cache.has(layerKey(l, tile)));
     const items = drawList(this.face, this.targets, ready).map(({ tile, rect }) => ({
       rect,
       uv: texCoords(this.face, tile.index, tile.col, tile.row, rect),
       textures: layers.map((l) => this.cache.get(layerKey(l, tile)).texture), // in binding order
     }));
-    this.renderer.draw({
-      width: this.canvas.width, height: this.canvas.height, clip: this.camera.clipMatrix(),
-      shader, shading: this.shading(), table: MODES[this.mode].atNormal ? this.normalTable() : null, field: this.field(), items,
-    });
+    this.renderer.draw({ width: this.canvas.width, height: this.canvas.height, clip: this.camera.clipMatrix(), ...frameRecipe(this), items });
     // Hotspots over a stage with no image on it point at nothing: the overlay waits for the first tile.
     this.container.classList.toggle('relume-empty', items.length === 0);
     this.updateIndicator();
     this.settle();
   }
 
-  /** The relight pass's uniforms of the mode's layers at `light` (light.js's layerUniforms), with the mode's. */
+  /** The relight pass's uniforms of the mode's layers at `light` (recipe.js). */
   shading(light = this.objectLight) {
-    const layers = this.layersOf(this.mode).map((name) => this.face.layers[name]);
-    return { ...layerUniforms(this.face, layers, light), params: modeUniforms(this.mode, this.params[this.mode], this.face.family) };
-  }
-
-  /** A neighbourhood mode's first pass: its FIELD_* branch and blur radius (device px); else null. */
-  field() {
-    const { field } = MODES[this.mode];
-    const { radius, follow } = this.params[this.mode];
-    if (!field) return null;
-    const lights = this.mode === 'detail' ? detailLights(this.objectLight, follow) : null;
-    return { shader: field, radius, taps: taps(radius), shadings: lights?.map((light) => this.shading(light)) };
-  }
-
-  /** The relight layer's uniforms at the nodes of a grid, for a mode that relights each pixel at its normal. */
-  normalTable() {
-    const face = this.face;
-    const relight = face.layers[this.layersOf('relight')[0]];
-    const texture = this.renderer.tableTexture(relight, () => uniformTable(face, relight));
-    return { texture, grid: gridSize(relight) };
+    return modeShading(this, light);
   }
 
   isIdle() {

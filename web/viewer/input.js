@@ -7,6 +7,7 @@ import { discPoint, isDoubleTap, twoFingers } from './gestures.js';
 
 const DRAG_PX = 6; // movement that turns a press into a drag
 const KEY_LIGHT_STEP = 0.05;
+const KEY_PAN_PX = 60; // Shift+arrow moves the view this far
 
 export class Input {
   /**
@@ -101,7 +102,8 @@ export class Input {
       '+': () => this.actions.zoomBy(1.25), '=': () => this.actions.zoomBy(1.25), '-': () => this.actions.zoomBy(0.8),
       r: () => this.actions.rotateBy(15), R: () => this.actions.rotateBy(-15), 0: () => this.actions.reset(),
     };
-    const action = keys[e.key];
+    const pans = { ArrowLeft: [KEY_PAN_PX, 0], ArrowRight: [-KEY_PAN_PX, 0], ArrowUp: [0, KEY_PAN_PX], ArrowDown: [0, -KEY_PAN_PX] };
+    const action = e.shiftKey && pans[e.key] ? () => this.actions.pan(pans[e.key]) : keys[e.key]; // Shift: the view moves
     if (!action || e.ctrlKey || e.metaKey || e.altKey) return;
     e.preventDefault();
     action();

@@ -214,7 +214,7 @@ export async function fetchImage(url, signal, retry = false) {
   const timeout = AbortSignal.timeout?.(REQUEST_TIMEOUT_MS);
   const range = rangeRequest(url); // a tarzoom tile: a byte range of its .tzb
   const response = await fetch(range.url, {
-    signal: timeout && AbortSignal.any ? AbortSignal.any([signal, timeout]) : signal, cache: retry ? 'reload' : 'default',
+    signal: timeout && signal && AbortSignal.any ? AbortSignal.any([signal, timeout]) : signal ?? timeout, cache: retry ? 'reload' : 'default',
     headers: range.headers,
   });
   if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);

@@ -31,11 +31,16 @@ export const MODES = freeze({
   detail: {
     layers: ['relight'], shader: 10, params: { radius: 2, amount: 0.8, follow: 0 }, ranges: { ...unsharpRanges(), follow: [0, 1] }, field: 23,
   },
+  // an analysis map in false colour: its layer is the map chosen; low, high: the scale's ends in its stored range
+  map: { layers: ['map'], shader: 11, params: { low: 0, high: 1 }, ranges: { low: [0, 1], high: [0, 1] } },
 });
 
-/** The face's layers `mode` reads, in binding order; with a spectral `band`, that band's own (face.js names them). */
-export function modeLayers(mode, band = null) {
-  const { layers } = MODES[mode];
+/**
+ * The face's layers `mode` reads, in binding order; with a spectral `band`, that band's own (face.js names
+ * them); the map mode's is the analysis map `map` (of the band, with one).
+ */
+export function modeLayers(mode, band = null, map = null) {
+  const layers = MODES[mode].layers.map((name) => (name === 'map' ? map : name));
   return band ? layers.map((name) => (name === 'relight' ? `band:${band}` : `band:${band}:${name}`)) : layers;
 }
 
@@ -108,6 +113,7 @@ export function checkedParams(name, given = {}) {
 export function modeUniforms(name, params, family) {
   if (name === 'diffuse-gain') return [params.gain, 0, 0, 0];
   if (name === 'detail') return [params.amount, params.radius, params.follow, 0];
+  if (name === 'map') return [params.low, params.high, 0, 0];
   if (MODES[name].field) return [params.amount, params.radius, 0, 0];
   if (name !== 'specular') return [0, 0, 0, 0];
   const [s, d] = SPECULAR_LOBES[family] ?? PTM_LOBE;

@@ -6,6 +6,9 @@
 // first, blurs it (blur.frag, rows then columns), then draws the tiles again
 // reading both (builder/relume/face/neighbourhood.py).
 
+import { STOPS } from './false-colour.js';
+
+const SCALE = new Float32Array(STOPS.flat()); // the map mode's colour scale (u_scale)
 // Texture units past the layers' (two at most): each sampler type on units of its own.
 const TABLE_UNIT = 2;
 const FIELD_UNIT = 3;
@@ -83,11 +86,19 @@ export class Renderer {
    * ({texture, grid} for a mode that relights at the normal, else null),
    * field ({shader: its FIELD_* branch, radius, taps, shadings: the
    * uniforms of each light it draws, one a channel, where not the frame's}
-   * for a neighbourhood mode, else null), items: [{textures: [one per layer
-   * of the mode, in binding order], rect, uv}]}.
+   * for a neighbourhood mode, else null), passes ([{shading}]: a composite's,
+   * one a channel, pass k binding each tile's k-th texture; else null),
+   * items: [{textures: [one per layer of the mode, in binding order], rect, uv}]}.
    */
   draw(frame) {
     const gl = this.gl;
+    if (frame.passes) { // a composite: each pass its own layer (the tile's k-th texture) into its own channel
+      frame.passes.forEach(({ shading }, k) => {
+        const items = frame.items.map((item) => ({ ...item, textures: [item.textures[k]] }));
+        this.drawTiles({ ...frame, items }, frame.shader, null, shading, k === 0, [k === 0, k === 1, k === 2, k === 0]);
+      });
+      return;
+    }
     if (frame.field && frame.items.length) {
       const t = this.fieldTargets(frame.width, frame.height);
       for (const unit of [FIELD_UNIT, BLURRED_UNIT]) bindTexture(gl, unit, null); // no feedback into the field
@@ -119,6 +130,7 @@ export class Renderer {
     gl.bindVertexArray(this.quad);
     gl.uniformMatrix3fv(u.u_clip, false, frame.clip);
     gl.uniform1i(u.u_mode, shader);
+    gl.uniform3fv(u['u_scale[0]'], SCALE);
     for (let unit = 0; u[`u_layer${unit}`]; unit++) gl.uniform1i(u[`u_layer${unit}`], unit);
     // WebGL refuses to draw with samplers of two types on one unit, even one the branch never reads
     gl.uniform1i(u.u_table, TABLE_UNIT);

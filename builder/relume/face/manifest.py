@@ -91,16 +91,41 @@ class Face:
         raise InputError(self.path, f"face has no level {number} (levels: {numbers})")
 
 
+def face_bands(face):
+    """Names of the face's spectral bands (``relume build --band``)."""
+    return [name[5:] for name in face.layers if name.startswith("band:") and name.count(":") == 1]
+
+
 def band_view(face, band):
     """The face as a viewer of its spectral band ``band`` sees it: that band's layers in the places of the
     relight layer, the normals, the albedo and the maps; InputError naming the face's bands if it has no
     such band."""
     layer = face.layers.get(f"band:{band}")
     if layer is None:
-        have = [name[5:] for name in face.layers if name.startswith("band:") and name.count(":") == 1]
+        have = face_bands(face)
         raise InputError(face.path, f"has no band {band!r} ({'bands: ' + ', '.join(have) if have else 'no bands'})")
     own = {name.split(":")[-1]: v for name, v in face.layers.items() if name.startswith(f"band:{band}:")}
     return replace(face, basis=layer.basis, layers={**face.layers, **own, "relight": layer})
+
+
+def map_layers(face):
+    """Names of the face's analysis maps (``relume build --layers``): its plain layers but the normals
+    and the albedo, a band's own (``band:NAME:od``) among them."""
+    derived = ("normals", "albedo")
+    return [name for name, layer in face.layers.items()
+            if layer.basis is None and name.split(":")[-1] not in derived and not name.startswith("band:")]
+
+
+def map_view(face, name):
+    """The face as the ``map`` mode sees it: the layer ``name`` as its ``map`` layer, its stored fraction of
+    the map's range as the value (the mode's scale ends are fractions); InputError naming the face's maps
+    for a layer that is none."""
+    layer = face.layers.get(name)
+    if layer is None or layer.basis is not None:
+        have = map_layers(face)
+        raise InputError(face.path, f"has no map {name!r} ({'maps: ' + ', '.join(have) if have else 'no maps: relume build --layers lo,od'})")
+    raw = replace(layer, name="map", scale=np.ones_like(layer.scale), bias=np.zeros_like(layer.bias))
+    return replace(face, layers={**face.layers, "map": raw})
 
 
 def openlime_material(scale, bias):

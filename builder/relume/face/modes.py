@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..fit.solve import LUMA
+from .false_colour import false_colour
 from .neighbourhood import detail, detail_lights, luminance_unsharp, normals_unsharp, unsharp
 
 EPSILON = 1e-4  # the least luminance ratio and luminance at the normal (relight.frag says the same)
@@ -136,6 +137,11 @@ MODES = {m.name: m for m in (
          DETAIL, lambda p, family: (p["amount"], p["radius"], p["follow"], 0.0), {**UNSHARP_RANGES, "follow": (0, 1)},
          field=(23, lambda v, relit_at, light, p: np.stack(
              [np.clip(relit_at(l), 0, 1) @ LUMA for l in detail_lights(light, p["follow"])], axis=-1))),
+    # an analysis map in false colour: its one layer is the map chosen (manifest.map_view), low and high the
+    # ends of the colour scale as fractions of the range it is stored over
+    Mode("map", ("map",), 11, lambda v, light, p, family: false_colour(
+        (v[0][..., 0] - p["low"]) / max(p["high"] - p["low"], EPSILON)),
+         {"low": 0.0, "high": 1.0}, lambda p, family: (p["low"], p["high"], 0.0, 0.0), {"low": (0, 1), "high": (0, 1)}),
 )}
 
 

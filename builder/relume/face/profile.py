@@ -76,13 +76,12 @@ def stack_profile(stack, x, y, radius=0.0, count=GRID):
     return out
 
 
-def face_profile(face, x, y, radius=0.0, count=GRID, level=None):
+def face_profile(face, x, y, radius=0.0, count=GRID):
     """(count, count, 3) the profile of a face's point by its own relighting rule, the mean of the
-    disc's relit pixels (NaN outside the hemisphere); ``level``: its full-resolution relight bytes
-    (``read_level``), when already read."""
+    disc's relit pixels (NaN outside the hemisphere); only the tiles under the disc are read."""
     layer = face.layers["relight"]
     rows, cols, inside = disc(face.width, face.height, x, y, radius, face.path)
-    texels, covered = level or read_level(face, "relight")
+    texels, covered = read_level(face, "relight", within=(cols.start, rows.start, cols.stop, rows.stop))
     if not covered[rows, cols][inside].any():
         raise InputError(face.path, f"--at {x:g} {y:g} has no stored tile (it is background)")
     pick = (texels[rows, cols][inside & covered[rows, cols]].astype(np.float32) / 255)[:, None]  # (D, 1, P)
@@ -95,13 +94,12 @@ def face_profile(face, x, y, radius=0.0, count=GRID, level=None):
 
 def profiles_of(source, points, radius=0.0):
     """([profile (GRID, GRID, C)] of each (x, y) of ``points``, captured lights (N, 3) or None) of a
-    stack or a face folder, opened (and a face's level read) once."""
+    stack or a face folder, opened once."""
     from ..fit.stack import open_stack
 
     if os.path.isdir(source) and os.path.exists(os.path.join(source, "info.json")):
         face = read_face(source)
-        level = read_level(face, "relight")
-        return [face_profile(face, x, y, radius, level=level) for x, y in points], None
+        return [face_profile(face, x, y, radius) for x, y in points], None
     stack = open_stack(source)
     return [stack_profile(stack, x, y, radius) for x, y in points], stack.lights
 

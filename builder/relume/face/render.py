@@ -35,12 +35,13 @@ def relight(planes, basis, light, theta_max=THETA_MAX):
     return out
 
 
-def read_level(face, layer_name, number=None):
+def read_level(face, layer_name, number=None, within=None):
     """Bytes of a layer's images at one level, assembled from tiles (read
     through ``face.tiles``: Deep Zoom files or Relight's tarzoom).
 
     Returns (H, W, 3 * images) uint8 and an (H, W) bool map of the pixels
-    covered by a present tile.
+    covered by a present tile. ``within``: (x0, y0, x1, y1) level pixels, the
+    only tiles read are those that reach into it (the rest stay zero, uncovered).
     """
     level = face.level(number)
     layer = face.layers[layer_name]
@@ -51,6 +52,8 @@ def read_level(face, layer_name, number=None):
         x0, y0, x1, y1 = tile_box(col, row, level.width, level.height, size, overlap)
         cx0, cy0 = col * size, row * size
         cx1, cy1 = min(level.width, cx0 + size), min(level.height, cy0 + size)
+        if within and not (cx0 < within[2] and within[0] < cx1 and cy0 < within[3] and within[1] < cy1):
+            continue
         for j, image in enumerate(layer.images):
             if image in layer.constant:
                 continue  # scale 0: any byte is the constant

@@ -20,6 +20,8 @@ import numpy as np
 
 from ..core.bases import BASES, THETA_MAX, YCC_BASES, TableBasis, reference_vectors, vector_lights
 from .atnormal import grid_size, uniform_table
+from .composite import PICKS
+from .false_colour import STOPS
 from .manifest import OPENLIME_THETA_MAX, openlime_layer, openlime_levels, rule_basis, rule_spec
 from .modes import MODES
 from .neighbourhood import detail_lights
@@ -37,6 +39,8 @@ def constants():
     return {
         "theta_max": THETA_MAX,
         "openlime_theta_max": OPENLIME_THETA_MAX,
+        "false_colour": STOPS.tolist(),
+        "composite_picks": PICKS,
         "storage": {name: list(b.storage) for name, b in {**BASES, **YCC_BASES}.items()},
         "modes": {name: {"layers": list(m.layers), "shader": m.shader, "params": m.params,
                          **({"ranges": {k: list(v) for k, v in m.ranges.items()}} if m.ranges else {}),

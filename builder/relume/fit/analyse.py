@@ -9,7 +9,8 @@ the multispectral RTI literature), images of the stack's statistics, a basis' te
   ``threshold`` times the pixel's albedo; ``od-bright`` counts those above it (highlights,
   inter-reflections), ``od-dark`` those below (cast shadows).
 - ``median``, ``mean``, ``percentile:P``: per channel over the lights, in the stack's encoding.
-- ``coefficient:K``: term K of the basis fitted to the luminance (the luminance of the term's colour).
+- ``coefficient:K``: term K of the basis fitted to the luminance (the luminance of the term's colour);
+  of a data-driven basis (rbf, bln), the pixel's K-th principal component, as a face stores it.
 - ``normals``: unit normals, x right, y up, z toward the camera.
 """
 
@@ -19,10 +20,11 @@ import os
 import numpy as np
 
 from ..core.atomic import folder_beside
-from ..core.bases import BASES, get_basis
+from ..core.bases import BASES, TABLE_FAMILIES, get_basis
 from ..core.encoding import to_linear
 from ..core.imageio import decoded_type, write_image
 from .derive import band_surface
+from .pca import PLANES, data_basis, project_band
 from .solve import LUMA, fit_band, solver
 from .stack import bands
 
@@ -75,9 +77,10 @@ def _parameter(kind, value, basis):
         raise ValueError(f"{kind}:{value}: {value!r} is not a number") from None
     if kind == "percentile" and not 0 <= number <= 100:
         raise ValueError(f"{kind}:{value}: a percentile is from 0 to 100")
-    terms = analysis_basis(basis).terms
-    if kind == "coefficient" and not (number.is_integer() and 0 <= number < terms):
-        raise ValueError(f"{kind}:{value}: {basis} has terms 0 to {terms - 1}")
+    if kind == "coefficient":  # a data-driven basis' count is its fit's: checked once fitted (analyse)
+        terms = max(PLANES) if basis in TABLE_FAMILIES else analysis_basis(basis).terms
+        if not (number.is_integer() and 0 <= number < terms):
+            raise ValueError(f"{kind}:{value}: {basis} has terms 0 to {terms - 1}")
     return number
 
 
@@ -89,31 +92,61 @@ def analysis_basis(name):
 
 
 def analyse(stack, maps, threshold=OD_THRESHOLD, basis="hsh3"):
-    """{map name: (H, W) float32 or (H, W, C) array} of an open stack (``fit.stack.open_stack``)."""
-    fitted = analysis_basis(basis)
-    solve = solver(fitted.weights(stack.lights), fitted.name)
+    """{map name: (H, W) float32 or (H, W, C) array} of an open stack (``fit.stack.open_stack``).
+    ValueError for lo-fit of a data-driven basis, or a component it did not keep."""
+    fit = _TermFit(stack, basis, maps)
     peak = decoded_type(stack.bits)[1]
     rows = []
     for _, _, band in bands(stack):
-        rows.append(_band_maps(band, peak, stack, maps, threshold, fitted, solve))
+        rows.append(_band_maps(band, peak, stack, maps, threshold, fit))
     return {m.name: np.concatenate([r[m.name] for r in rows]) for m in maps}
 
 
-def _band_maps(band, peak, stack, maps, threshold, basis, solve):
+class _TermFit:
+    """The basis lo-fit and coefficient:K are taken from: a polynomial fitted per pixel, or a data-driven
+    basis' principal components (``fit.pca``), found in a pass over the stack first."""
+
+    def __init__(self, stack, name, maps):
+        self.projection = self.basis = None
+        if name in TABLE_FAMILIES:
+            if any(m.kind == "lo-fit" for m in maps):
+                raise ValueError(f"lo-fit fits a polynomial basis ({', '.join(BASES)}), not {name}")
+            if any(m.kind == "coefficient" for m in maps):
+                self.projection = data_basis(stack, name)[1]
+                count = len(self.projection.offset)
+                beyond = [m.name for m in maps if m.kind == "coefficient" and m.value >= count]
+                if beyond:
+                    raise ValueError(f"{beyond[0]}: {name} kept {count} components here (0 to {count - 1})")
+            return
+        self.basis = analysis_basis(name)
+        self.solve = solver(self.basis.weights(stack.lights), self.basis.name)
+
+    def planes(self, band, peak):
+        """(h, W, P) the basis' planes of a band."""
+        if self.projection is not None:
+            return project_band(band, peak, self.projection, len(self.projection.offset))[0]
+        return fit_band(band, peak, self.basis, self.solve)[0]
+
+    def term(self, planes, k):
+        """(h, W) term k: a component as it is, a polynomial term's luminance."""
+        return planes[..., k] if self.projection is not None else _term(planes, self.basis, k)
+
+
+def _band_maps(band, peak, stack, maps, threshold, fit):
     """{name: rows of the map} of one band (N, h, W, C) in its native type."""
     kinds = {m.kind for m in maps}
     out = {}
     if kinds & {"median", "mean", "percentile"}:
         values = band.astype(np.float32) / np.float32(peak)
         out.update({m.name: _statistic(values, m) for m in maps if m.kind in ("median", "mean", "percentile")})
-    planes = fit_band(band, peak, basis, solve)[0] if kinds & {"lo-fit", "coefficient"} else None
+    planes = fit.planes(band, peak) if kinds & {"lo-fit", "coefficient"} else None
     if kinds & {*OUTLIER_MAPS, "normals"}:
         normals, albedo = band_surface(band, peak, stack.encoding, stack.lights)
-        fit = relit_luminance(planes, basis, stack.lights, stack.encoding) if "lo-fit" in kinds else None
+        relit = relit_luminance(planes, fit.basis, stack.lights, stack.encoding) if "lo-fit" in kinds else None
         found = {**outlier_maps(band_luminance(band, peak, stack.encoding), stack.lights, normals, albedo,
-                                threshold, fit), "normals": normals}
+                                threshold, relit), "normals": normals}
         out.update({m.name: found[m.kind] for m in maps if m.kind in found})
-    out.update({m.name: _term(planes, basis, int(m.value)) for m in maps if m.kind == "coefficient"})
+    out.update({m.name: fit.term(planes, int(m.value)) for m in maps if m.kind == "coefficient"})
     return {name: np.asarray(v, np.float32) for name, v in out.items()}
 
 

@@ -7,7 +7,6 @@ temporary folder beside the destination and renamed into place at the end,
 so a failed or interrupted build leaves the old face (or nothing) behind.
 """
 
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 import math
 import os
@@ -21,22 +20,23 @@ from threadpoolctl import threadpool_limits
 from ..core.atomic import folder_beside
 from ..core.bases import BASES, TABLE_FAMILIES, GreyBasis, get_basis
 from ..core.errors import InputError
-from ..core.imageio import write_tile
 from ..core.progress import bar, warn
-from ..face.deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, grid, present, revision, tile_box, tile_path
+from ..face.deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, present, revision
 from ..face.manifest import MANIFEST, face_manifest, write_manifest
 from ..face.pyramid import Planes, build_levels, mask_levels
 from ..face.quantise import IDLE_STEPS, choose_ranges, dequantise, image_steps, quantise
-from ..fit.analyse import OD_THRESHOLD, OUTLIER_MAPS
+from ..fit.analyse import OUTLIER_MAPS
 from ..fit.autobasis import BUILD_MARGIN_DB, RBF_BELOW_DB, SLACK_DB, basis_loo_psnr, choose_basis
 from ..fit.mask import auto_mask, file_mask
 from ..fit.pca import data_basis
 from ..fit.solve import LUMA, solver
 from ..fit.stack import open_stack
 from ..formats import is_fitted, open_coefficients
-from .quality import (CHROMA, auto_quality, chooses_quality, layer_tiles, relit_psnr, tile_chroma, tile_format,
+from .layout import face_layers, layer_records, plane_count, stored_images
+from .quality import (CHROMA, auto_quality, chooses_quality, relit_psnr, tile_chroma, tile_format,
                       tile_quality)
 from .sources import FittedSource, StackSource
+from .tiles import write_levels
 
 # Measured (relume bench --only auto): on every stack of the benchmark auto is
 # within 0.02 dB of hsh3 or better (up to +8 dB, choosing rbf) in 0.36-0.81x the bytes.
@@ -238,8 +238,8 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     work = os.path.join(folder, ".work")
     os.makedirs(work)
     basis = source.basis
-    layers = _layers(basis, maps=options.layers, bands=source.grey_bands)
-    planes = Planes(os.path.join(work, "level.f32"), source.height, source.width, _plane_count(layers))
+    layers = face_layers(basis, maps=options.layers, bands=source.grey_bands)
+    planes = Planes(os.path.join(work, "level.f32"), source.height, source.width, plane_count(layers))
     mean, sampled, stride = _fit_pass(source, planes)
     clock.lap("decode, fit, normals")
     mask = given_mask if given_mask is not None else auto_mask(mean)
@@ -247,7 +247,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     normals = [layer["planes"] for key, layer in layers.items() if key.split(":")[-1] == "normals"]
     scale, bias, rms = _ranges(sampled, _stored_pixels(mask, options.tile_size), stride, normals)
     del sampled
-    layers = _layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms), options.layers,
+    layers = face_layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms), options.layers,
                      source.grey_bands)
     clock.lap("mask, quantisation ranges")
     levels = build_levels(planes, work)
@@ -256,7 +256,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
         options = replace(options, jpeg_quality=auto_quality(levels[-1], masks[-1], scale, bias, basis,
                                                               source.lights, choice, options, work))
     clock.lap("pyramid")
-    level_info = _write_levels(folder, levels, masks, layers, scale, bias, options)
+    level_info = write_levels(folder, levels, masks, layers, scale, bias, options)
     clock.lap("quantise, tiles")
     for level in levels:
         level.remove()
@@ -266,7 +266,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     pixel_size = options.pixel_size or source.pixel_size
     if pixel_size:
         info["pixelSizeInMM"] = pixel_size  # Relight's and OpenLIME's field
-    for _, name, _ in _stored_images(layers):
+    for _, name, _ in stored_images(layers):
         with open(os.path.join(folder, f"{name}.dzi"), "w") as f:
             f.write(dzi_xml(source.width, source.height, options.format, options.tile_size, OVERLAP))
     write_manifest(folder, info)
@@ -332,104 +332,10 @@ def _constant_images(basis, theta_max, scale, bias, rms):
     return [f"plane_{j}" for j in idle]
 
 
-def _layers(basis, constant=(), maps=(), bands=()):
-    """Which pyramid images hold which planes, by layer name; ``constant``:
-    relight images left out (their planes are constants); ``maps``: analysis
-    maps, each a grey image of its own (its value in all three planes), after
-    the normals and the albedo; ``bands``: (name, GreyBasis) of the spectral
-    bands, layers ``band:NAME`` after the maps."""
-    first = 3 * basis.images
-    layers = {"relight": {"images": [f"plane_{j}" for j in range(basis.images)], "planes": slice(0, first),
-                          "constant": list(constant)}}
-    for k, name in enumerate(("normals", "albedo", *maps)):
-        layers[name] = {"images": [f"map_{name}" if k > 1 else name], "planes": slice(first + 3 * k, first + 3 * k + 3),
-                        "constant": []}
-    start = first + 6 + 3 * len(maps)
-    for name, grey in bands:
-        parts = [("", [f"{name}_{j}" for j in range(grey.images)]), (":normals", [f"{name}_normals"]),
-                 (":albedo", [f"{name}_albedo"]), *((f":{m}", [f"{name}_map_{m}"]) for m in maps)]
-        for suffix, images in parts:
-            layers[f"band:{name}{suffix}"] = {"images": images, "planes": slice(start, start + 3 * len(images)),
-                                              "constant": [], **({"rule": grey} if not suffix else {})}
-            start += 3 * len(images)
-    return layers
-
-
-def _plane_count(layers):
-    return max(layer["planes"].stop for layer in layers.values())
-
-
-def _stored_images(layers):
-    """(layer name, image name, its first plane) of every image the face stores."""
-    return [(key, name, 3 * j + layer["planes"].start) for key, layer in layers.items()
-            for j, name in enumerate(layer["images"]) if name not in layer["constant"]]
-
-
-def _write_levels(folder, levels, masks, layers, scale, bias, options):
-    """Quantise every level and write its present tiles; returns level records.
-    Each layer's JPEG tiles take its quality and chroma (``layer_tiles``)."""
-    images = [(name, first, *layer_tiles(key, options.jpeg_quality, options.jpeg_chroma))
-              for key, name, first in _stored_images(layers)]
-    for name, *_ in images:
-        for number in range(len(levels)):
-            os.makedirs(os.path.join(folder, f"{name}_files", str(number)))
-    records = []
-    size = options.tile_size
-    jobs = sum(grid(l.width, l.height, size)[1] for l in levels)
-    with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool, bar(total=jobs, desc="tiles") as progress:
-        for number, (level, mask) in enumerate(zip(levels, masks)):
-            have = present(mask, size, OVERLAP)
-            for row in range(have.shape[0]):
-                _write_row(pool, folder, number, level, row, have[row], images, scale, bias, options)
-                progress.update(1)
-            records.append({"level": number, "width": level.width, "height": level.height, "present": have})
-    return records
-
-
-def _write_row(pool, folder, number, level, row, have, images, scale, bias, options):
-    """Quantise and write one row of tiles, a tile per worker; the row's rows
-    are read once and shared (workers only read them)."""
-    size = options.tile_size
-    y0 = max(0, row * size - OVERLAP)
-    rows = level.read(y0, (row + 1) * size + OVERLAP)
-
-    def write(col):
-        x0, _, x1, _ = tile_box(col, row, level.width, level.height, size, OVERLAP)
-        tile = quantise(rows[:, x0:x1], scale, bias)
-        for name, first, quality, full_chroma in images:
-            write_tile(tile_path(folder, name, number, col, row, options.format), tile[..., first : first + 3],
-                       options.format, quality, full_chroma)
-
-    for done in [pool.submit(write, col) for col in np.flatnonzero(have)]:
-        done.result()
-
-
-MAP_ENCODINGS = {
-    "lo": "grey: sum over the lights of the squared residual, linear luminance on a 0-1 scale",
-    "od": f"grey: how many lights depart from the Lambertian value by more than {OD_THRESHOLD} times the albedo",
-}
-
-
 def _manifest(source, mask, given_mask, layers, scale, bias, rms, levels, options, choice):
     basis = source.basis
     nrelight = 3 * basis.images
-    planes = {name: {"images": layer["images"], "scale": scale[layer["planes"]], "bias": bias[layer["planes"]],
-                     "constant": layer["constant"]} for name, layer in layers.items()}
-    planes["normals"]["encoding"] = "unit normal xyz (x right, y up, z toward the camera)"
-    planes["albedo"]["encoding"] = f"rgb reflectance, {source.encoding} like the stack"
-    for name in options.layers:
-        planes[name]["encoding"] = MAP_ENCODINGS[name.split("-")[0]]
-    for name, band, grey, _ in source.band_stacks:
-        planes[f"band:{name}"].update(rule=grey, encoding=f"grey band {name}: {grey.name} terms, one plane each, "
-                                                          f"fitted to its own {band.count} lights")
-        planes[f"band:{name}:normals"]["encoding"] = planes["normals"]["encoding"] + f", from band {name}"
-        planes[f"band:{name}:albedo"]["encoding"] = f"grey reflectance of band {name}, {band.encoding} like its stack"
-        for m in options.layers:
-            planes[f"band:{name}:{m}"]["encoding"] = MAP_ENCODINGS[m.split("-")[0]] + f", of band {name}"
-    if options.format == "jpg":
-        for name, layer in planes.items():
-            quality, full = layer_tiles(name, options.jpeg_quality, options.jpeg_chroma)
-            layer["tiles"] = {"quality": quality, "chroma": "4:4:4" if full else "4:2:0"}
+    planes = layer_records(layers, scale, bias, source, options)
     fit, stack = source.records()
     measured = {
         "mask": {"source": "auto" if given_mask is None else os.path.basename(str(options.mask)),

@@ -8,18 +8,16 @@ Parsing never resolves entities, loads a DTD or touches the network.
 
 import codecs
 from dataclasses import dataclass, field
-import json
 import os
 import re
 import threading
 
 from lxml import etree
 
-from ..core.bases import BASIS_NAMES
 from ..core.errors import InputError
 from ..core.paths import SCHEMA
 from ..face.modes import get_mode, mode_params, parse_params
-from ..formats import is_fitted, open_input
+from .face_source import face_offers, face_size, face_source
 
 XML_LANG = "{http://www.w3.org/XML/1998/namespace}lang"
 # Elements whose children are text per language, and those children's names.
@@ -35,23 +33,6 @@ class Problem:
     line: int
     column: int
     message: str
-
-
-@dataclass
-class FaceSource:
-    """One coin face to put in the site: built from a stack or from a file
-    fitted elsewhere, or a built face."""
-
-    coin: str
-    side: str
-    stack: str = None  # absolute path of a .lp file or a folder with one
-    fitted: str = None  # absolute path of a .rti or .ptm file, or a Relight folder
-    face: str = None  # absolute path of a built face
-    basis: str = None  # None: the default (auto) for a stack
-
-    @property
-    def name(self):
-        return f"{self.coin}-{self.side}"
 
 
 @dataclass
@@ -256,12 +237,12 @@ def _cross_check(root, collection, lines):
             if sides.count(side) > 1:
                 problem(coin, f"coin {coin.get('id')!r} has two {side} faces")
         for face in coin.findall("face"):
-            source = _face_source(coin, face, folder, problem)
+            source = face_source(coin, face, folder, problem)
             if source:
                 collection.faces.append(source)
-                size = _face_size(source, face, problem)
+                size = face_size(source, face, problem)
                 for hotspot in face.findall("hotspot"):
-                    _check_hotspot(hotspot, size, problem)
+                    _check_hotspot(hotspot, size, face_offers(source), problem)
                 _count_hotspots(face, collection, lines)
     return problems
 
@@ -294,54 +275,6 @@ def _relative_file(element, attribute, folder, problem):
         problem(element, f"{attribute}={value!r}: no such file", attribute)
         return None
     return os.path.relpath(full, os.path.realpath(folder))
-
-
-SOURCES = ("stack", "fitted", "face")
-
-
-def _face_source(coin, face, folder, problem):
-    source = face.find("source")
-    given = [k for k in SOURCES if source.get(k)]
-    if len(given) != 1:
-        problem(source, "a source names exactly one of stack=, fitted= or face=")
-        return None
-    kind = given[0]
-    path = os.path.normpath(os.path.join(folder, source.get(kind)))
-    basis = source.get("basis")
-    if basis is not None and kind != "stack":
-        problem(source, f"basis= is for stacks: a {kind} source keeps the basis it was fitted with", "basis")
-        return None
-    if basis is not None and basis not in BASIS_NAMES:
-        problem(source, f"unknown basis {basis!r} (known: {', '.join(BASIS_NAMES)})", "basis")
-        return None
-    if kind != "face" and not (os.path.isfile(path) or os.path.isdir(path)):
-        problem(source, f"{kind}={source.get(kind)!r}: no such file or folder", kind)
-        return None
-    if kind == "fitted" and not is_fitted(path):
-        problem(source, f"fitted={source.get(kind)!r}: not a .rti or .ptm file or a Relight folder", kind)
-        return None
-    if kind == "face" and not os.path.isfile(os.path.join(path, "info.json")):
-        problem(source, f"face={source.get(kind)!r}: not a built face (no info.json)", kind)
-        return None
-    return FaceSource(coin.get("id"), face.get("side"), basis=basis, **{kind: path})
-
-
-def _face_size(source, face, problem):
-    """(width, height) of a face's images, or None (with a problem) if unreadable."""
-
-    element = face.find("source")
-    try:
-        if source.face:
-            with open(os.path.join(source.face, "info.json"), encoding="utf-8") as f:
-                info = json.load(f)
-            return int(info["width"]), int(info["height"])
-        found = open_input(source.fitted or source.stack)
-        return found.width, found.height
-    except InputError as e:
-        problem(element, f"{e}")
-    except (OSError, ValueError, KeyError) as e:
-        problem(element, f"cannot read the face ({e})")
-    return None
 
 
 # Past this many, rings cover a coin and visitors no longer find the stories.
@@ -381,7 +314,7 @@ def _check_svg(element, attribute, path, problem):
                          "the kiosk shows no script: save the SVG without it", attribute)
 
 
-def _check_hotspot(hotspot, size, problem):
+def _check_hotspot(hotspot, size, offers, problem):
     region = hotspot[0]
     name = hotspot.get("id")
     if region.tag == "circle":
@@ -407,6 +340,23 @@ def _check_hotspot(hotspot, size, problem):
             problem(show, f"hotspot {name!r}: the view's center lies outside its face", "center")
     if show.get("params"):
         _check_show_params(show, name, problem)
+    _check_show_layers(show, name, offers, problem)
+
+
+def _check_show_layers(show, name, offers, problem):
+    """A show's map and band are the face's ((maps, bands) it ``offers``); a map is drawn by mode="map"."""
+    maps, bands = offers
+    layer, band = show.get("layer"), show.get("band")
+    if layer and show.get("mode") != "map":
+        problem(show, f'hotspot {name!r}: layer= names the map that mode="map" draws', "layer")
+    elif show.get("mode") == "map" and not layer:
+        problem(show, f'hotspot {name!r}: mode="map" needs layer=, the map to draw', "mode")
+    elif layer and layer not in maps:
+        have = f"maps: {', '.join(maps)}" if maps else "no maps: layers= on its source"
+        problem(show, f"hotspot {name!r}: the face has no map {layer!r} ({have})", "layer")
+    if band and band not in bands:
+        have = f"bands: {', '.join(bands)}" if bands else "no bands: a <band> in its source"
+        problem(show, f"hotspot {name!r}: the face has no band {band!r} ({have})", "band")
 
 
 def _check_show_params(show, name, problem):

@@ -79,21 +79,26 @@ def _copy_content(collection, folder):
 
 
 def fingerprint(source):
-    """A digest of what a face is built from: the builder, the basis, and
-    every input file's path, size and time. Only the digest is written into
+    """A digest of what a face is built from: the builder, the basis, the layers, bands and pixel size,
+    and every input file's path, size and time. Only the digest is written into
     the published face, so the site shows nothing of the curator's folders."""
     if source.face:
         files = [os.path.join(source.face, "info.json")]
     elif source.fitted:
         files = _fitted_files(source.fitted)
     else:
-        lp, paths = stack_files(source.stack)  # names only: read_collection has checked the images
-        files = [lp.path, *paths]
+        files = [f for stack in (source.stack, *(path for _, path in source.bands)) for f in _stack_files(stack)]
     stats = [(os.path.abspath(f), os.stat(f)) for f in files]
     inputs = {"builder": __version__, "basis": source.basis, "stack": source.stack, "fitted": source.fitted,
-              "face": source.face, "files": [[path, st.st_size, st.st_mtime_ns] for path, st in stats]}
+              "face": source.face, "layers": list(source.layers), "bands": [list(b) for b in source.bands],
+              "pixel_size": source.pixel_size, "files": [[path, st.st_size, st.st_mtime_ns] for path, st in stats]}
     digest = hashlib.sha256(json.dumps(inputs, sort_keys=True).encode("utf-8")).hexdigest()
     return {"builder": __version__, "inputs": digest}
+
+
+def _stack_files(stack):
+    lp, paths = stack_files(stack)  # names only: read_collection has checked the images
+    return [lp.path, *paths]
 
 
 def _fitted_files(path):
@@ -120,7 +125,8 @@ def _make_face(source, stamp, target):
     if source.face:
         shutil.copytree(source.face, target, copy_function=_link_or_copy)
     else:
-        build(source.stack or source.fitted, target, Options(basis=source.basis))
+        build(source.stack or source.fitted, target, Options(basis=source.basis, layers=source.layers,
+                                                             bands=source.bands, pixel_size=source.pixel_size))
     with open(os.path.join(target, STAMP), "w", encoding="utf-8") as f:
         json.dump(stamp, f, indent=1)
 
