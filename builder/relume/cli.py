@@ -69,6 +69,16 @@ def _say(message):
     print(line if len(line) <= MAX_LINE else f"{line[:half]} ... {line[-half:]}", file=sys.stderr)
 
 
+def _positive(text):
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"a whole number of at least 1, not {text!r}")
+    return value
+
+
 def _put_back(args):
     """A face or site that a killed swap left hidden is put back before the command reads it."""
     from .core.atomic import recover
@@ -248,6 +258,9 @@ def _parser():
     t = sub.add_parser("site", help="validate a collection, build its faces and write the static site")
     t.add_argument("content")
     t.add_argument("--out", required=True)
+    t.add_argument("--jobs", type=_positive, metavar="N", help="faces built at once (default: one per core)")
+    t.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="build the faces on a Dask cluster's workers (they must see the same paths)")
     t.set_defaults(run=commands.site)
 
     ed = sub.add_parser("edit", help="the curator's visual editor of a collection XML, on 127.0.0.1")

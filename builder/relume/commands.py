@@ -248,7 +248,7 @@ def validate(args):
 def site(args):
     from .site.site import build_site
 
-    summary = build_site(args.content, args.out)
+    summary = build_site(args.content, args.out, jobs=args.jobs, scheduler=args.scheduler)
     print(f"{args.out}: {summary}")
 
 

@@ -4,7 +4,7 @@
 import { spawn, spawnSync } from 'node:child_process';
 import { after, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, rmSync, unlinkSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, unlinkSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 
@@ -131,24 +131,49 @@ export async function renderPsnr(page, light, mode, target, params = {}, extra =
   const given = Object.entries(params).flatMap(([key, value]) => ['--param', `${key}=${value}`]);
   relume('render', target.face, '--light', ...light, '--mode', mode, ...given, ...extra, ...(band ? ['--band', band] : []),
     '-o', reference);
-  const ours = await canvasPixels(page);
-  const theirs = await page.evaluate(async (url) => {
-    const bitmap = await createImageBitmap(await (await fetch(url)).blob(),
-      { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
-    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-    const context = canvas.getContext('2d');
-    context.drawImage(bitmap, 0, 0);
-    return Array.from(context.getImageData(0, 0, bitmap.width, bitmap.height).data);
-  }, `${target.server.url}face/${reference.split('/').pop()}`);
-  unlinkSync(reference);
-  let sum = 0;
-  let count = 0;
-  for (let i = 0; i < theirs.length; i += 4) {
-    if (theirs[i + 3] !== 255) continue;
-    assert.equal(ours.data[i + 3], 255, `pixel ${i / 4} covered by the face but not drawn`);
-    for (let c = 0; c < 3; c++) sum += (ours.data[i + c] - theirs[i + c]) ** 2;
-    count += 3;
+  try {
+    const result = await pagePsnr(page, reference, true);
+    assert.equal(result.uncovered, -1, `pixel ${result.uncovered} covered by the face but not drawn`);
+    return result;
+  } finally {
+    unlinkSync(reference);
   }
-  const mse = sum / count;
-  return { psnr: mse === 0 ? Infinity : 10 * Math.log10((255 * 255) / mse), pixels: count / 3 };
+}
+
+/**
+ * PSNR (dB) of the canvas against the PNG at `png`, computed in the page (millions of samples never
+ * cross to node): over the pixels the PNG covers (alpha 255) when `covered`, else over every pixel.
+ * Returns {psnr, pixels, uncovered: the first covered pixel the canvas left undrawn, or -1}.
+ */
+export async function pagePsnr(page, png, covered) {
+  const result = await page.evaluate(async ({ base64, covered }) => {
+    const canvas = document.querySelector('canvas');
+    const gl = canvas.getContext('webgl2');
+    const { width, height } = canvas;
+    const ours = new Uint8Array(width * height * 4);
+    gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, ours);
+    const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
+    const bitmap = await createImageBitmap(new Blob([bytes]), { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
+    if (bitmap.width !== width || bitmap.height !== height) return { size: `${bitmap.width}x${bitmap.height} against ${width}x${height}` };
+    const drawn = new OffscreenCanvas(width, height).getContext('2d');
+    drawn.drawImage(bitmap, 0, 0);
+    const theirs = drawn.getImageData(0, 0, width, height).data;
+    let sum = 0;
+    let count = 0;
+    let uncovered = -1;
+    for (let y = 0; y < height; y++) {
+      for (let x = 0; x < width; x++) {
+        const i = (y * width + x) * 4;
+        const j = ((height - 1 - y) * width + x) * 4; // readPixels is bottom-up
+        if (covered && theirs[i + 3] !== 255) continue;
+        if (covered && ours[j + 3] !== 255 && uncovered < 0) uncovered = i / 4;
+        for (let c = 0; c < 3; c++) sum += (ours[j + c] - theirs[i + c]) ** 2;
+        count += 3;
+      }
+    }
+    const mse = sum / count;
+    return { psnr: mse === 0 ? Infinity : 10 * Math.log10((255 * 255) / mse), pixels: count / 3, uncovered };
+  }, { base64: readFileSync(png).toString('base64'), covered });
+  assert.equal(result.size, undefined, `canvas and ${png} differ in size`);
+  return result;
 }

@@ -7,10 +7,10 @@
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { existsSync, readFileSync, rmSync, statSync } from 'node:fs';
+import { existsSync, rmSync, statSync } from 'node:fs';
 import { join } from 'node:path';
 
-import { PYTHON, ROOT, canvasPixels, launch, openFacePage, relume, serve, tempDir } from './harness.mjs';
+import { PYTHON, ROOT, launch, openFacePage, pagePsnr, relume, serve, tempDir } from './harness.mjs';
 
 const HSH = join(ROOT, '../shared/data/openlime-hsh-sample');
 const BLN = join(ROOT, '../shared/data/openlime-bln-sample');
@@ -64,18 +64,7 @@ async function drawsAsRendered(t, page, face, name) {
 
 /** PSNR (dB) of the canvas against a PNG `relume render` wrote, over every pixel. */
 async function psnrAgainst(page, png) {
-  const ours = await canvasPixels(page);
-  const theirs = await page.evaluate(async (bytes) => {
-    const bitmap = await createImageBitmap(new Blob([new Uint8Array(bytes)]), { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
-    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-    canvas.getContext('2d').drawImage(bitmap, 0, 0);
-    return Array.from(canvas.getContext('2d').getImageData(0, 0, bitmap.width, bitmap.height).data);
-  }, Array.from(readFileSync(png)));
-  assert.equal(theirs.length, ours.data.length, 'canvas and render differ in size');
-  let sum = 0;
-  for (let i = 0; i < theirs.length; i += 4) for (let c = 0; c < 3; c++) sum += (ours.data[i + c] - theirs[i + c]) ** 2;
-  const mse = sum / ((theirs.length / 4) * 3);
-  return mse === 0 ? Infinity : 10 * Math.log10((255 * 255) / mse);
+  return (await pagePsnr(page, png, false)).psnr;
 }
 
 test('the Relight/OpenLIME sample opens and draws what relume render draws', { skip }, async (t) => {

@@ -3,7 +3,7 @@
 Prints Markdown tables (and returns them), one per section of ``SECTIONS``,
 in its order; ``relume bench --only NAME`` runs the named ones. Each section
 is a ``Section`` (name, function of a ``Context``, one line about it)
-defined beside its code: ``accuracy``, ``bases``, ``storage``, ``normals``, ``speed``, ``memory`` and
+defined beside its code: ``accuracy``, ``bases``, ``storage``, ``normals``, ``speed``, ``collection``, ``memory`` and
 ``sizes``, ``reference``, ``auto`` and ``tiles``, ``mask`` and ``planes``
 (in ``savings``), ``prepare``, ``files``, ``serve`` and ``outliers``. What they share is
 in ``common`` (tables, stacks, held-out lights, decode-only timing, plots)
@@ -15,10 +15,10 @@ Production code never imports this package.
 import os
 import time
 
-from . import accuracy, auto, bases, files, memory, normals, outliers, prepare, reference, savings, serve, speed, storage
+from . import accuracy, auto, bases, collection, files, memory, normals, outliers, prepare, reference, savings, serve, speed, storage
 from .common import Context, default_data, workdir, write_plots
 
-SECTIONS = (accuracy.ACCURACY, bases.BASES_SECTION, storage.STORAGE, normals.NORMALS, speed.SPEED, memory.MEMORY, memory.SIZES, reference.REFERENCE,
+SECTIONS = (accuracy.ACCURACY, bases.BASES_SECTION, storage.STORAGE, normals.NORMALS, speed.SPEED, collection.COLLECTION, memory.MEMORY, memory.SIZES, reference.REFERENCE,
             auto.AUTO, savings.MASK, savings.PLANES, prepare.PREPARE, auto.TILES, files.FILES, serve.SERVE,
             outliers.OUTLIERS)
 NAMES = tuple(s.name for s in SECTIONS)

@@ -16,6 +16,9 @@ class ReportedError(Exception):
         where = self.path if line is None else f"{self.path}:{line}"
         super().__init__(f"{where}: {message}")
 
+    def __reduce__(self):  # raised in a worker process or on a cluster, it must cross back whole
+        return type(self), (self.path, self.message, self.line)
+
 
 class InputError(ReportedError):
     """Bad input: a missing or corrupt file, a wrong value, a bad option."""

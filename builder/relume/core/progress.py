@@ -7,11 +7,19 @@ import sys
 
 from tqdm import tqdm
 
+_SILENT = False  # a worker's bars would fight the one bar of the process it works for
 
-def bar(iterable=None, total=None, desc=None):
+
+def bar(iterable=None, total=None, desc=None, unit=""):
     """A tqdm bar on stderr, disabled unless stderr is a terminal."""
-    return tqdm(iterable, total=total, desc=desc, unit="", leave=False, file=sys.stderr,
-                disable=not sys.stderr.isatty(), dynamic_ncols=True)
+    return tqdm(iterable, total=total, desc=desc, unit=unit, leave=False, file=sys.stderr,
+                disable=_SILENT or not sys.stderr.isatty(), dynamic_ncols=True)
+
+
+def silence_bars():
+    """No bars in this process from now on (a worker process's initializer)."""
+    global _SILENT
+    _SILENT = True
 
 
 def warn(message):

@@ -1,0 +1,74 @@
+"""Where a site's face builds run: in this process, in worker processes on this machine, or on a
+Dask cluster (``dask scheduler`` and ``dask worker``, which read the stacks and write the store
+through paths they share with this machine). Each runner yields the faces' names as they finish.
+A failed build stops the others; faces that finished stay in the store for the next build.
+"""
+
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
+import multiprocessing
+
+from ..core import progress
+from ..core.errors import InputError, ReportedError
+from .faces import make_face
+
+
+class WorkerLost(ReportedError):
+    """A worker died (killed, out of memory) and its face was not rebuilt."""
+
+
+def run_faces(tasks, jobs=1, scheduler=None):
+    """Yield the name of each face of ``tasks`` ([(FaceSource, stamp, store)]) as it finishes."""
+    if scheduler:
+        yield from _on_cluster(tasks, scheduler)
+    elif jobs <= 1 or len(tasks) <= 1:
+        for task in tasks:
+            yield make_face(*task)
+    else:
+        yield from _in_processes(tasks, jobs)
+
+
+def _in_processes(tasks, jobs):
+    # forkserver: the caller may hold threads (the editor's server), which fork would copy half-held
+    context = multiprocessing.get_context("forkserver")
+    pool = ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context,
+                               initializer=progress.silence_bars)
+    running = {pool.submit(make_face, *task): task[0].name for task in tasks}
+    try:
+        for done in as_completed(running):
+            try:
+                yield done.result()
+            except BrokenProcessPool:
+                raise WorkerLost(running[done], "a worker process died building this face (killed, or out of "
+                                                "memory); the faces that finished are kept: build the site "
+                                                "again to go on") from None
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _on_cluster(tasks, address):
+    try:
+        from distributed import Client, as_completed as finished
+        from distributed.scheduler import KilledWorker
+    except ImportError:
+        raise InputError(address, "--scheduler needs Dask: pip install 'relume[cluster]'") from None
+    try:
+        client = Client(address, timeout="15s")
+    except (OSError, TimeoutError, ValueError) as e:
+        raise InputError(address, f"no Dask scheduler answers there ({e})") from None
+    with client:
+        names = {}
+        for task in tasks:  # a dead worker's face is run again elsewhere (the scheduler's allowed-failures)
+            names[client.submit(make_face, *task, pure=False)] = task[0].name
+        try:
+            for done in finished(names):
+                try:
+                    yield done.result()
+                except KilledWorker:
+                    raise WorkerLost(names[done], "every Dask worker that built this face died; the faces that "
+                                                  "finished are kept: build the site again to go on") from None
+                except ModuleNotFoundError as e:
+                    raise InputError(address, f"the Dask workers cannot import {e.name}: start them from "
+                                              "Relume's environment (pip install 'relume[cluster]')") from None
+        finally:
+            client.cancel(list(names))
