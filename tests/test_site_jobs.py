@@ -50,10 +50,24 @@ def finished_faces(store):
         else []
 
 
-def test_a_site_build_killed_half_way_redoes_only_the_unfinished_faces(collection_source, one_job, tmp_path):
+def holders(store):
+    """Processes that hold a file or folder in the store open (a face build under way)."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            paths = [os.readlink(f"/proc/{pid}/fd/{fd}") for fd in os.listdir(f"/proc/{pid}/fd")]
+        except OSError:
+            continue
+        if any(p.startswith(store) for p in paths):
+            found.append(int(pid))
+    return found
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_a_site_build_killed_half_way_redoes_only_the_unfinished_faces(collection_source, one_job, tmp_path, jobs):
     out = tmp_path / "site"
     build = subprocess.Popen([sys.executable, "-m", "relume", "site", collection_source, "--out", str(out),
-                              "--jobs", "1"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                              "--jobs", jobs], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
     while not finished_faces(store_of(out)) and build.poll() is None and time.monotonic() < deadline:
         time.sleep(0.01)
@@ -62,6 +76,10 @@ def test_a_site_build_killed_half_way_redoes_only_the_unfinished_faces(collectio
     done = finished_faces(store_of(out))
     assert 1 <= len(done) < 3, done
     assert not out.exists()  # no site, and so no half-written face in one
+    deadline = time.monotonic() + 10
+    while holders(store_of(out)) and time.monotonic() < deadline:  # the workers die with the build
+        time.sleep(0.05)
+    assert holders(store_of(out)) == []
     again = relume("site", collection_source, "--out", out)
     assert again.returncode == 0, again.stderr
     assert f"({3 - len(done)} built, 0 reused, {len(done)} resumed)" in again.stdout, again.stdout

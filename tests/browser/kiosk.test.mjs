@@ -56,10 +56,13 @@ test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> l
   assert.equal(await page.locator('.story img[alt="A drawing."]').count(), 1);
   await page.waitForFunction(() => document.querySelector('.story img[alt="A drawing."]').naturalWidth > 0);
   await page.getByRole('button', { name: 'Show me' }).tap();
-  await page.waitForTimeout(1600);
-  const { light, view } = await page.evaluate(() => ({ light: window.relume.viewer.light, view: window.relume.viewer.view }));
   const n = Math.hypot(-0.6, 0.3, 0.742);
-  [-0.6 / n, 0.3 / n, 0.742 / n].forEach((v, i) => assert.ok(Math.abs(light[i] - v) < 1e-6, `light ${light}`));
+  const target = [-0.6 / n, 0.3 / n, 0.742 / n];
+  // the move takes about a second; a loaded machine draws fewer of its frames, never a different end
+  await page.waitForFunction((t) => window.relume.viewer.light.every((v, i) => Math.abs(v - t[i]) < 1e-6)
+    && Math.abs(window.relume.viewer.view.rotation - 30) < 1e-6, target, { timeout: 10000 }).catch(() => {});
+  const { light, view } = await page.evaluate(() => ({ light: window.relume.viewer.light, view: window.relume.viewer.view }));
+  target.forEach((v, i) => assert.ok(Math.abs(light[i] - v) < 1e-6, `light ${light}`));
   assert.ok(Math.abs(view.zoom - 2) < 1e-6 && Math.abs(view.rotation - 30) < 1e-6, JSON.stringify(view));
   assert.ok(Math.abs(view.center[0] - 64) < 1e-6 && Math.abs(view.center[1] - 64) < 1e-6);
   await page.getByRole('button', { name: 'Close' }).tap();

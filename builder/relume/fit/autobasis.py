@@ -62,18 +62,29 @@ def choose_basis(stack, target_db=None, mask=None, candidates=CANDIDATES):
     return next(n for n in candidates if scores[n] >= best - SLACK_DB), scores, sample
 
 
-def basis_loo_psnr(stack, basis, mask=None):
-    """Leave-one-out PSNR (dB) of one basis on the object, over the stack's sample."""
-    samples, stride = sample_stack(stack)
-    return round(loo_psnr(samples[:, sample_mask(samples, mask, stride)], basis, stack.lights), 2)
+def basis_loo_psnr(samples, stride, basis, lights, mask=None):
+    """Leave-one-out PSNR (dB) of one basis on the object, over a stack's sample (``sample_stack``)."""
+    return round(loo_psnr(samples[:, sample_mask(samples, mask, stride)], basis, lights), 2)
 
 
 def sample_stack(stack):
     """(N, h, w, C) float64 samples in [0, 1] on a regular grid of about SAMPLE pixels, and its stride."""
-    stride = max(1, math.ceil(math.sqrt(stack.width * stack.height / SAMPLE)))
+    stride = sample_stride(stack)
     peak = decoded_type(stack.bits)[1]
-    rows = [band[:, (-y0) % stride :: stride, ::stride] / peak for y0, _, band in bands(stack)]
-    return np.concatenate(rows, axis=1).astype(np.float64), stride
+    return joined_sample([sampled_rows(band, y0, stride, peak) for y0, _, band in bands(stack)]), stride
+
+
+def sample_stride(stack):
+    return max(1, math.ceil(math.sqrt(stack.width * stack.height / SAMPLE)))
+
+
+def sampled_rows(band, y0, stride, peak):
+    """The grid's pixels of one band (rows y0...), on a 0-1 scale: a new array."""
+    return band[:, (-y0) % stride :: stride, ::stride] / peak
+
+
+def joined_sample(rows):
+    return np.concatenate(rows, axis=1).astype(np.float64)
 
 
 def sample_mask(samples, mask, stride):

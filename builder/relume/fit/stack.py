@@ -7,16 +7,16 @@ once: ``bands`` yields a few rows of every image at a time, so memory depends
 on the band height, not on the number or size of the images.
 """
 
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 import os
 
 import numpy as np
 from ..core.encoding import detect
 from ..core.errors import InputError
-from ..core.imageio import RowReader, decoded_type, image_info, read_image
+from ..core.imageio import decoded_type, image_info, read_image
 from ..core.lights import read_lp
 from ..core.progress import warn
+from .band_reader import BandReader
 
 BAND_BYTES = 48 * 2**20  # one band of the whole stack as float32: small enough to stay near the cache
 
@@ -133,37 +133,27 @@ def band_rows(stack, budget=BAND_BYTES):
     return int(max(1, min(stack.height, budget // row)))
 
 
-def bands(stack, rows=None):
+def bands(stack, rows=None, shared=False):
     """Yield ``(y0, y1, band)`` over the stack, top to bottom.
 
     band: (N, y1 - y0, width, channels) in the stack's native type (see
     ``imageio.decoded_type``); float samples that are not finite stop the build or
-    are set to 0 (``stack.non_finite``). A reader thread decodes the next
-    band while the caller works on this one.
+    are set to 0 (``stack.non_finite``). A child process decodes the next
+    band while the caller works on this one (``band_reader``). With ``shared``
+    the band is the reader's own buffer, valid until the next one is asked for
+    (no copy); else the caller's to keep.
     """
     rows = rows or band_rows(stack)
     dtype = decoded_type(stack.bits)[0]
     spans = [(y0, min(stack.height, y0 + rows)) for y0 in range(0, stack.height, rows)]
-    inputs = [RowReader(p) for p in stack.paths]
-
-    def read(span):
-        y0, y1 = span
-        band = np.empty((stack.count, y1 - y0, stack.width, stack.channels), dtype)
-        for i, inp in enumerate(inputs):
-            band[i] = _finite_rows(stack, inp.path, inp.rows(y0, y1, stack.channels, dtype))
-        return band
-
-    try:
-        with ThreadPoolExecutor(max_workers=1) as reader:
-            pending = reader.submit(read, spans[0])
-            for k, (y0, y1) in enumerate(spans):
-                band = pending.result()
-                if k + 1 < len(spans):
-                    pending = reader.submit(read, spans[k + 1])
-                yield y0, y1, band
-    finally:
-        for inp in inputs:
-            inp.close()
+    with BandReader(stack.paths, stack.width, stack.channels, dtype, spans) as reader:
+        for k, (y0, y1) in enumerate(spans):
+            band = reader.band(k)
+            band = band if shared else band.copy()
+            if band.dtype.kind == "f":
+                for i, path in enumerate(stack.paths):
+                    band[i] = _finite_rows(stack, path, band[i])
+            yield y0, y1, band
 
 
 def _finite_rows(stack, path, pixels):

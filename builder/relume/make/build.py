@@ -100,7 +100,8 @@ def build(source, out, options=Options(), timings=None):
     options = _resolved(options, basis)
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
-    source = StackSource(stack, basis, solve, options.band_rows, options.layers, _band_fits(bands, basis))
+    source = StackSource(stack, basis, solve, options.band_rows, options.layers, _band_fits(bands, basis),
+                         sample=choice is not None and set(choice) == {"requested"})
     return _build_with(source, out, given_mask, options, timings, choice)
 
 
@@ -182,14 +183,19 @@ def _fitted_rule(stack, given_mask, options):
         return basis, projection, {**(choice or {}), **record}
     basis = get_basis(name)
     if choice is None and options.jpeg_quality is None and tile_format(basis, options.format) == "jpg":
-        choice = _quality_choice(stack, basis, given_mask)
+        # a named polynomial basis with no quality given: its leave-one-out error, from which the build
+        # chooses the coarsest tiles that keep it, comes from a sample the fit's own pass takes (_loo_choice)
+        choice = {"requested": basis.name}
     return basis, solver(basis.weights(stack.lights), basis.name), choice
 
 
-def _quality_choice(stack, basis, given_mask):
-    """For a named polynomial basis with no quality given: its leave-one-out
-    error, from which the build chooses the coarsest tiles that keep it."""
-    return {"requested": basis.name, "loo_psnr": {basis.name: basis_loo_psnr(stack, basis, given_mask)}}
+def _loo_choice(choice, source, given_mask):
+    """``choice`` with the basis' leave-one-out error, where a named polynomial basis waits for it."""
+    if choice is None or set(choice) != {"requested"} or source.sample is None:
+        return choice
+    samples, stride = source.sample
+    return {**choice, "loo_psnr": {source.basis.name: basis_loo_psnr(samples, stride, source.basis, source.lights,
+                                                                      given_mask)}}
 
 
 def _auto_choice(stack, given_mask, options):
@@ -241,6 +247,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     layers = face_layers(basis, maps=options.layers, bands=source.grey_bands)
     planes = Planes(os.path.join(work, "level.f32"), source.height, source.width, plane_count(layers))
     mean, sampled, stride = _fit_pass(source, planes)
+    choice = _loo_choice(choice, source, given_mask)
     clock.lap("decode, fit, normals")
     mask = given_mask if given_mask is not None else auto_mask(mean)
     del mean

@@ -21,6 +21,7 @@ from ..core.lights import VIRTUAL_LIGHTS, light_directions
 from ..core.scratch import Scratch
 from ..face.coefficients import BAND_ROWS
 from ..fit.analyse import band_luminance, outlier_maps, relit_luminance
+from ..fit.autobasis import joined_sample, sample_stride, sampled_rows
 from ..fit.derive import band_surface, colour_albedo
 from ..fit.pca import Projection, project_band
 from ..fit.solve import LUMA, fit_band
@@ -28,20 +29,22 @@ from ..fit.stack import band_rows, bands
 
 
 class StackSource:
-    """A stack's planes, fitted in two stages that run on both cores: a
-    worker thread converts the samples to float and fits them (BLAS), while
-    the calling thread ranks the bytes for the normals."""
+    """A stack's planes, on both cores: while a child process decodes the next band
+    (``fit.band_reader``), a worker thread fits this one (BLAS) and then runs the
+    photometric stereo of its lower third, the calling thread that of the rest."""
 
     pixel_size = None  # a stack does not say; relume build --pixel-size does
 
-    def __init__(self, stack, basis, solve, rows=None, maps=(), band_stacks=()):
+    def __init__(self, stack, basis, solve, rows=None, maps=(), band_stacks=(), sample=False):
         self.stack, self.basis, self.solve, self.maps = stack, basis, solve, tuple(maps)
         self.band_stacks = list(band_stacks)  # [(name, Stack, GreyBasis, solve)]: spectral bands
         self.width, self.height, self.lights = stack.width, stack.height, stack.lights
         self.encoding, self.theta_max = stack.encoding, THETA_MAX
         self.rows = rows or band_rows(stack)
         self.peak = decoded_type(stack.bits)[1]
-        self.scratch = Scratch()  # the calling thread's
+        self.scratch, self.worker_scratch = Scratch(), Scratch()  # the calling thread's, the worker's
+        self.sample = None  # with ``sample``: (samples, stride), autobasis.sample_stack's, taken on the way
+        self._sampling = sample
 
     @property
     def band_count(self):
@@ -56,25 +59,41 @@ class StackSource:
 
         The rows are a buffer reused by the next band: copy what you keep.
         """
+        stride, sampled = sample_stride(self.stack), []
         with ThreadPoolExecutor(max_workers=1) as pool:
-            spectral = [bands(stack, self.rows) for _, stack, _, _ in self.band_stacks]
-            for (y0, y1, band), *others in zip(bands(self.stack, self.rows), *spectral):
+            spectral = [bands(stack, self.rows, shared=True) for _, stack, _, _ in self.band_stacks]
+            for (y0, y1, band), *others in zip(bands(self.stack, self.rows, shared=True), *spectral):
+                if self._sampling:
+                    sampled.append(sampled_rows(band, y0, stride, self.peak))
                 rows, colour = self._fit(pool, band)
                 self._fit_spectral(rows, [b for _, _, b in others])
                 yield y0, y1, rows, colour
+        if self._sampling:
+            self.sample = joined_sample(sampled), stride
 
     def _fit(self, pool, band):
         n, h, w, _ = band.shape
         first = 3 * self.basis.images
         spectral = sum(band_planes(grey, self.maps) for _, grey in self.grey_bands)
         rows = self.scratch.get("planes", (h, w, first + 6 + 3 * len(self.maps) + spectral), np.float32)
-        if isinstance(self.solve, Projection):
-            fitted = pool.submit(lambda: project_band(band, self.peak, self.solve, first, out=rows)[1])
-        else:
-            fitted = pool.submit(lambda: fit_band(band, self.peak, self.basis, self.solve, out=rows)[1])
-        normal, albedo_y = band_surface(band, self.peak, self.encoding, self.lights, self.scratch)
+        # the worker fits, then runs the photometric stereo of the band's lower third: the two threads then take
+        # about as long (measured: the fit costs about half what the stereo of the same rows does)
+        split = h - h // 3
+
+        def fit_then_lower_third():
+            if isinstance(self.solve, Projection):
+                colour = project_band(band, self.peak, self.solve, first, out=rows)[1]
+            else:
+                colour = fit_band(band, self.peak, self.basis, self.solve, out=rows)[1]
+            if split == h:
+                return colour, None
+            return colour, band_surface(band[:, split:], self.peak, self.encoding, self.lights, self.worker_scratch)
+
+        fitted = pool.submit(fit_then_lower_third)
+        upper = band_surface(band[:, :split], self.peak, self.encoding, self.lights, self.scratch)
+        colour, lower = fitted.result()
+        normal, albedo_y = upper if lower is None else (np.concatenate([u, l]) for u, l in zip(upper, lower))
         rows[..., first : first + 3] = normal
-        colour = fitted.result()
         rows[..., first + 3 : first + 6] = colour_albedo(albedo_y, colour, self.encoding)
         self._put_maps(rows[..., first + 6 :], band, self.peak, self.stack, self.basis, rows[..., :first], normal,
                        albedo_y)
@@ -125,6 +144,7 @@ class FittedSource:
 
     encoding = "srgb"  # fitted values are what a viewer displays
     band_stacks = grey_bands = ()  # spectral bands need photographs
+    sample = None  # its error is the file's: nothing to leave out
 
     def __init__(self, coefficients):
         self.coefficients = coefficients

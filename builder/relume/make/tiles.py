@@ -25,19 +25,32 @@ def write_levels(folder, levels, masks, layers, scale, bias, options):
     records = []
     size = options.tile_size
     jobs = sum(grid(l.width, l.height, size)[1] for l in levels)
+    pending = []  # (row's progress tick, its tiles' futures), oldest first
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool, bar(total=jobs, desc="tiles") as progress:
         for number, (level, mask) in enumerate(zip(levels, masks)):
             have = present(mask, size, OVERLAP)
             for row in range(have.shape[0]):
-                _write_row(pool, folder, number, level, row, have[row], images, scale, bias, options)
-                progress.update(1)
+                pending.append(_write_row(pool, folder, number, level, row, have[row], images, scale, bias, options))
+                while len(pending) > ROWS_AHEAD:  # the workers encode while the next rows are read
+                    _finish(pending.pop(0), progress)
             records.append({"level": number, "width": level.width, "height": level.height, "present": have})
+        for row in pending:
+            _finish(row, progress)
     return records
 
 
+ROWS_AHEAD = 2  # rows of tiles read ahead of the encoders: enough to keep both cores busy, few in memory
+
+
+def _finish(futures, progress):
+    for done in futures:
+        done.result()
+    progress.update(1)
+
+
 def _write_row(pool, folder, number, level, row, have, images, scale, bias, options):
-    """Quantise and write one row of tiles, a tile per worker; the row's rows
-    are read once and shared (workers only read them)."""
+    """Submit the quantising and writing of one row of tiles, a tile per job; returns the futures.
+    The row's rows are read once and shared (the jobs only read them)."""
     size = options.tile_size
     y0 = max(0, row * size - OVERLAP)
     rows = level.read(y0, (row + 1) * size + OVERLAP)
@@ -49,5 +62,4 @@ def _write_row(pool, folder, number, level, row, have, images, scale, bias, opti
             write_tile(tile_path(folder, name, number, col, row, options.format), tile[..., first : first + 3],
                        options.format, quality, full_chroma)
 
-    for done in [pool.submit(write, col) for col in np.flatnonzero(have)]:
-        done.result()
+    return [pool.submit(write, col) for col in np.flatnonzero(have)]

@@ -145,7 +145,9 @@ class FaceBuilds:
     def _build(self):
         """What the build came to, for the state."""
         try:
-            summary = build_site(self.path, self.site, self._progress)
+            # here, in this thread: the editor's builds are one changed face at a time, and a process
+            # pool would outlive a server that is stopped
+            summary = build_site(self.path, self.site, self._progress, jobs=1)
         except ContentErrors:
             return {"state": "waiting", "message": WAITING}
         except ReportedError as e:

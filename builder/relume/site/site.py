@@ -10,12 +10,14 @@ build of the site, or that a killed build had finished, is taken as it is.
 Then the site is written atomically, like a face, and the store removed.
 """
 
+from contextlib import contextmanager
 import os
 import shutil
 import sys
 import time
 
 from ..core.atomic import folder_beside
+from ..core.errors import OutputError
 from ..core.paths import WEB
 from ..core.progress import bar
 from .content import read_collection
@@ -36,10 +38,11 @@ def build_site(content_path, out, progress=None, jobs=None, scheduler=None):
         print(line, file=sys.stderr)
     out, faces, jobs = os.path.abspath(out), collection.faces, jobs or os.cpu_count() or 1
     with held_store(out) as store:
-        tasks, kept = _faces_to_build(faces, out, store)
-        started = time.perf_counter()
-        _build_faces(tasks, len(faces), progress, jobs, scheduler)
-        seconds = time.perf_counter() - started
+        with _named_as_site(store, out):
+            tasks, kept = _faces_to_build(faces, out, store)
+            started = time.perf_counter()
+            _build_faces(tasks, len(faces), progress, jobs, scheduler)
+            seconds = time.perf_counter() - started
         with folder_beside(out) as tmp:
             shutil.copytree(WEB, tmp, dirs_exist_ok=True, ignore=shutil.ignore_patterns("editor"))  # the editor needs its server
             _copy_content(collection, os.path.join(tmp, "content"))
@@ -48,6 +51,17 @@ def build_site(content_path, out, progress=None, jobs=None, scheduler=None):
             progress(len(faces), len(faces), None)
     shutil.rmtree(store, ignore_errors=True)
     return _summary(collection, tasks, kept, seconds, jobs, scheduler)
+
+
+@contextmanager
+def _named_as_site(store, site):
+    """A face that cannot be written into the store is the site that cannot be written: the user named it."""
+    try:
+        yield
+    except OutputError as e:
+        if not e.path.startswith(store):
+            raise
+        raise OutputError(site, e.message) from None
 
 
 def _faces_to_build(faces, site, store):

@@ -6,7 +6,10 @@ A failed build stops the others; faces that finished stay in the store for the n
 
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
+import ctypes
 import multiprocessing
+import signal
+import sys
 
 from ..core import progress
 from ..core.errors import InputError, ReportedError
@@ -29,11 +32,12 @@ def run_faces(tasks, jobs=1, scheduler=None):
 
 
 def _in_processes(tasks, jobs):
-    # forkserver: the caller may hold threads (the editor's server), which fork would copy half-held
-    context = multiprocessing.get_context("forkserver")
-    pool = ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context,
-                               initializer=progress.silence_bars)
+    # spawn: fork would copy the caller's threads' locks half-held, and workers forked by a forkserver
+    # outlive a killed build (their parent is the server, not the build)
+    context = multiprocessing.get_context("spawn")
+    pool = ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context, initializer=_worker_started)
     running = {pool.submit(make_face, *task): task[0].name for task in tasks}
+    finished = False
     try:
         for done in as_completed(running):
             try:
@@ -42,8 +46,24 @@ def _in_processes(tasks, jobs):
                 raise WorkerLost(running[done], "a worker process died building this face (killed, or out of "
                                                 "memory); the faces that finished are kept: build the site "
                                                 "again to go on") from None
+        finished = True
     finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+        if not finished:  # an interrupt or a failed face: the faces under way are not waited for
+            for process in list(pool._processes.values()):  # concurrent.futures has no public way before 3.14
+                process.kill()
+        pool.shutdown(wait=finished, cancel_futures=True)
+
+
+def _worker_started():
+    """A worker process's start: no bars of its own, Ctrl-C left to the process it works for, and
+    death with it (a killed site build leaves no worker building on; Linux's parent-death signal)."""
+    progress.silence_bars()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+
+
+_PR_SET_PDEATHSIG = 1
 
 
 def _on_cluster(tasks, address):
