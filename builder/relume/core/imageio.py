@@ -205,6 +205,17 @@ def write_tile(path, pixels, fmt, quality=JPEG_QUALITY, full_chroma=True):
         f.write(data)
 
 
+def jpeg_round_trip(pixels, quality, full_chroma=True):
+    """(h, w, 3) uint8: the pixels that ``pixels`` decode to as a JPEG tile at
+    ``quality``, coded in memory without the fitted Huffman tables (they change
+    the bytes, not the pixels)."""
+    parameters = _parameters("jpg", quality, full_chroma)[:-2]
+    ok, data = cv2.imencode(".jpg", _bgr(pixels), parameters)
+    if not ok:
+        raise OutputError("(memory)", "OpenCV could not encode a JPEG")
+    return cv2.imdecode(data, cv2.IMREAD_COLOR)[..., ::-1]
+
+
 def _write_exr(path, pixels):
     channels = pixels.shape[2] if pixels.ndim == 3 else 1
     spec = oiio.ImageSpec(pixels.shape[1], pixels.shape[0], channels, oiio.FLOAT)

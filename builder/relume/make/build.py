@@ -261,7 +261,7 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     masks = mask_levels(mask)
     if options.format == "jpg" and chooses_quality(basis, choice):
         options = replace(options, jpeg_quality=auto_quality(levels[-1], masks[-1], scale, bias, basis,
-                                                              source.lights, choice, options, work))
+                                                              source.lights, choice, options))
     clock.lap("pyramid")
     level_info = write_levels(folder, levels, masks, layers, scale, bias, options)
     clock.lap("quantise, tiles")

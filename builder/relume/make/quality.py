@@ -3,12 +3,11 @@ relit error that quantising and compressing the planes adds (predicted from
 the planes' own error carried through the basis weights)."""
 
 import math
-import os
 
 import numpy as np
 
 from ..core.bases import TableBasis
-from ..core.imageio import read_tile, write_tile
+from ..core.imageio import jpeg_round_trip
 from ..face.deepzoom import present
 from ..face.quantise import dequantise, quantise
 from ..fit.autobasis import BUILD_MARGIN_DB
@@ -84,7 +83,7 @@ def chooses_quality(basis, choice):
     return basis.name in choice.get("loo_psnr", {}) or choice.get("quality") == "chosen"
 
 
-def auto_quality(level, mask, scale, bias, basis, lights, choice, options, work):
+def auto_quality(level, mask, scale, bias, basis, lights, choice, options):
     """The coarsest JPEG quality at which the relit error (the fit's own plus
     the tiles') still meets the target, or with a relative target stays
     within QUALITY_SLACK_DB of the fit's; noted in ``choice``. The fit's own
@@ -97,15 +96,21 @@ def auto_quality(level, mask, scale, bias, basis, lights, choice, options, work)
     fit_mse = 10 ** (-own / 10)
     floor = own - QUALITY_SLACK_DB if options.target_psnr is None or table else options.target_psnr + BUILD_MARGIN_DB
     full_chroma = options.jpeg_chroma == "4:4:4"
-    tried = (options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality))
-    # coarsest first: most stacks take the first one tried, which saves the other encodings
-    for quality in reversed(tried):
-        error = jpeg_plane_error(tiles, scale[:nrelight], bias[:nrelight], quality, work, full_chroma)
+    tried = sorted({options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality)})
+
+    def predicted(quality):
+        error = jpeg_plane_error(tiles, scale[:nrelight], bias[:nrelight], quality, full_chroma)
         tiles_db = relit_psnr(basis, lights, error)
-        predicted = -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
-        if predicted >= floor:
-            break
-    choice["jpeg_quality"], choice["predicted_psnr"] = quality, round(predicted, 2)
+        return -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
+
+    # the error falls as the quality rises: bisect for the coarsest that passes, the finest if none does
+    known, low, high = {}, 0, len(tried) - 1
+    while low < high:
+        middle = (low + high) // 2
+        known[middle] = predicted(tried[middle])
+        low, high = (low, middle) if known[middle] >= floor else (middle + 1, high)
+    quality = tried[low]
+    choice["jpeg_quality"], choice["predicted_psnr"] = quality, round(known[low] if low in known else predicted(quality), 2)
     return quality
 
 
@@ -120,20 +125,18 @@ def _sample_tiles(level, mask, size, count=4):
     return out
 
 
-def jpeg_plane_error(tiles, scale, bias, quality, work, full_chroma=True):
+def jpeg_plane_error(tiles, scale, bias, quality, full_chroma=True):
     """(planes, planes) mean product of the planes' errors after 8-bit
     quantisation and JPEG at ``quality`` (with full chroma, or halved each
     way): its diagonal is each plane's squared RMS error; off it, how an
     image's three planes err together (JPEG codes them through one luma)."""
     squared, count = np.zeros((len(scale), len(scale))), 0
-    path = os.path.join(work, "quality.jpg")
     for tile in tiles:
         values = tile[..., : len(scale)]
         data = quantise(values, scale, bias)
         back = np.empty_like(data)
         for first in range(0, len(scale), 3):
-            write_tile(path, data[..., first : first + 3], "jpg", quality, full_chroma)
-            back[..., first : first + 3] = read_tile(path)
+            back[..., first : first + 3] = jpeg_round_trip(data[..., first : first + 3], quality, full_chroma)
         error = (dequantise(back, scale, bias) - values).reshape(-1, len(scale)).astype(np.float64)
         squared += error.T @ error
         count += len(error)
