@@ -244,11 +244,10 @@ def _parameters(ext, quality, full_chroma):
 
 
 def _bgr(pixels):
-    """OpenCV's channel order."""
-    pixels = np.ascontiguousarray(pixels)
+    """OpenCV's channel order, contiguous (one copy at most: OpenCV copies any other layout again)."""
     channels = pixels.shape[2] if pixels.ndim == 3 else 1
     if channels == 3:
-        return pixels[..., ::-1]
+        return np.ascontiguousarray(pixels[..., ::-1])
     if channels == 4:
         return pixels[..., [2, 1, 0, 3]]
-    return pixels.reshape(pixels.shape[0], pixels.shape[1])
+    return np.ascontiguousarray(pixels).reshape(pixels.shape[0], pixels.shape[1])

@@ -40,14 +40,18 @@ class Planes:
         self._written += rows.shape[0]
 
     def read(self, y0, y1):
-        """Rows y0..y1 (clipped to the array) as (h, width, planes) float32."""
+        """Rows y0..y1 (clipped to the array) as (h, width, planes) float32, read-only (a view
+        of the array when it is held in memory: the tiles and the coarser levels only read)."""
         y0, y1 = max(0, y0), min(self.height, y1)
         if self._array is not None:
-            return self._array[y0:y1].astype(np.float32)
-        with open(self.path, "rb") as f:
-            f.seek(y0 * self._row_bytes)
-            data = np.fromfile(f, self.DTYPE, (y1 - y0) * self.width * self.planes)
-        return data.reshape(y1 - y0, self.width, self.planes).astype(np.float32)
+            rows = self._array[y0:y1]
+        else:
+            with open(self.path, "rb") as f:
+                f.seek(y0 * self._row_bytes)
+                rows = np.fromfile(f, self.DTYPE, (y1 - y0) * self.width * self.planes)
+            rows = rows.reshape(y1 - y0, self.width, self.planes)
+        rows.flags.writeable = False
+        return rows
 
     def bands(self, rows):
         """Yield (y0, y1, rows) over the whole array."""
