@@ -77,7 +77,7 @@ def test_malformed_xml_names_the_line_and_column(collection):
     ('stack="stacks/beta-obverse"', 'stack="stacks/gamma"', "stacks/gamma", "no such file or folder"),
     ('stack="stacks/beta-obverse"', 'fitted="stacks/beta-obverse"', 'fitted="stacks', "not a .rti or .ptm file"),
     ('stack="stacks/beta-obverse"', 'fitted="media/legend.svg" basis="ptm"', 'fitted="media', "basis= is for stacks"),
-    ('<languages>en de</languages>', '<languages>de</languages>', "<languages>", "default language 'en' is not among"),
+    ('<languages>en de it</languages>', '<languages>de it</languages>', "<languages>", "default language 'en' is not among"),
 ])
 def test_each_kind_of_error_names_its_line(collection, old, new, needle, message):
     """Schema errors (the first three) and cross-checks alike."""
@@ -281,3 +281,24 @@ def test_the_published_site_names_no_folder_of_the_curator(collection, tmp_path)
             if name.endswith((".json", ".xml", ".dzi", ".html", ".js")):
                 with open(os.path.join(folder, name), encoding="utf-8", errors="replace") as f:
                     assert str(tmp_path) not in f.read(), os.path.join(folder, name)
+
+
+def test_a_language_the_kiosk_lacks_words_for_warns_but_validates(collection, tmp_path, monkeypatch):
+    from relume.site import content
+    with open(content.UI_WORDS, encoding="utf-8") as f:
+        words = json.load(f)
+    edit(collection, "<languages>en de it</languages>", "<languages>en de it pt</languages>")
+    result = relume("validate", collection)
+    line = line_of(collection, "<languages>")
+    assert result.returncode == 0, result.stderr
+    assert result.stderr.strip().splitlines() == [
+        f"{collection}:{line}:5: warning: the kiosk has no words in 'pt': its {len(words['en'])} buttons and labels "
+        "will be in English; add them to web/kiosk/strings.json"], "Italian has every word; Portuguese none"
+
+    del words["it"]["obverse"], words["it"]["reverse"]
+    partial = tmp_path / "strings.json"
+    partial.write_text(json.dumps(words), encoding="utf-8")
+    monkeypatch.setattr(content, "UI_WORDS", str(partial))
+    warned = [w.message for w in read_collection(collection).warnings]
+    assert warned[0] == ("2 of the kiosk's words have no 'it' version and will be in English (obverse, reverse); "
+                         "add them to web/kiosk/strings.json"), warned

@@ -39,6 +39,34 @@ const idle = (page) => page.evaluate(() => window.relume.viewer.whenIdle());
 const visible = (page, text) => page.getByText(text, { exact: false }).filter({ visible: true }).first()
   .waitFor({ timeout: 5000 }).then(() => true, () => false);
 
+test('in Italian every word the kiosk itself shows, on every screen a visitor walks, is Italian', async () => {
+  const { STRINGS } = await import('../../web/kiosk/strings.js');
+  const { context, page, errors } = await open('?idle=600', '#/?lang=it', { hasTouch: true });
+  const screens = [];
+  const read = async () => screens.push(await page.evaluate(() => document.body.innerText));
+  assert.ok(await visible(page, 'Italiano'));
+  await read();
+  await page.getByRole('button', { name: /Second room/ }).tap();
+  assert.ok(await visible(page, 'Beta coin'));
+  await read();
+  await page.getByRole('button', { name: /Alpha coin/ }).tap();
+  await idle(page);
+  await read();
+  await page.locator('.relume-overlay button[aria-label="The centre"]').tap();
+  assert.ok(await visible(page, 'The middle of the coin.'));
+  await read();
+  const text = screens.join('\n');
+  // each language's own name stays as it is (the switch offers "English" on an Italian screen)
+  const own = Object.keys(STRINGS.en).filter((key) => key !== 'language' && STRINGS.it[key] !== STRINGS.en[key]);
+  const italian = own.filter((key) => text.includes(STRINGS.it[key]));
+  const english = own.filter((key) => STRINGS.en[key].length > 3 && text.includes(STRINGS.en[key]));
+  assert.ok(italian.length >= 10, `Italian words shown: ${italian}`);
+  assert.deepEqual(english.map((key) => STRINGS.en[key]), [], 'English words on an Italian kiosk');
+  if (process.env.RELUME_SHOTS) await page.screenshot({ path: `${process.env.RELUME_SHOTS}/kiosk-italian.png` });
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('a visitor goes home -> category -> coin -> hotspot -> show me -> flip -> language, by touch, within the CSP', async () => {
   const { context, page, errors, csp } = await open('?idle=600', '', { hasTouch: true });
   assert.equal(await page.getAttribute('meta[http-equiv=Content-Security-Policy]', 'content'), POLICY);

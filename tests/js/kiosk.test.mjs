@@ -9,6 +9,7 @@ import { MIN_TOUCH_PX, buttonRect, largestFirst, layerPlace, onScreen, regionBox
 import { IdleWatch } from '../../web/kiosk/idle.js';
 import { formatRoute, parseRoute, pathUrl, samePlace } from '../../web/kiosk/routes.js';
 import { showMeAt } from '../../web/kiosk/show-me.js';
+import { STRINGS, languageName, say } from '../../web/kiosk/strings.js';
 import { Camera } from '../../web/viewer/camera.js';
 import { fakeTimers } from './timers.mjs';
 
@@ -76,6 +77,19 @@ test('a language without a text falls back to the default one', () => {
   const names = new Map([['en', 'Coin']]);
   assert.equal(pick(names, 'fr', 'en'), 'Coin');
   assert.equal(pick(names, 'en', 'en'), 'Coin');
+});
+
+test('every language the kiosk speaks has every word English has, and falls back word by word beyond them', () => {
+  const words = (lang) => Object.keys(STRINGS[lang]).sort();
+  for (const lang of Object.keys(STRINGS)) {
+    assert.deepEqual(words(lang), words('en'), lang);
+    assert.ok(words(lang).every((key) => STRINGS[lang][key].trim().length > 0), lang);
+  }
+  assert.deepEqual(Object.keys(STRINGS), ['en', 'fr', 'de', 'it', 'es']);
+  assert.equal(say('it', 'obverse'), 'Dritto');
+  assert.equal(say('es', 'idleTitle'), '¿Sigue ahí?');
+  assert.equal(say('pt', 'obverse'), 'Obverse');
+  assert.equal(languageName('pt'), 'pt');
 });
 
 test('prose keeps its small markup and turns links into elements the app makes', () => {

@@ -8,6 +8,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))  # builder/relume/core
 ROOT = os.path.realpath(os.path.join(HERE, "..", "..", ".."))
 BUILDER = os.path.join(ROOT, "builder")  # the folder holding the package
 WEB = os.path.join(ROOT, "web")
+UI_WORDS = os.path.join(WEB, "kiosk", "strings.json")  # the kiosk's own words, per language
 CONTENT = os.path.join(ROOT, "kiosk-content")
 SCHEMA = os.path.join(CONTENT, "collection.xsd")
 DEMO = os.path.join(CONTENT, "demo")

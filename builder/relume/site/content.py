@@ -8,6 +8,7 @@ Parsing never resolves entities, loads a DTD or touches the network.
 
 import codecs
 from dataclasses import dataclass, field
+import json
 import os
 import re
 import threading
@@ -15,7 +16,7 @@ import threading
 from lxml import etree
 
 from ..core.errors import InputError
-from ..core.paths import SCHEMA
+from ..core.paths import SCHEMA, UI_WORDS
 from ..face.modes import get_mode, mode_params, parse_params
 from .face_source import face_offers, face_size, face_source
 
@@ -203,6 +204,8 @@ def _cross_check(root, collection, lines):
     languages = root.find("settings/languages").text.split()
     if default not in languages:
         problem(root.find("settings/languages"), f"the default language {default!r} is not among the languages offered")
+    collection.warnings += [Problem(*_at(root.find("settings/languages"), lines), message)
+                            for message in _untranslated(languages)]
     ids = {kind: {e.get("id"): e for e in root.iter(kind)} for kind in ("category", "coin", "hotspot")}
     for coin in root.iter("coin"):
         for ref in coin.get("categories").split():
@@ -245,6 +248,23 @@ def _cross_check(root, collection, lines):
                     _check_hotspot(hotspot, size, face_offers(source), problem)
                 _count_hotspots(face, collection, lines)
     return problems
+
+
+def _untranslated(languages):
+    """A warning for each offered language that lacks some of the kiosk's own words (buttons,
+    labels: ``UI_WORDS``), which the kiosk then shows in English."""
+    with open(UI_WORDS, encoding="utf-8") as f:
+        words = json.load(f)
+    for lang in languages:
+        missing = [key for key in words["en"] if key not in words.get(lang, {})]
+        if not missing:
+            continue
+        if lang not in words:
+            what = f"the kiosk has no words in {lang!r}: its {len(missing)} buttons and labels will be in English"
+        else:
+            shown = ", ".join(missing[:5]) + (", ..." if len(missing) > 5 else "")
+            what = f"{len(missing)} of the kiosk's words have no {lang!r} version and will be in English ({shown})"
+        yield f"{what}; add them to web/kiosk/strings.json"
 
 
 def _check_languages(parent, tag, default, languages, problem):
