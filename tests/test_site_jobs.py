@@ -87,6 +87,21 @@ def test_a_site_build_killed_half_way_redoes_only_the_unfinished_faces(collectio
     assert os.listdir(tmp_path) == ["site"]
 
 
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_a_face_s_warnings_reach_the_user_whatever_process_built_it(collection, tmp_path, jobs):
+    ring = os.path.join(os.path.dirname(collection), "stacks", "ring")
+    assert relume("synth", ring, "--size", "48", "--lights", "16", "--light-set", "ring", "--no-shadows",
+                  "--test-lights", "1").returncode == 0
+    with open(collection, encoding="utf-8") as f:
+        text = f.read()
+    with open(collection, "w", encoding="utf-8") as f:
+        f.write(text.replace('<source stack="stacks/alpha-reverse"/>', '<source stack="stacks/ring" basis="hsh3"/>'))
+    result = relume("site", collection, "--out", tmp_path / "site", "--jobs", jobs)
+    assert result.returncode == 0, result.stderr
+    warned = [line for line in result.stderr.splitlines() if "warning" in line]
+    assert len(warned) == 1 and "ill-conditioned" in warned[0] and "ring" in warned[0], result.stderr
+
+
 def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

@@ -18,6 +18,7 @@ naming the file.
 from dataclasses import dataclass, field
 import os
 import tempfile
+import threading
 
 import cv2
 import numpy as np
@@ -34,6 +35,12 @@ _OIIO_TYPES = {np.dtype(np.uint8): oiio.UINT8, np.dtype(np.uint16): oiio.UINT16,
 
 # Decoding threads inside OpenImageIO fight the build's reader thread for two cores.
 oiio.attribute("threads", 1)
+
+# Held by every pixel read and write, and by every fork: a child forked while another thread reads
+# pixels copies OpenImageIO's thread-pool lock held, and its first read spins on it for ever (seen 1 in
+# 200-4000 forks). The binding holds the GIL while it reads, so the lock serialises nothing that ran at once.
+_PIXELS = threading.Lock()
+os.register_at_fork(before=_PIXELS.acquire, after_in_parent=_PIXELS.release, after_in_child=_PIXELS.release)
 
 
 @dataclass(frozen=True)
@@ -79,7 +86,8 @@ def read_image(path, channels=None, dtype=np.float32, raw_linear=False):
     count = spec.nchannels if channels is None else min(channels, spec.nchannels)
     dtype = decoded_type(str(spec.format))[0] if dtype is None else dtype
     try:
-        pixels = inp.read_image(0, 0, 0, count, _OIIO_TYPES[np.dtype(dtype)])
+        with _PIXELS:
+            pixels = inp.read_image(0, 0, 0, count, _OIIO_TYPES[np.dtype(dtype)])
         failed = pixels is None or pixels.size == 0 or inp.has_error
         message = decode_error(inp.geterror(), path) if inp.has_error else "corrupt data"
     finally:
@@ -124,7 +132,8 @@ class RowReader:
         inp = self.input
         if inp is None:
             raise InputError(self.path, f"cannot decode image ({decode_error(path=self.path)})")
-        pixels = inp.read_scanlines(0, 0, y0, y1, 0, 0, channels, _OIIO_TYPES[np.dtype(dtype)])
+        with _PIXELS:
+            pixels = inp.read_scanlines(0, 0, y0, y1, 0, 0, channels, _OIIO_TYPES[np.dtype(dtype)])
         if pixels is None or pixels.size == 0 or inp.has_error:
             message = decode_error(inp.geterror(), self.path) if inp.has_error else "corrupt data"
             raise InputError(self.path, f"cannot decode image rows {y0}-{y1} ({message})")
@@ -223,7 +232,8 @@ def _write_exr(path, pixels):
         out = oiio.ImageOutput.create("exr")
         if out is None or not out.open(tmp, spec):
             raise OutputError(path, f"cannot write ({decode_error(path=tmp)})")
-        written = out.write_image(pixels)
+        with _PIXELS:
+            written = out.write_image(pixels)
         closed = out.close()
         if not (written and closed):
             raise OutputError(path, f"cannot write ({out.geterror().strip() or 'OpenEXR writer failed'})")

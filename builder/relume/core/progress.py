@@ -8,6 +8,7 @@ import sys
 from tqdm import tqdm
 
 _SILENT = False  # a worker's bars would fight the one bar of the process it works for
+_KEPT = None  # a list while a worker keeps its warnings to send back (its stderr is not the user's)
 
 
 def bar(iterable=None, total=None, desc=None, unit=""):
@@ -23,8 +24,30 @@ def silence_bars():
 
 
 def warn(message):
-    """One warning line on stderr."""
-    print(f"relume: warning: {message}", file=sys.stderr)
+    """One warning line on stderr (kept instead, inside ``kept_warnings``)."""
+    line = f"relume: warning: {message}"
+    if _KEPT is not None:
+        _KEPT.append(line)
+    else:
+        print(line, file=sys.stderr)
+
+
+@contextmanager
+def kept_warnings():
+    """The warnings of the block, as lines, kept for the process the work is for (a worker
+    process's or a Dask worker's stderr is not the terminal the user watches)."""
+    global _KEPT
+    outer, _KEPT = _KEPT, []
+    try:
+        yield _KEPT
+    finally:
+        _KEPT = outer
+
+
+def say_warnings(lines):
+    """Print warning lines that another process kept (``kept_warnings``)."""
+    for line in lines:
+        print(line, file=sys.stderr)
 
 
 @contextmanager

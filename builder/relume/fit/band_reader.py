@@ -18,6 +18,7 @@ import numpy as np
 
 from ..core.errors import ReportedError
 from ..core.imageio import RowReader
+from ..core.orphans import die_with_parent
 
 
 class BandReader:
@@ -32,12 +33,14 @@ class BandReader:
         self.conn, child = multiprocessing.Pipe()
         sys.stdout.flush()
         sys.stderr.flush()
+        parent = os.getpid()
         with warnings.catch_warnings():  # the child only decodes: the threads it does not inherit are not its business
             warnings.simplefilter("ignore", DeprecationWarning)
             self.pid = os.fork()
         if self.pid == 0:  # the child: never returns into the caller's code
             code = 0
             try:
+                die_with_parent(parent)  # a caller killed mid-band leaves no decoder behind
                 self.conn.close()
                 _serve(child, paths, self.buffers, self.shape, self.dtype, spans)
             except BaseException:

@@ -2,6 +2,7 @@
 relit error that quantising and compressing the planes adds (predicted from
 the planes' own error carried through the basis weights)."""
 
+from concurrent.futures import ThreadPoolExecutor
 import math
 
 import numpy as np
@@ -96,22 +97,30 @@ def auto_quality(level, mask, scale, bias, basis, lights, choice, options):
     fit_mse = 10 ** (-own / 10)
     floor = own - QUALITY_SLACK_DB if options.target_psnr is None or table else options.target_psnr + BUILD_MARGIN_DB
     full_chroma = options.jpeg_chroma == "4:4:4"
-    tried = sorted({options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality)})
+    tried = (options.jpeg_quality, *(q for q in AUTO_QUALITIES if q < options.jpeg_quality))
 
     def predicted(quality):
         error = jpeg_plane_error(tiles, scale[:nrelight], bias[:nrelight], quality, full_chroma)
         tiles_db = relit_psnr(basis, lights, error)
         return -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
 
-    # the error falls as the quality rises: bisect for the coarsest that passes, the finest if none does
-    known, low, high = {}, 0, len(tried) - 1
-    while low < high:
-        middle = (low + high) // 2
-        known[middle] = predicted(tried[middle])
-        low, high = (low, middle) if known[middle] >= floor else (middle + 1, high)
-    quality = tried[low]
-    choice["jpeg_quality"], choice["predicted_psnr"] = quality, round(known[low] if low in known else predicted(quality), 2)
+    quality, psnr = _coarsest_passing(tried[::-1], predicted, floor)
+    choice["jpeg_quality"], choice["predicted_psnr"] = quality, round(psnr, 2)
     return quality
+
+
+def _coarsest_passing(qualities, predicted, floor):
+    """(quality, its predicted PSNR): the first of ``qualities`` (coarsest first) whose prediction
+    reaches ``floor``, else the finest. Most stacks take the first, so the search goes from there,
+    not by bisection (the error is not monotone in the quality on flat planes, and the coarsest that
+    passes is the fewest bytes); two qualities at a time, one a core (OpenCV and numpy let go of the GIL)."""
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        for k in range(0, len(qualities), 2):
+            pair = qualities[k : k + 2]
+            for quality, psnr in zip(pair, pool.map(predicted, pair)):
+                if psnr >= floor:
+                    return quality, psnr
+    return quality, psnr
 
 
 def _sample_tiles(level, mask, size, count=4):

@@ -119,9 +119,9 @@ def adopt(site, store, name, stamp):
     old, old_thumb = os.path.join(site, "faces", name), os.path.join(site, "thumbs", f"{name}.png")
     if not finished(old, old_thumb, stamp):
         return False
+    _put_thumb(old_thumb, thumb_file(store, name))  # first: the face's stamp, copied with it, says both are there
     with folder_beside(face_folder(store, name)) as tmp:
         shutil.copytree(old, tmp, copy_function=link_or_copy, dirs_exist_ok=True)
-    _put_thumb(old_thumb, thumb_file(store, name))
     return True
 
 

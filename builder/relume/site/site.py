@@ -49,7 +49,7 @@ def build_site(content_path, out, progress=None, jobs=None, scheduler=None):
             _put_faces(faces, store, tmp)
         if progress:
             progress(len(faces), len(faces), None)
-    shutil.rmtree(store, ignore_errors=True)
+        shutil.rmtree(store, ignore_errors=True)  # while held: a build that starts now finds no store to resume
     return _summary(collection, tasks, kept, seconds, jobs, scheduler)
 
 

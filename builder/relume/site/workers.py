@@ -6,13 +6,13 @@ A failed build stops the others; faces that finished stay in the store for the n
 
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
-import ctypes
 import multiprocessing
+import os
 import signal
-import sys
 
 from ..core import progress
 from ..core.errors import InputError, ReportedError
+from ..core.orphans import die_with_parent
 from .faces import make_face
 
 
@@ -35,17 +35,19 @@ def _in_processes(tasks, jobs):
     # spawn: fork would copy the caller's threads' locks half-held, and workers forked by a forkserver
     # outlive a killed build (their parent is the server, not the build)
     context = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context, initializer=_worker_started)
-    running = {pool.submit(make_face, *task): task[0].name for task in tasks}
+    pool = ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context, initializer=_worker_started,
+                               initargs=(os.getpid(),))
+    running = {pool.submit(_make_face_elsewhere, *task): task[0].name for task in tasks}
     finished = False
     try:
         for done in as_completed(running):
             try:
-                yield done.result()
+                yield _reported(done.result())
             except BrokenProcessPool:
-                raise WorkerLost(running[done], "a worker process died building this face (killed, or out of "
-                                                "memory); the faces that finished are kept: build the site "
-                                                "again to go on") from None
+                # the pool breaks every face under way at once: this one's worker, or another's, died
+                raise WorkerLost(running[done], "a worker process died while this face or another was being "
+                                                "built (killed, or out of memory); the faces that finished are "
+                                                "kept: build the site again to go on") from None
         finished = True
     finally:
         if not finished:  # an interrupt or a failed face: the faces under way are not waited for
@@ -54,16 +56,24 @@ def _in_processes(tasks, jobs):
         pool.shutdown(wait=finished, cancel_futures=True)
 
 
-def _worker_started():
+def _make_face_elsewhere(*task):
+    """``make_face`` in a worker: (the face's name, the warnings its build gave)."""
+    with progress.kept_warnings() as warnings:
+        return make_face(*task), warnings
+
+
+def _reported(result):
+    name, warnings = result
+    progress.say_warnings(warnings)
+    return name
+
+
+def _worker_started(parent):
     """A worker process's start: no bars of its own, Ctrl-C left to the process it works for, and
-    death with it (a killed site build leaves no worker building on; Linux's parent-death signal)."""
+    death with it (a killed site build leaves no worker building on)."""
     progress.silence_bars()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    if sys.platform.startswith("linux"):
-        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
-
-
-_PR_SET_PDEATHSIG = 1
+    die_with_parent(parent)
 
 
 def _on_cluster(tasks, address):
@@ -79,11 +89,11 @@ def _on_cluster(tasks, address):
     with client:
         names = {}
         for task in tasks:  # a dead worker's face is run again elsewhere (the scheduler's allowed-failures)
-            names[client.submit(make_face, *task, pure=False)] = task[0].name
+            names[client.submit(_make_face_elsewhere, *task, pure=False)] = task[0].name
         try:
             for done in finished(names):
                 try:
-                    yield done.result()
+                    yield _reported(done.result())
                 except KilledWorker:
                     raise WorkerLost(names[done], "every Dask worker that built this face died; the faces that "
                                                   "finished are kept: build the site again to go on") from None
