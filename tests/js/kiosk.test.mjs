@@ -20,7 +20,7 @@ const page = () => new DOMImplementation().createDocument('http://www.w3.org/199
 
 test('the demo collection reads into coins, faces, hotspots and languages', () => {
   assert.equal(demo.defaultLanguage, 'en');
-  assert.deepEqual(demo.languages, ['en', 'fr']);
+  assert.deepEqual(demo.languages, ['en', 'fr', 'it']);
   assert.equal(demo.demo, true);
   assert.deepEqual(demo.coins.map((c) => c.id), ['aurelia', 'moneta', 'stater']);
   const aurelia = demo.coin.get('aurelia');
