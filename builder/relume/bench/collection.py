@@ -20,7 +20,7 @@ def collection(ctx):
     and ``--jobs 2``, runs interleaved, medians; nothing reused between runs."""
     quick, work = ctx.quick, ctx.work
     size, runs = (512, 1) if quick else (1024, 3)
-    content = _collection(os.path.join(work, "collection"), size)
+    content, faces = _collection(os.path.join(work, "collection"), size)
     seconds = {1: [], 2: []}
     for _ in range(runs):
         for jobs in seconds:
@@ -29,9 +29,9 @@ def collection(ctx):
             start = time.perf_counter()
             build_site(content, site, jobs=jobs)
             seconds[jobs].append(time.perf_counter() - start)
-    faces, images = 6, 6 * 49
+    images = faces * 49
     median = {jobs: statistics.median(s) for jobs, s in seconds.items()}
-    rows = [(f"6 faces, 49 x {size}x{size} JPEG", jobs, runs, f"{median[jobs]:.1f}",
+    rows = [(f"{faces} faces, 49 x {size}x{size} JPEG", jobs, runs, f"{median[jobs]:.1f}",
              f"{faces * 3600 / median[jobs]:.0f}", f"{images / median[jobs]:.1f}", f"{median[jobs] / median[1]:.2f}")
             for jobs in seconds]
     text = table(("collection", "jobs", "runs", "site s (median)", "faces per hour", "images/s", "vs 1 job"), rows)
@@ -39,14 +39,15 @@ def collection(ctx):
 
 
 def _collection(folder, size):
-    """The demo's XML and media with its six stacks made by ``relume synth`` at ``size`` px."""
+    """(the XML's path, how many faces): the demo's XML and media, its stacks made by ``relume synth``
+    at ``size`` px."""
     from ..site.demo import STACKS
 
     shutil.copytree(DEMO, folder)
     for name, (legend, seed) in STACKS.items():
         synth(os.path.join(folder, "stacks", name), SynthOptions(size=size, lights=49, test_lights=0, legend=legend,
                                                                  seed=seed, format="jpg", noise=0))
-    return os.path.join(folder, "collection.xml")
+    return os.path.join(folder, "collection.xml"), len(STACKS)
 
 
 def _seed_estimate(ctx, median, megapixels):

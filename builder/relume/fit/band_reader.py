@@ -48,7 +48,6 @@ class BandReader:
             finally:
                 os._exit(code)
         child.close()
-        self.asked = 0
         if spans:
             self._ask(0)
 

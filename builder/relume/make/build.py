@@ -101,7 +101,7 @@ def build(source, out, options=Options(), timings=None):
     for note in solve.warnings:
         warn(f"{stack.lp_path}: {note}")
     source = StackSource(stack, basis, solve, options.band_rows, options.layers, _band_fits(bands, basis),
-                         sample=choice is not None and set(choice) == {"requested"})
+                         sample=_waits_for_sample(choice))
     return _build_with(source, out, given_mask, options, timings, choice)
 
 
@@ -189,9 +189,14 @@ def _fitted_rule(stack, given_mask, options):
     return basis, solver(basis.weights(stack.lights), basis.name), choice
 
 
+def _waits_for_sample(choice):
+    """Whether a named polynomial basis waits for the sample its leave-one-out error comes from."""
+    return choice is not None and set(choice) == {"requested"}
+
+
 def _loo_choice(choice, source, given_mask):
     """``choice`` with the basis' leave-one-out error, where a named polynomial basis waits for it."""
-    if choice is None or set(choice) != {"requested"} or source.sample is None:
+    if not _waits_for_sample(choice) or source.sample is None:
         return choice
     samples, stride = source.sample
     return {**choice, "loo_psnr": {source.basis.name: basis_loo_psnr(samples, stride, source.basis, source.lights,

@@ -41,7 +41,7 @@ def build_site(content_path, out, progress=None, jobs=None, scheduler=None):
         with _named_as_site(store, out):
             tasks, kept = _faces_to_build(faces, out, store)
             started = time.perf_counter()
-            _build_faces(tasks, len(faces), progress, jobs, scheduler)
+            images = _build_faces(tasks, len(faces), progress, jobs, scheduler)
             seconds = time.perf_counter() - started
         with folder_beside(out) as tmp:
             shutil.copytree(WEB, tmp, dirs_exist_ok=True, ignore=shutil.ignore_patterns("editor"))  # the editor needs its server
@@ -50,7 +50,7 @@ def build_site(content_path, out, progress=None, jobs=None, scheduler=None):
         if progress:
             progress(len(faces), len(faces), None)
         shutil.rmtree(store, ignore_errors=True)  # while held: a build that starts now finds no store to resume
-    return _summary(collection, tasks, kept, seconds, jobs, scheduler)
+    return _summary(collection, tasks, kept, images, seconds, jobs, scheduler)
 
 
 @contextmanager
@@ -80,7 +80,8 @@ def _faces_to_build(faces, site, store):
 
 
 def _build_faces(tasks, total, progress, jobs, scheduler):
-    """Run the builds, with one bar across them (images decoded per second, time left)."""
+    """Run the builds, with one bar across them (images decoded per second, time left); returns
+    how many images they decoded."""
     images = {source.name: image_count(source) for source, _, _ in tasks}
     waiting = [source.name for source, _, _ in tasks]
     done = total - len(tasks)
@@ -94,6 +95,7 @@ def _build_faces(tasks, total, progress, jobs, scheduler):
             shown.update(images[name])
             if progress and waiting:
                 progress(done, total, waiting[0])
+    return sum(images.values())
 
 
 def _put_faces(faces, store, site):
@@ -105,10 +107,9 @@ def _put_faces(faces, store, site):
         link_or_copy(thumb_file(store, source.name), os.path.join(site, "thumbs", f"{source.name}.png"))
 
 
-def _summary(collection, tasks, kept, seconds, jobs, scheduler):
+def _summary(collection, tasks, kept, images, seconds, jobs, scheduler):
     line = (f"{len(collection.faces)} faces ({len(tasks)} built, {kept['reused']} reused"
             + (f", {kept['resumed']} resumed" if kept["resumed"] else "") + f"), {len(collection.media)} media files")
-    images = sum(image_count(source) for source, _, _ in tasks)
     if images:
         where = f"on {scheduler}" if scheduler else f"{jobs} job{'s' if jobs > 1 else ''}"
         line += f"; {images} images in {seconds:.1f} s ({images / max(seconds, 1e-9):.1f} images/s, {where})"
