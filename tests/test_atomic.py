@@ -153,3 +153,25 @@ def test_builds_of_the_same_face_at_once_leave_one_whole_face(old_face, small_st
         assert child.returncode == 0, err
     assert basis_of(old_face) in ("ptm", "hsh3", "lptm") and hidden(old_face.parent) == []
     assert relume("render", old_face, "--light", "0.3", "0.2", "0.9", "-o", old_face.parent.parent / "r.png").returncode == 0
+
+
+def test_scratch_a_killed_process_left_is_removed_and_a_live_ones_kept(tmp_path, monkeypatch):
+    import tempfile
+
+    from relume.core.atomic import scratch_folder
+
+    monkeypatch.setenv("TMPDIR", str(tmp_path))  # the children's
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # this process's, cached at its first use
+    hold = ("import sys, time\nfrom relume.core.atomic import scratch_folder\n"
+            "with scratch_folder('relume-raw-') as f:\n    print(f, flush=True)\n    time.sleep(60)\n")
+    dead, live = (subprocess.Popen([sys.executable, "-c", hold], stdout=subprocess.PIPE, text=True) for _ in range(2))
+    folders = [dead.stdout.readline().strip(), live.stdout.readline().strip()]
+    dead.kill()
+    dead.wait()
+    try:
+        with scratch_folder("relume-raw-") as mine:
+            assert not os.path.exists(folders[0]) and os.path.isdir(folders[1])
+        assert not os.path.exists(mine)
+    finally:
+        live.kill()
+        live.wait()

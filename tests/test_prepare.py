@@ -138,9 +138,9 @@ def damage(capture, kind):
     if kind == "sizes differ":
         cv2.imwrite(str(capture / "photo004.jpg"), np.zeros((50, 60, 3), np.uint8))
         return ["photo004.jpg", "60x50"]
-    if kind == "raw without a reader":
+    if kind == "raw among jpegs":
         (capture / "photo021.cr2").write_bytes(b"II*\0" + b"\0" * 64)
-        return ["photo021.cr2", "RAW"]
+        return ["photo021.cr2", "is camera RAW, unlike photo001.jpg"]
     if kind == "no photographs":
         for name in os.listdir(capture):
             os.remove(capture / name)
@@ -152,7 +152,7 @@ def damage(capture, kind):
     raise AssertionError(kind)
 
 
-@pytest.mark.parametrize("kind", ["corrupt photo", "sizes differ", "raw without a reader", "no photographs",
+@pytest.mark.parametrize("kind", ["corrupt photo", "sizes differ", "raw among jpegs", "no photographs",
                                   "too few highlights"])
 def test_bad_photographs_are_refused_in_one_line(captures, tmp_path, kind):
     capture = tmp_path / "photos"

@@ -90,6 +90,7 @@ def _put_back(args):
 
 def _parser():
     from .capture.prepare import PrepareOptions
+    from .core.camera_raw import DEFAULT_DEMOSAIC, DEMOSAICS
     from .core.bases import BASES, BASIS_NAMES, TABLE_FAMILIES
     from .core.encoding import ENCODINGS
     from .core.lights import LIGHT_SETS
@@ -134,6 +135,9 @@ def _parser():
     b.add_argument("--encoding", choices=ENCODINGS,
                    help=f"how the images encode light, for the normals (default {Options.encoding}: "
                         "from their metadata)")
+    b.add_argument("--demosaic", choices=DEMOSAICS,
+                   help=f"camera RAW: LibRaw's demosaic for Bayer sensors (default {DEFAULT_DEMOSAIC}; relume bench "
+                        "--only raw measures each)")
     b.add_argument("--non-finite", choices=NON_FINITE,
                    help=f"NaN or infinite pixels of float images: stop with an error (default {Options.non_finite}), "
                         "or set them to 0 and say so")
@@ -193,7 +197,7 @@ def _parser():
                    help=f"JPEG quality with --jpeg (default {JPEG_QUALITY})")
     e.set_defaults(run=commands.export)
 
-    i = sub.add_parser("info", help="what a face (or a .rti or .ptm file) holds")
+    i = sub.add_parser("info", help="what a face (or a .rti or .ptm file, or a camera RAW photograph) holds")
     i.add_argument("face")
     i.add_argument("--json", action="store_true", help="print the summary as JSON")
     i.set_defaults(run=commands.info)
@@ -205,8 +209,9 @@ def _parser():
     s.add_argument("--light-set", choices=LIGHT_SETS, help=f"default {SynthOptions.light_set}")
     s.add_argument("--test-lights", type=int, help=f"default {SynthOptions.test_lights}")
     s.add_argument("--bits", type=int, choices=(8, 16), help=f"default {SynthOptions.bits}")
-    s.add_argument("--format", choices=("png", "jpg", "tif", "exr"),
-                   help=f"default {SynthOptions.format}; {CaptureOptions.format} with --spheres")
+    s.add_argument("--format", choices=("png", "jpg", "tif", "exr", "dng"),
+                   help=f"default {SynthOptions.format}; {CaptureOptions.format} with --spheres; dng: camera RAW, "
+                        "12-bit RGGB mosaics (held-out images and bands as 16-bit PNG)")
     s.add_argument("--no-shadows", action="store_true")
     s.add_argument("--bands", metavar="NAME,...", help="also grey stacks of spectral bands (e.g. ir,uv), each with "
                                                     "its own free-hand lights in OUT/NAME; the first shows a hidden "
@@ -247,6 +252,9 @@ def _parser():
                          "whole frame's gradients, or not at all (the camera did not move)")
     pr.add_argument("--focal-px", type=float,
                     help="focal length in px (0: orthographic view; default: from the metadata when it says)")
+    pr.add_argument("--demosaic", choices=DEMOSAICS,
+                    help=f"camera RAW: LibRaw's demosaic for Bayer sensors (default {DEFAULT_DEMOSAIC}; relume bench "
+                         "--only raw measures each)")
     pr.set_defaults(run=commands.prepare)
 
     d = sub.add_parser("demo", help="make the demo collection (synthetic coins), build its site and serve the kiosk")

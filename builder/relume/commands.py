@@ -30,11 +30,18 @@ def build(args):
     if any("=" not in given for given in args.band):
         raise InputError(args.stack, f"--band takes NAME=STACK, not {next(g for g in args.band if '=' not in g)!r}")
     bands = tuple(tuple(given.split("=", 1)) for given in args.band)
-    options = options_from(Options, args, layers=layers, bands=bands)
+    options = options_from(Options, args, layers=layers, bands=bands, development=development(args))
     if options.tile_size < 16 or options.tile_size & (options.tile_size - 1):
         raise InputError(args.stack, f"--tile-size must be a power of two >= 16, not {options.tile_size}")
     info = build(args.stack, out, options)
     print(f"{out}: {summary_line(info)}")
+
+
+def development(args):
+    """How camera RAW photographs are developed, from --demosaic."""
+    from .core.camera_raw import Development
+
+    return Development(demosaic=args.demosaic) if args.demosaic else Development()
 
 
 def default_face(stack):
@@ -48,7 +55,7 @@ def default_face(stack):
 
 def analyse(args):
     from .fit.analyse import analyse, parse_maps, write_maps
-    from .fit.stack import open_stack
+    from .fit.stack import developed, open_stack
 
     try:
         maps = parse_maps(args.maps, args.basis)
@@ -56,9 +63,9 @@ def analyse(args):
         raise InputError(args.out, f"--maps: {e}") from None
     if not 0 < args.threshold < 10:
         raise InputError(args.out, f"--threshold must be above 0 and below 10, not {args.threshold:g}")
-    stack = open_stack(args.stack, args.encoding or "auto")
     try:
-        found = analyse(stack, maps, args.threshold, args.basis)
+        with developed(open_stack(args.stack, args.encoding or "auto")) as stack:
+            found = analyse(stack, maps, args.threshold, args.basis)
     except ValueError as e:
         raise InputError(args.out, f"--maps: {e}") from None
     names = write_maps(args.out, found, maps)

@@ -184,7 +184,9 @@ test("the website's study panel draws every mode the face has, its sliders move 
   await again.waitForFunction(() => window.relume?.viewer?.mode === 'diffuse-gain');
   assert.equal(await again.evaluate(() => window.relume.viewer.params['diffuse-gain'].gain), 3);
   assert.equal(await again.locator('details.study input[data-param="gain"]').inputValue(), '3');
-  // a link whose parameters are out of range opens the mode at its defaults
+  // a link whose parameters are out of range opens the mode at its defaults (a fresh load: a goto that
+  // changes only the hash does not wait for the page to read it)
+  await again.goto('about:blank');
   await again.goto(link.replace('gain:3', 'gain:99'));
   await again.waitForFunction(() => window.relume?.viewer?.mode === 'diffuse-gain');
   assert.equal(await again.evaluate(() => window.relume.viewer.params['diffuse-gain'].gain), 1.5);

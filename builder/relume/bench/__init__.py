@@ -5,7 +5,7 @@ in its order; ``relume bench --only NAME`` runs the named ones. Each section
 is a ``Section`` (name, function of a ``Context``, one line about it)
 defined beside its code: ``accuracy``, ``bases``, ``storage``, ``normals``, ``speed``, ``collection``, ``memory`` and
 ``sizes``, ``reference``, ``auto`` and ``tiles``, ``mask`` and ``planes``
-(in ``savings``), ``prepare``, ``files``, ``serve`` and ``outliers``. What they share is
+(in ``savings``), ``prepare``, ``files``, ``serve``, ``outliers`` and ``raw``. What they share is
 in ``common`` (tables, stacks, held-out lights, decode-only timing, plots)
 and ``metrics`` (PSNR, SSIM, angular error, rank correlation).
 These are measurements, not tests: nothing here passes or fails.
@@ -15,12 +15,12 @@ Production code never imports this package.
 import os
 import time
 
-from . import accuracy, auto, bases, collection, files, memory, normals, outliers, prepare, reference, savings, serve, speed, storage
+from . import accuracy, auto, bases, collection, files, memory, normals, outliers, prepare, raw, reference, savings, serve, speed, storage
 from .common import Context, default_data, workdir, write_plots
 
 SECTIONS = (accuracy.ACCURACY, bases.BASES_SECTION, storage.STORAGE, normals.NORMALS, speed.SPEED, collection.COLLECTION, memory.MEMORY, memory.SIZES, reference.REFERENCE,
             auto.AUTO, savings.MASK, savings.PLANES, prepare.PREPARE, auto.TILES, files.FILES, serve.SERVE,
-            outliers.OUTLIERS)
+            outliers.OUTLIERS, raw.RAW)
 NAMES = tuple(s.name for s in SECTIONS)
 assert len(set(NAMES)) == len(NAMES)
 

@@ -11,6 +11,7 @@ atomically. Photographs are read twice (measure, then write), never held
 all at once.
 """
 
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 import functools
 import json
@@ -20,10 +21,12 @@ import os
 import cv2
 import numpy as np
 
-from ..core.atomic import folder_beside
-from ..core.encoding import detect, from_linear, to_linear
+from ..core.atomic import folder_beside, scratch_folder
+from ..core.camera_raw import (DEFAULT_DEMOSAIC, RAW_SUFFIXES, Development, balance_from_grey, develop, is_raw,
+                               raw_info, raw_size)
+from ..core.encoding import detect, from_linear, srgb16, to_linear
 from ..core.errors import InputError
-from ..core.imageio import decoded_type, image_info, read_image, reads_raw, write_image
+from ..core.imageio import decoded_type, image_info, read_image, write_image
 from ..core.lights import write_lp
 from ..core.progress import bar, warn
 from ..fit.solve import LUMA
@@ -33,14 +36,11 @@ from .spheres import diffuse_slope, highlight, light_from_highlight, rescaled
 from .spheretrack import track_spheres
 
 PHOTO_SUFFIXES = (".jpg", ".jpeg", ".png", ".tif", ".tiff", ".exr")
-RAW_SUFFIXES = (".cr2", ".cr3", ".nef", ".arw", ".dng", ".orf", ".rw2", ".raf", ".pef", ".srw")
 WORK_PX = 1024  # alignment and sphere finding run on images at most this large
 REPORT = "prepare.json"
 MASK = "mask.png"  # for relume build --mask
 MIN_IMAGES = 3
 RECOMMENDED_DIAMETER = 200  # px: smaller spheres give less accurate lights (README, "Sphere size")
-RAW_MISSING = ("this OpenImageIO has no camera RAW reader (it was built without LibRaw): use one built with it "
-               "(Debian's python3-openimageio is), or convert the RAW files to 16-bit linear TIFF first")
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,7 @@ class PrepareOptions:
     mask: str = None  # an image the photographs' size, non-zero on the object: cropped into STACK/mask.png
     align: str = "spheres"  # 'spheres' (their centres), 'ecc' (gradients of the whole frame), 'none'
     focal_px: float = None  # focal length in px; None: from the metadata, 0: orthographic
+    demosaic: str = DEFAULT_DEMOSAIC  # of camera RAW photographs (camera_raw.DEMOSAICS)
 
 
 @dataclass
@@ -90,24 +91,50 @@ def prepare(photos, out, options=PrepareOptions()):
     mask = _mask(options.mask, width, height)
     if options.normalise == "white" and options.white is None:
         raise InputError(photos, "--normalise white needs the white target's region (--white X Y W H)")
+    with _readable(paths, options) as sources:
+        return _prepare(photos, out, paths, sources, first, mask, options)
+
+
+@contextmanager
+def _readable(paths, options):
+    """The photographs as they are read: themselves, or camera RAW developed (16-bit sRGB TIFFs in a
+    scratch folder, in parallel; white balance from the grey patch in the camera's own colours, or as shot)."""
+    if not is_raw(paths[0]):
+        yield paths
+        return
+    size = raw_size(paths[0])
+    for path in paths[1:]:
+        if raw_size(path) != size:
+            raise InputError(path, "image is {}x{}, the first photograph {}x{}".format(*raw_size(path), *size))
+    balance = balance_from_grey(paths[0], options.grey) if options.grey else None
+    with scratch_folder("relume-raw-") as folder:
+        yield develop(paths, folder, Development(options.demosaic, balance),
+                      progress=lambda items, total: bar(items, total, "develop"))
+
+
+def _prepare(photos, out, paths, sources, first, mask, options):
+    width, height = first["width"], first["height"]
     scale = min(1.0, WORK_PX / max(width, height))
     records = [Photo(os.path.basename(p)) for p in paths]
-    work = [_work_image(_read_linear(p, width, height), scale) for p in bar(paths, desc="measure")]
+    work = [_work_image(_read_linear(p, width, height), scale) for p in bar(sources, desc="measure")]
     circles = ([tuple(map(float, c)) for c in options.spheres]
                or [rescaled(c, 1 / scale) for c in find_spheres(photos, work)])
     for cx, cy, r in circles:
         if not (r > 2 and r <= cx <= width - r and r <= cy <= height - r):
             raise InputError(photos, f"sphere {cx:g},{cy:g} radius {r:g} does not lie inside the "
                                      f"{width}x{height} photographs")
-    tracks = track_spheres(work, circles, scale, lambda i: _read_linear(paths[i], width, height) @ LUMA)
+    tracks = track_spheres(work, circles, scale, lambda i: _read_linear(sources[i], width, height) @ LUMA)
     for i, record in enumerate(records):
         record.spheres = [(*t.centres[i], t.radius) for t in tracks]
     ALIGNERS[options.align](work, records, scale)
-    focal = _focal(options.focal_px, first["info"].metadata, width)
+    focal = focal_length_px(options.focal_px, first["info"].metadata, width, height)
+    if focal is None and options.focal_px is None and first["info"].metadata.get("Exif:FocalLength"):
+        warn(f"{paths[0]}: the focal length ({first['info'].metadata['Exif:FocalLength']:g} mm) is recorded but not "
+             "the sensor's size, so the view is taken as orthographic: give --focal-px for a perspective one")
     box = common_box(records, width, height, options.crop)
     mode = options.normalise if options.normalise != "auto" else ("white" if options.white else "none")
     with folder_beside(out) as tmp:
-        _write_stack(tmp, paths, records, focal, box, mode, options, (width, height))
+        _write_stack(tmp, sources, records, focal, box, mode, options, (width, height))
         if mask is not None:
             x0, y0, x1, y1 = box
             write_image(os.path.join(tmp, MASK), mask[y0:y1, x0:x1, None].astype(np.uint8) * np.uint8(255))
@@ -135,10 +162,12 @@ def photo_paths(folder):
     names = sorted(n for n in os.listdir(folder) if n.lower().endswith(PHOTO_SUFFIXES + RAW_SUFFIXES))
     if not names:
         raise InputError(folder, f"holds no photographs ({', '.join(PHOTO_SUFFIXES + RAW_SUFFIXES[:3])}, ...)")
-    raw = [n for n in names if n.lower().endswith(RAW_SUFFIXES)]
-    if raw and not reads_raw():
-        raise InputError(os.path.join(folder, raw[0]), RAW_MISSING)
-    return [os.path.join(folder, n) for n in names]
+    paths = [os.path.join(folder, n) for n in names]
+    raw = [is_raw(p) for p in paths]
+    if any(raw) and not all(raw):
+        odd = paths[raw.index(not raw[0])]
+        raise InputError(odd, f"is {'not ' if raw[0] else ''}camera RAW, unlike {names[0]}: a session is all RAW or none")
+    return paths
 
 
 def _check_destination(out):
@@ -166,21 +195,20 @@ def _mask(path, width, height):
 
 
 def _open(path):
-    info = image_info(path, raw_linear=True)
+    info = raw_info(path) if is_raw(path) else image_info(path)
     return {"width": info.width, "height": info.height, "info": info}
 
 
 def _read_linear(path, width, height):
-    """(H, W, 3) float32 linear RGB of a photograph (camera RAW read linear and demosaiced)."""
-    info = image_info(path, raw_linear=True)
+    """(H, W, 3) float32 linear RGB of a photograph (camera RAW: of its developed TIFF)."""
+    info = image_info(path)
     if (info.width, info.height) != (width, height):
         raise InputError(path, f"image is {info.width}x{info.height}, the first photograph {width}x{height}")
-    pixels = read_image(path, 3, None, raw_linear=True)
+    pixels = read_image(path, 3, None)
     if pixels.shape[2] < 3:
         pixels = np.repeat(pixels[..., :1], 3, axis=2)
     dtype, peak = decoded_type(info.bits)
-    raw = path.lower().endswith(RAW_SUFFIXES)
-    encoding = "linear" if raw else detect(info.colorspace, dtype == np.float32)
+    encoding = detect(info.colorspace, dtype == np.float32)
     if dtype != np.float32:  # integers: one table look-up per sample
         return np.take(_linear_table(int(peak), encoding), pixels)
     return to_linear(np.nan_to_num(pixels, nan=0.0, posinf=0.0, neginf=0.0), encoding)
@@ -191,20 +219,6 @@ def _linear_table(peak, encoding):
     return to_linear(np.arange(peak + 1, dtype=np.float32) / np.float32(peak), encoding)
 
 
-ENCODE_STEPS = 1 << 20  # linear values resolved finer than a 16-bit sRGB step, even near black
-
-
-@functools.lru_cache(maxsize=1)
-def _srgb16_table():
-    return np.rint(from_linear(np.linspace(0, 1, ENCODE_STEPS, dtype=np.float32), "srgb") * 65535).astype(np.uint16)
-
-
-def _srgb16(linear):
-    """uint16 sRGB-encoded values of linear ones (clipped to 0-1), by table."""
-    index = np.clip(linear, 0, 1) * np.float32(ENCODE_STEPS - 1) + np.float32(0.5)
-    return np.take(_srgb16_table(), index.astype(np.uint32))
-
-
 def _work_image(linear, scale):
     """The photograph's luminance, sRGB-encoded, at the working scale (float16)."""
     y = linear @ LUMA
@@ -213,14 +227,14 @@ def _work_image(linear, scale):
     return from_linear(y, "srgb").astype(np.float16)  # 2 bytes a pixel: hundreds of photographs fit
 
 
-def _focal(option, metadata, width):
+def focal_length_px(option, metadata, width, height):
     """Focal length in px: given, from EXIF (35 mm equivalent, or focal
     length and focal-plane resolution), or None (orthographic)."""
     if option is not None:
         return option or None
     f35 = metadata.get("Exif:FocalLengthIn35mmFilm")
-    if f35:
-        return float(f35) / 36.0 * width
+    if f35:  # 36 mm is the long side, whichever way the camera was held
+        return float(f35) / 36.0 * max(width, height)
     f, res, unit = (metadata.get(k) for k in ("Exif:FocalLength", "Exif:FocalPlaneXResolution",
                                                   "Exif:FocalPlaneResolutionUnit"))
     if f and res and unit in (2, 3):
@@ -249,7 +263,7 @@ def _write_stack(folder, paths, records, focal, box, mode, options, size):
         level = _intensity(aligned @ LUMA, record, circles, mode, options.white)
         reference = reference or level
         record.gain = float(reference / level) if level > 0 else 1.0
-        out = _srgb16(aligned[y0:y1, x0:x1] * np.float32(record.gain))
+        out = srgb16(aligned[y0:y1, x0:x1] * np.float32(record.gain))
         name = os.path.splitext(record.name)[0] + ".tif"
         # uncompressed: written in milliseconds, where PNG or deflate take a second per 6 MP
         write_image(os.path.join(folder, name), out)

@@ -89,6 +89,25 @@ def file_beside(path):
             os.remove(tmp)
 
 
+@contextmanager
+def scratch_folder(prefix):
+    """Yield a new folder in the temporary directory (``TMPDIR``) named ``prefix`` + 8 characters,
+    removed after the block; the ones that killed processes left under the prefix are removed first."""
+    parent = tempfile.gettempdir()
+    with locked(parent):  # no other process takes ours for a dead one's before we hold it
+        for name in os.listdir(parent):
+            path = os.path.join(parent, name)
+            if name.startswith(prefix) and os.path.isdir(path) and not _is_held(path):
+                shutil.rmtree(path, ignore_errors=True)
+        tmp = tempfile.mkdtemp(prefix=prefix)
+        hold = _hold(tmp)
+    try:
+        yield tmp
+    finally:
+        _release(hold, tmp)
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 def recover(path):
     """Before reading ``path``: put back a folder that a killed swap left
     hidden (where ``path`` is writable; a reader that cannot write skips it)."""

@@ -4,9 +4,12 @@ Relighting fits the values as stored (what a viewer displays), as RTI tools
 do; photometric stereo needs light, so it works on linearised values.
 """
 
+import functools
+
 import numpy as np
 
 ENCODINGS = ("auto", "srgb", "linear")
+ENCODE_STEPS = 1 << 20  # linear values resolved finer than a 16-bit sRGB step, even near black
 
 
 def detect(colorspace, is_float):
@@ -39,3 +42,14 @@ def from_linear(values, encoding):
         return values
     v = np.clip(values, 0, None)
     return np.where(v <= 0.0031308, v * 12.92, 1.055 * v ** (1 / 2.4) - 0.055).astype(np.float32)
+
+
+def srgb16(linear):
+    """uint16 sRGB-encoded values of linear ones (clipped to 0-1), by table."""
+    index = np.clip(linear, 0, 1) * np.float32(ENCODE_STEPS - 1) + np.float32(0.5)
+    return np.take(_srgb16_table(), index.astype(np.uint32))
+
+
+@functools.lru_cache(maxsize=1)
+def _srgb16_table():
+    return np.rint(from_linear(np.linspace(0, 1, ENCODE_STEPS, dtype=np.float32), "srgb") * 65535).astype(np.uint16)

@@ -1,8 +1,7 @@
 """Every image the package reads or writes, in one place.
 
 Reading goes through OpenImageIO: JPEG, PNG, TIFF and WebP at 8 or 16 bits,
-OpenEXR float, camera RAW where it was built with LibRaw (read linear and
-demosaiced). Integer images can stay integers (``native``), which the fit
+OpenEXR float (camera RAW is developed by ``camera_raw``). Integer images can stay integers (``native``), which the fit
 converts once, by table; everything else is float32 on OpenImageIO's 0-1 scale.
 
 Writing encodes in memory with OpenCV and writes the bytes from Python:
@@ -63,9 +62,9 @@ def decoded_type(bits):
     return INTEGER_TYPES.get(bits, (np.float32, 1.0))
 
 
-def image_info(path, raw_linear=False):
+def image_info(path):
     """The ImageInfo of an image file; InputError if it does not decode or has no pixels."""
-    inp = _open(path, raw_linear)
+    inp = _open(path)
     spec = inp.spec()
     inp.close()
     if spec.width <= 0 or spec.height <= 0:
@@ -74,14 +73,14 @@ def image_info(path, raw_linear=False):
                      spec.getattribute("oiio:ColorSpace") or "", {a.name: a.value for a in spec.extra_attribs})
 
 
-def read_image(path, channels=None, dtype=np.float32, raw_linear=False):
+def read_image(path, channels=None, dtype=np.float32):
     """One whole image, (H, W, C).
 
     channels: how many to read (default all). dtype: np.float32 (0-1 for
     integer files), np.uint8, np.uint16, or None for the file's own integer
-    type (``decoded_type``). raw_linear: camera RAW read linear.
+    type (``decoded_type``).
     """
-    inp = _open(path, raw_linear)
+    inp = _open(path)
     spec = inp.spec()
     count = spec.nchannels if channels is None else min(channels, spec.nchannels)
     dtype = decoded_type(str(spec.format))[0] if dtype is None else dtype
@@ -145,11 +144,6 @@ class RowReader:
             self.input = None
 
 
-def reads_raw():
-    """Whether this OpenImageIO reads camera RAW (it is built with LibRaw)."""
-    return "raw" in oiio.get_string_attribute("format_list").split(",")
-
-
 def decode_error(text=None, path=None):
     """The last line of an OpenImageIO error, without the file name it repeats."""
     lines = (oiio.geterror() if text is None else text).strip().splitlines()
@@ -159,11 +153,8 @@ def decode_error(text=None, path=None):
     return line
 
 
-def _open(path, raw_linear=False):
-    config = oiio.ImageSpec()
-    if raw_linear:
-        config.attribute("raw:ColorSpace", "linear")
-    inp = oiio.ImageInput.open(path, config)
+def _open(path):
+    inp = oiio.ImageInput.open(path)
     if inp is None:
         raise InputError(path, f"cannot decode image ({decode_error(path=path)})")
     return inp

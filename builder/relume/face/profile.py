@@ -95,13 +95,13 @@ def face_profile(face, x, y, radius=0.0, count=GRID):
 def profiles_of(source, points, radius=0.0):
     """([profile (GRID, GRID, C)] of each (x, y) of ``points``, captured lights (N, 3) or None) of a
     stack or a face folder, opened once."""
-    from ..fit.stack import open_stack
+    from ..fit.stack import developed, open_stack
 
     if os.path.isdir(source) and os.path.exists(os.path.join(source, "info.json")):
         face = read_face(source)
         return [face_profile(face, x, y, radius) for x, y in points], None
-    stack = open_stack(source)
-    return [stack_profile(stack, x, y, radius) for x, y in points], stack.lights
+    with developed(open_stack(source)) as stack:
+        return [stack_profile(stack, x, y, radius) for x, y in points], stack.lights
 
 
 def write_csv(path, profiles):

@@ -2,20 +2,25 @@
 
 Images are decoded through OpenImageIO (JPEG, PNG, TIFF at 8 or 16 bits,
 OpenEXR float) and handed on as float32, normalised to [0, 1] for integer
-formats and as stored for float formats. The whole stack is never held at
-once: ``bands`` yields a few rows of every image at a time, so memory depends
-on the band height, not on the number or size of the images.
+formats and as stored for float formats. Camera RAW is developed first
+(``developed``: 16-bit sRGB TIFFs in a scratch folder, ``core.camera_raw``).
+The whole stack is never held at once: ``bands`` yields a few rows of every
+image at a time, so memory depends on the band height, not on the number or
+size of the images.
 """
 
-from dataclasses import dataclass, field
+from contextlib import contextmanager
+from dataclasses import dataclass, field, replace
 import os
 
 import numpy as np
+from ..core.atomic import scratch_folder
+from ..core.camera_raw import Development, develop, is_raw, raw_size
 from ..core.encoding import detect
 from ..core.errors import InputError
 from ..core.imageio import decoded_type, image_info, read_image
 from ..core.lights import read_lp
-from ..core.progress import warn
+from ..core.progress import bar, warn
 from .band_reader import BandReader
 
 BAND_BYTES = 48 * 2**20  # one band of the whole stack as float32: small enough to stay near the cache
@@ -39,6 +44,8 @@ class Stack:
     encoding: str  # 'srgb' or 'linear' (see encoding.detect)
     non_finite: str = "error"  # NaN or infinite samples: 'error', or 'zero' (set to 0, reported)
     reported: set = field(default_factory=set, compare=False)  # images whose non-finite pixels were reported
+    raw: Development = None  # camera RAW: how its photographs are developed (see ``developed``)
+    sources: tuple = ()  # the RAW files, once ``paths`` are their developed TIFFs
 
     @property
     def count(self):
@@ -87,20 +94,21 @@ def read(path):
     return open_stack(path)
 
 
-def open_stack(stack, encoding="auto", non_finite="error"):
+def open_stack(stack, encoding="auto", non_finite="error", development=Development()):
     """Find, parse and check a stack without decoding its pixels.
 
     encoding: 'auto' (from the first image's metadata), 'srgb' or 'linear'.
     non_finite: what NaN or infinite samples of float images get: 'error'
     (the build stops, naming the image), or 'zero' (set to 0, with a warning
-    per image).
+    per image). development: how camera RAW photographs are developed.
     """
     lp, paths = stack_files(stack)
+    if any(is_raw(p) for p in paths):
+        return _raw_stack(lp, paths, encoding, non_finite, development)
     specs = [image_info(p) for p in paths]
     first = specs[0]
+    _check_sizes(paths, [(s.width, s.height) for s in specs])
     for path, spec in zip(paths[1:], specs[1:]):
-        if (spec.width, spec.height) != (first.width, first.height):
-            raise InputError(path, f"image is {spec.width}x{spec.height}, but {os.path.basename(paths[0])} is {first.width}x{first.height}")
         if spec.channels != first.channels:
             raise InputError(path, f"image has {spec.channels} channels, but {os.path.basename(paths[0])} has {first.channels}")
     channels = 3 if first.channels >= 3 else 1
@@ -108,6 +116,36 @@ def open_stack(stack, encoding="auto", non_finite="error"):
         encoding = detect(first.colorspace, decoded_type(first.bits)[0] == np.float32)
     return Stack(lp.path, tuple(paths), lp.directions, first.width, first.height, channels, first.bits,
                  encoding, non_finite)
+
+
+def _raw_stack(lp, paths, encoding, non_finite, development):
+    """A stack of camera RAW photographs, checked from their headers; developed as 16-bit sRGB."""
+    other = next((p for p in paths if not is_raw(p)), None)
+    if other:
+        raise InputError(other, "is not camera RAW, unlike the stack's other images: a stack is all RAW or none")
+    if encoding != "auto":
+        raise InputError(lp.path, f"--encoding {encoding} does not apply to camera RAW (read linear from the sensor)")
+    sizes = [raw_size(p) for p in paths]
+    _check_sizes(paths, sizes)
+    return Stack(lp.path, tuple(paths), lp.directions, *sizes[0], 3, "uint16", "srgb", non_finite, raw=development)
+
+
+def _check_sizes(paths, sizes):
+    for path, (w, h) in zip(paths[1:], sizes[1:]):
+        if (w, h) != sizes[0]:
+            raise InputError(path, f"image is {w}x{h}, but {os.path.basename(paths[0])} is {sizes[0][0]}x{sizes[0][1]}")
+
+
+@contextmanager
+def developed(stack, jobs=None):
+    """The stack as its pixels are read, for the block: itself, or for camera RAW its photographs
+    developed into 16-bit sRGB TIFFs in a scratch folder (``jobs`` at a time; default the cores)."""
+    if stack.raw is None or stack.sources:
+        yield stack
+        return
+    with scratch_folder("relume-raw-") as folder:
+        paths = develop(stack.paths, folder, stack.raw, jobs, lambda items, total: bar(items, total, "develop"))
+        yield replace(stack, paths=tuple(paths), sources=stack.paths)
 
 
 def _listing(folder):
@@ -143,6 +181,8 @@ def bands(stack, rows=None, shared=False):
     the band is the reader's own buffer, valid until the next one is asked for
     (no copy); else the caller's to keep.
     """
+    if stack.raw is not None and not stack.sources:
+        raise RuntimeError("a camera RAW stack's pixels are read once it is developed (fit.stack.developed)")
     rows = rows or band_rows(stack)
     dtype = decoded_type(stack.bits)[0]
     spans = [(y0, min(stack.height, y0 + rows)) for y0 in range(0, stack.height, rows)]

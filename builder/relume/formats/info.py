@@ -4,13 +4,16 @@ basis, levels, tiles, bytes, and the error its quantisation implies."""
 import json
 import math
 
+from ..core.camera_raw import Development, is_raw, raw_info
 from ..face.deepzoom import disk_bytes
 from ..face.manifest import read_face
 from . import is_tiled, open_coefficients
 
 
 def show(path, as_json=False):
-    """Print what the face folder, or fitted file, at ``path`` holds (as JSON when asked)."""
+    """Print what the face folder, fitted file or camera RAW photograph at ``path`` holds (as JSON when asked)."""
+    if is_raw(path):
+        return _raw_info(path, as_json)
     if not is_tiled(path):
         return _file_info(path, as_json)
     face = read_face(path)
@@ -31,6 +34,32 @@ def _file_info(path, as_json):
     print(f"size      {c.width} x {c.height} px")
     print(f"basis     {c.basis.name} ({c.basis.family}, {c.basis.colorspace}, {c.basis.terms} terms)")
     print(f"bytes     {summary['bytes']:,} ({8 * summary['bytes'] / (c.width * c.height):.2f} bits per pixel)")
+
+
+TURNS = {0: "as the sensor holds it", 3: "turned 180 degrees", 5: "turned 90 degrees anticlockwise",
+         6: "turned 90 degrees clockwise"}  # LibRaw's orientation codes, as the camera recorded it
+
+
+def _raw_info(path, as_json):
+    info = raw_info(path)
+    m = info.metadata
+    summary = {"path": path, "format": "camera RAW", "width": info.width, "height": info.height,
+               "camera": " ".join(filter(None, (m.get("Make"), m.get("Model")))) or None,
+               "sensor": m["raw:colours"], "black": m["raw:black"], "white": m["raw:white"],
+               "as_shot_white_balance": m["raw:as_shot"], "orientation": m["raw:orientation"],
+               "focal_length_mm": m.get("Exif:FocalLength"), "developed": Development().describe()}
+    if as_json:
+        print(json.dumps(summary, indent=1))
+        return
+    d = summary["developed"]
+    print(f"file      {path} (camera RAW{', ' + summary['camera'] if summary['camera'] else ''})")
+    print(f"size      {info.width} x {info.height} px as developed ({TURNS.get(summary['orientation'], 'turned')})")
+    print(f"sensor    {summary['sensor']}, black {'/'.join(map(str, summary['black']))}, white {summary['white']}, "
+          f"white balance as shot {' '.join(f'{v:g}' for v in summary['as_shot_white_balance'])}")
+    focal = summary["focal_length_mm"]
+    print(f"lens      {f'{focal:g} mm' if focal else 'focal length not recorded'}")
+    print(f"develops  linear, demosaic {d['demosaic']}, white balance {d['white_balance']}, {d['colour']}, "
+          "16-bit sRGB-encoded for the fit")
 
 
 def print_info(face):
@@ -60,6 +89,9 @@ def print_info(face):
     elif "slack_db" in choice:
         print(f"auto      {choice['chosen']}: the smallest within {choice['slack_db']} dB of the best at leave-one-out "
               f"lights, or rbf where all are under {choice['rbf_below_db']} dB: {tried}")
+    raw = face.info.get("relume", {}).get("stack", {}).get("camera_raw")
+    if raw:
+        print(f"source    camera RAW: demosaic {raw['demosaic']}, white balance {raw['white_balance']}, {raw['colour']}")
     q = summary.get("relit_psnr_estimate")
     print(f"error     {'8-bit quantisation ~%.1f dB PSNR at the captured lights' % q if q else 'not recorded'}")
     for w in summary.get("warnings", []):

@@ -7,6 +7,7 @@ temporary folder beside the destination and renamed into place at the end,
 so a failed or interrupted build leaves the old face (or nothing) behind.
 """
 
+from contextlib import ExitStack
 from dataclasses import dataclass, replace
 import math
 import os
@@ -19,6 +20,7 @@ from threadpoolctl import threadpool_limits
 
 from ..core.atomic import folder_beside
 from ..core.bases import BASES, TABLE_FAMILIES, GreyBasis, get_basis
+from ..core.camera_raw import Development
 from ..core.errors import InputError
 from ..core.progress import bar, warn
 from ..face.deepzoom import FORMATS, OVERLAP, TILE_SIZE, dzi_xml, present, revision
@@ -30,7 +32,7 @@ from ..fit.autobasis import BUILD_MARGIN_DB, RBF_BELOW_DB, SLACK_DB, basis_loo_p
 from ..fit.mask import auto_mask, file_mask
 from ..fit.pca import data_basis
 from ..fit.solve import LUMA, solver
-from ..fit.stack import open_stack
+from ..fit.stack import developed, open_stack
 from ..formats import is_fitted, open_coefficients
 from .layout import face_layers, layer_records, plane_count, stored_images
 from .quality import (CHROMA, auto_quality, chooses_quality, relit_psnr, tile_chromas, tile_format,
@@ -60,6 +62,7 @@ class Options:
     layers: tuple = ()  # analysis maps stored as layers of their own (fit.analyse.OUTLIER_MAPS)
     bands: tuple = ()  # (name, stack) pairs: spectral bands, each a grey stack with its own lights
     pixel_size: float = None  # mm a pixel on the object, for measurement (pixelSizeInMM in the manifest)
+    development: Development = Development()  # of camera RAW photographs
 
 
 def build(source, out, options=Options(), timings=None):
@@ -92,10 +95,17 @@ def build(source, out, options=Options(), timings=None):
     if options.planes is not None and options.basis not in TABLE_FAMILIES:
         raise InputError(source, f"--planes is for the data-driven bases ({', '.join(TABLE_FAMILIES)}), "
                                  f"not {options.basis or DEFAULT_BASIS}")
-    stack = open_stack(source, options.encoding, options.non_finite)
+    stack = open_stack(source, options.encoding, options.non_finite, options.development)
     bands = _band_stacks(stack, options)  # checked before the visible stack is read
     given_mask = _given_mask(options.mask, stack)
     _check_destination(out)
+    with ExitStack() as held:  # camera RAW developed once, for the whole build
+        stack = held.enter_context(developed(stack))
+        bands = [(name, held.enter_context(developed(band))) for name, band in bands]
+        return _build_stack(stack, bands, given_mask, out, options, timings)
+
+
+def _build_stack(stack, bands, given_mask, out, options, timings):
     basis, solve, choice = _fitted_rule(stack, given_mask, options)
     options = _resolved(options, basis)
     for note in solve.warnings:
@@ -130,7 +140,7 @@ def _band_stacks(stack, options):
     for name, path in options.bands:
         if not re.fullmatch(r"[a-z][a-z0-9]{0,15}", name) or name in [b[0] for b in out]:
             raise InputError(path, f"--band {name}=: a band's name is distinct, lower-case letters and digits")
-        band = open_stack(path, options.encoding, options.non_finite)
+        band = open_stack(path, options.encoding, options.non_finite, options.development)
         if (band.width, band.height) != (stack.width, stack.height):
             raise InputError(band.lp_path, f"band {name}'s images are {band.width}x{band.height}, the visible stack's "
                                            f"{stack.width}x{stack.height}: register them to it first (relume prepare)")

@@ -134,7 +134,10 @@ class StackSource:
         fit = {"lights": s.count, "warnings": list(solve.warnings)}
         if not isinstance(solve, Projection):
             fit.update(condition=_finite(solve.condition), regularisation=solve.regularisation)
-        return fit, {"images": s.count, "pixel_format": s.bits, "channels": s.channels, "encoding": s.encoding}
+        stack = {"images": s.count, "pixel_format": s.bits, "channels": s.channels, "encoding": s.encoding}
+        if s.raw is not None:
+            stack["camera_raw"] = s.raw.describe()
+        return fit, stack
 
 
 class FittedSource:

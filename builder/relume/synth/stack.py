@@ -10,7 +10,7 @@ and the true normals, albedo and mask are written as a capture tool would:
 of the stack's lights are not Lambertian there (highlights, cast shadows).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 import os
 
@@ -21,6 +21,7 @@ from ..core.encoding import from_linear
 from ..core.imageio import write_image
 from ..core.lights import light_directions, write_lp
 from ..fit.solve import LUMA
+from .camera_raw import write_dng
 from .design import arc_weight, design as relief_of, flatten, grid, patina, worn_arc
 
 
@@ -179,6 +180,7 @@ def _write_band(out, k, coin, options, rng):
     """Spectral band ``k`` of ``options.bands``: a grey stack of the coin lit from its own free-hand lights,
     into ``out/NAME``; its albedo (and for the first band the pattern it shows) into truth/."""
     band, grey = options.bands[k], coin.albedo @ LUMA
+    options = _developed_format(options)  # a band's camera is monochrome: no mosaic to develop
     if k == 0:
         shown = hidden_pattern(options.size) * coin.mask
         grey = grey * (1 - 0.75 * shown)  # dark enough to stand out of the patina's uneven albedo
@@ -207,11 +209,20 @@ def _write_stack(folder, lp, names, lights, scene, options, rng, channels=3, cou
     write_lp(os.path.join(folder, lp), names, lights)
 
 
+def _developed_format(options):
+    """Options for images written as a camera develops them: 16-bit PNG in place of DNG."""
+    return replace(options, format="png", bits=16) if options.format == "dng" else options
+
+
 def write_frame(path, pixels, bits, encode=False):
     """Write (H, W, C) float pixels as an 8- or 16-bit image (float for .exr).
 
     encode: sRGB-encode linear pixels first, as a camera does for integer
-    files (EXR stays linear). JPEG at quality 95 with halved chroma, as cameras write it."""
+    files (EXR stays linear). JPEG at quality 95 with halved chroma, as cameras write it.
+    DNG: the linear pixels as the synthetic camera records them raw (``camera_raw``)."""
+    if path.endswith(".dng"):
+        write_dng(path, pixels)
+        return
     if path.endswith(".exr"):
         write_image(path, pixels)
         return
@@ -232,10 +243,12 @@ def synth(out, options=SynthOptions(), progress=lambda it, total: it):
     lights = light_directions(options.lights, options.light_set, options.seed)
     test = light_directions(options.test_lights, "free", options.seed + 100, min_elevation=20)
     outliers = OutlierCounts(coin)
-    sets = ((out, "stack.lp", lights, outliers), (os.path.join(out, "Test"), "dirs.lp", test, None))
-    for folder, lp, dirs, counts in sets:
-        names = [f"image{i + 1:03d}.{options.format}" for i in range(len(dirs))]
-        _write_stack(folder, lp, names, dirs, coin, options, rng, counts=counts, progress=progress)
+    # held-out images as a camera develops them: a RAW stack is scored against 16-bit PNGs
+    held_out = _developed_format(options)
+    sets = ((out, "stack.lp", lights, outliers, options), (os.path.join(out, "Test"), "dirs.lp", test, None, held_out))
+    for folder, lp, dirs, counts, written in sets:
+        names = [f"image{i + 1:03d}.{written.format}" for i in range(len(dirs))]
+        _write_stack(folder, lp, names, dirs, coin, written, rng, counts=counts, progress=progress)
     truth = os.path.join(out, "truth")
     write_frame(os.path.join(truth, "normals.exr"), coin.normals, 32)
     write_frame(os.path.join(truth, "normals.png"), coin.normals * 0.5 + 0.5, 8)
