@@ -7,6 +7,7 @@ import json
 import os
 import shutil
 
+import cv2
 import numpy as np
 import pytest
 import rawpy
@@ -17,6 +18,7 @@ from relume.bench.metrics import held_out_psnr
 from relume.capture.prepare import PrepareOptions, focal_length_px, prepare
 from relume.core.camera_raw import Development, balance_from_grey, develop, is_raw, linear_pixels, raw_info
 from relume.core.encoding import to_linear
+from relume.core.errors import InputError
 from relume.core.imageio import read_image
 from relume.face.manifest import read_face
 from relume.face.render import render_float
@@ -59,13 +61,16 @@ def test_black_level_subtracted_from_the_file(tmp_path):
     assert np.abs(inner(developed(path, user_black=0)) - inner(frame)).mean() > 0.05
 
 
-def test_orientation_as_the_camera_recorded_it(tmp_path):
+@pytest.mark.parametrize("orientation", range(1, 9))
+def test_orientation_as_the_camera_recorded_it(tmp_path, orientation):
     path, frame = tmp_path / "a.dng", smooth_frame()
-    write_dng(path, frame, orientation=6)
+    write_dng(path, frame, orientation=orientation)
     info = raw_info(str(path))
     assert (info.width, info.height) == (FRAME[1], FRAME[0])
     assert np.abs(inner(linear_pixels(str(path))) - inner(frame)).max() < 0.004
-    assert developed(path, user_flip=0).shape[:2] == FRAME[::-1]  # the sensor holds it turned
+    if orientation > 1:  # the sensor holds it turned or mirrored
+        unturned = developed(path, user_flip=0)
+        assert unturned.shape != frame.shape or np.abs(unturned - frame).mean() > 0.05
 
 
 def test_white_balance_as_shot_and_the_camera_matrix(tmp_path):
@@ -91,10 +96,12 @@ def test_white_balance_from_a_grey_patch_in_the_cameras_colours(tmp_path):
 
 def test_focal_length_from_the_raw_files_exif(tmp_path):
     path = tmp_path / "a.dng"
-    write_dng(path, smooth_frame(), focal_mm=50, focal_plane_px_per_mm=200)
+    write_dng(path, smooth_frame(), orientation=6, focal_mm=50, focal_plane_px_per_mm=200)
     info = raw_info(str(path))
     assert info.metadata["Exif:FocalLength"] == 50
     assert focal_length_px(None, info.metadata, info.width, info.height) == pytest.approx(10000)
+    # 36 mm is the long side, whichever way the camera was held
+    assert focal_length_px(None, {"Exif:FocalLengthIn35mmFilm": 72}, 2000, 3000) == pytest.approx(6000)
 
 
 def test_a_cfa_tiff_is_developed_never_read_grey(tmp_path):
@@ -146,10 +153,13 @@ def test_a_dng_stack_builds_within_half_a_db_of_its_png_twin(twins):
     assert stack["camera_raw"]["demosaic"] == "dht"
 
 
-def test_the_build_leaves_no_developed_photographs_behind(twins, tmp_path, monkeypatch):
+def test_the_demosaic_chosen_and_no_developed_photographs_left(twins, tmp_path, monkeypatch):
     monkeypatch.setenv("TMPDIR", str(tmp_path))
-    assert relume("build", twins["dng"][1], "--out", tmp_path / "face", "--basis", "ptm").returncode == 0
+    result = relume("build", twins["dng"][1], "--out", tmp_path / "face", "--basis", "ptm", "--demosaic", "ppg")
+    assert result.returncode == 0, result.stderr
     assert sorted(os.listdir(tmp_path)) == ["face"]
+    stack = json.loads((tmp_path / "face" / "info.json").read_text())["relume"]["stack"]
+    assert stack["camera_raw"]["demosaic"] == "ppg"
 
 
 def test_info_says_how_a_raw_file_develops(twins):
@@ -191,11 +201,14 @@ def broken_stack(twins, tmp_path, how):
 
 
 @pytest.mark.parametrize("how", ["truncated", "not raw", "cfa tiff without dng tags", "mixed"])
-def test_a_raw_file_that_does_not_read_is_one_line(twins, tmp_path, how):
+def test_a_raw_file_that_does_not_read_is_one_line(twins, tmp_path, monkeypatch, how):
     stack, words = broken_stack(twins, tmp_path, how)
+    (tmp_path / "scratch").mkdir()
+    monkeypatch.setenv("TMPDIR", str(tmp_path / "scratch"))
     before = sorted(os.listdir(tmp_path))
     assert_refused(relume("build", stack, "--out", tmp_path / "face", "--basis", "ptm"), *words,
                    tmp_path=tmp_path, before=before)
+    assert os.listdir(tmp_path / "scratch") == []
 
 
 SESSION_PX = 384  # the sphere 92 px across: at 192 px the demosaic's error in its highlight shows (1.2 deg)
@@ -212,9 +225,23 @@ def raw_session(tmp_path_factory):
 def test_prepare_develops_a_raw_session(raw_session, tmp_path):
     records, _ = prepare(str(raw_session), str(tmp_path / "stack"))
     angles = capture_errors(str(raw_session), [r.light for r in records], [r.warp for r in records])[0]
-    assert angles.mean() < 0.3 and angles.max() < 0.8, angles  # measured 0.21 and 0.52 (its 16-bit PNG twin: 0.20, 0.39)
+    # measured 0.21 and 0.52 deg (its 16-bit PNG twin: 0.20, 0.39)
+    assert angles.mean() < 0.3 and angles.max() < 0.8, angles
     assert [r.name for r in records][:2] == ["photo001.dng", "photo002.dng"]
     assert (tmp_path / "stack" / "photo001.tif").exists()
+    assert json.loads((tmp_path / "stack" / "prepare.json").read_text())["camera_raw"]["demosaic"] == "dht"
+
+
+def test_prepare_reads_the_raw_files_of_a_raw_and_jpeg_session(raw_session, tmp_path):
+    folder = tmp_path / "photos"
+    shutil.copytree(raw_session, folder, ignore=shutil.ignore_patterns("truth"))
+    for path in list(folder.iterdir()):  # the camera's JPEGs beside: not what it recorded
+        cv2.imwrite(str(path.with_suffix(".jpg")), np.zeros((8, 8, 3), np.uint8))
+    records, _ = prepare(str(folder), str(tmp_path / "stack"))
+    assert all(r.name.endswith(".dng") for r in records) and len(records) == 16
+    os.remove(folder / "photo003.dng")
+    with pytest.raises(InputError, match="photo003.jpg: is not camera RAW"):
+        prepare(str(folder), str(tmp_path / "stack"))
 
 
 def test_prepare_white_balances_raw_from_the_grey_patch(raw_session, tmp_path):

@@ -140,7 +140,7 @@ def damage(capture, kind):
         return ["photo004.jpg", "60x50"]
     if kind == "raw among jpegs":
         (capture / "photo021.cr2").write_bytes(b"II*\0" + b"\0" * 64)
-        return ["photo021.cr2", "is camera RAW, unlike photo001.jpg"]
+        return ["photo001.jpg", "is not camera RAW, unlike photo021.cr2"]
     if kind == "no photographs":
         for name in os.listdir(capture):
             os.remove(capture / name)

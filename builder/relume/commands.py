@@ -63,11 +63,11 @@ def analyse(args):
         raise InputError(args.out, f"--maps: {e}") from None
     if not 0 < args.threshold < 10:
         raise InputError(args.out, f"--threshold must be above 0 and below 10, not {args.threshold:g}")
-    try:
-        with developed(open_stack(args.stack, args.encoding or "auto")) as stack:
+    with developed(open_stack(args.stack, args.encoding or "auto")) as stack:
+        try:
             found = analyse(stack, maps, args.threshold, args.basis)
-    except ValueError as e:
-        raise InputError(args.out, f"--maps: {e}") from None
+        except ValueError as e:
+            raise InputError(args.out, f"--maps: {e}") from None
     names = write_maps(args.out, found, maps)
     print(f"{args.out}: {', '.join(names)} ({stack.width}x{stack.height}, {stack.count} lights)")
 

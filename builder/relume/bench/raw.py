@@ -7,6 +7,7 @@ as 16-bit PNGs, each built, relit at held-out lights, per demosaic. Measurements
 """
 
 import os
+import shutil
 import statistics
 import time
 
@@ -41,6 +42,7 @@ def developing(ctx):
                 os.makedirs(folder)
                 times[f"{jobs} job{'s' if jobs > 1 else ''}"].append(
                     _timed(lambda: develop(paths, folder, development, jobs)))
+                shutil.rmtree(folder)  # 0.6 GB a run at full size
         floor, one, two = (statistics.median(times[k]) / mpx for k in ("libraw", "1 job", "2 jobs"))
         rows.append([name + (" (default)" if name == DEFAULT_DEMOSAIC else ""), f"{floor:.3f}", f"{one:.3f}",
                      f"{two:.3f}", f"{two / floor:.2f}"])
@@ -89,4 +91,4 @@ def _timed(work):
     return time.perf_counter() - start
 
 
-RAW = Section("raw", raw, "camera RAW: seconds per megapixel developed against LibRaw's decode, and DNG against PNG twins")
+RAW = Section("raw", raw, "camera RAW: seconds per megapixel developed against LibRaw's decode, DNG against PNG twins")

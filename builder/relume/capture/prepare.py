@@ -12,7 +12,7 @@ all at once.
 """
 
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import functools
 import json
 import math
@@ -30,6 +30,7 @@ from ..core.imageio import decoded_type, image_info, read_image, write_image
 from ..core.lights import write_lp
 from ..core.progress import bar, warn
 from ..fit.solve import LUMA
+from ..fit.stack import check_sizes
 from .align import ALIGNERS, common_box, warped
 from .spherefind import find_spheres
 from .spheres import diffuse_slope, highlight, light_from_highlight, rescaled
@@ -91,28 +92,27 @@ def prepare(photos, out, options=PrepareOptions()):
     mask = _mask(options.mask, width, height)
     if options.normalise == "white" and options.white is None:
         raise InputError(photos, "--normalise white needs the white target's region (--white X Y W H)")
-    with _readable(paths, options) as sources:
-        return _prepare(photos, out, paths, sources, first, mask, options)
+    with _readable(paths, options) as (sources, development):
+        return _prepare(photos, out, paths, sources, development, first, mask, options)
 
 
 @contextmanager
 def _readable(paths, options):
-    """The photographs as they are read: themselves, or camera RAW developed (16-bit sRGB TIFFs in a
-    scratch folder, in parallel; white balance from the grey patch in the camera's own colours, or as shot)."""
+    """(the photographs as they are read, the Development of RAW or None): themselves, or camera RAW
+    developed (16-bit sRGB TIFFs in a scratch folder, in parallel; white balance from the grey patch in
+    the camera's own colours, or as shot)."""
     if not is_raw(paths[0]):
-        yield paths
+        yield paths, None
         return
-    size = raw_size(paths[0])
-    for path in paths[1:]:
-        if raw_size(path) != size:
-            raise InputError(path, "image is {}x{}, the first photograph {}x{}".format(*raw_size(path), *size))
+    check_sizes(paths, [raw_size(p) for p in paths])
     balance = balance_from_grey(paths[0], options.grey) if options.grey else None
+    development = Development(options.demosaic, balance)
     with scratch_folder("relume-raw-") as folder:
-        yield develop(paths, folder, Development(options.demosaic, balance),
-                      progress=lambda items, total: bar(items, total, "develop"))
+        developed = develop(paths, folder, development, progress=lambda items, total: bar(items, total, "develop"))
+        yield developed, development
 
 
-def _prepare(photos, out, paths, sources, first, mask, options):
+def _prepare(photos, out, paths, sources, development, first, mask, options):
     width, height = first["width"], first["height"]
     scale = min(1.0, WORK_PX / max(width, height))
     records = [Photo(os.path.basename(p)) for p in paths]
@@ -134,7 +134,8 @@ def _prepare(photos, out, paths, sources, first, mask, options):
     box = common_box(records, width, height, options.crop)
     mode = options.normalise if options.normalise != "auto" else ("white" if options.white else "none")
     with folder_beside(out) as tmp:
-        _write_stack(tmp, sources, records, focal, box, mode, options, (width, height))
+        balanced = replace(options, grey=None) if development else options  # RAW: balanced as it developed
+        _write_stack(tmp, sources, records, focal, box, mode, balanced, (width, height))
         if mask is not None:
             x0, y0, x1, y1 = box
             write_image(os.path.join(tmp, MASK), mask[y0:y1, x0:x1, None].astype(np.uint8) * np.uint8(255))
@@ -142,7 +143,7 @@ def _prepare(photos, out, paths, sources, first, mask, options):
         if len(kept) < MIN_IMAGES:
             raise InputError(photos, f"only {len(kept)} of {len(records)} photographs have a usable highlight; "
                                      "nothing written")
-        summary = _report(tmp, records, tracks, focal, box, mode, options.align)
+        summary = _report(tmp, records, tracks, focal, box, mode, options.align, development)
     _warn_if_small(photos, [t.radius for t in tracks])
     return records, summary
 
@@ -156,7 +157,7 @@ def _warn_if_small(photos, radii):
 
 
 def photo_paths(folder):
-    """The photographs of ``folder`` in name order."""
+    """The photographs of ``folder`` in name order (of a RAW+JPEG session, the RAW files)."""
     if not os.path.isdir(folder):
         raise InputError(folder, "no such folder")
     names = sorted(n for n in os.listdir(folder) if n.lower().endswith(PHOTO_SUFFIXES + RAW_SUFFIXES))
@@ -164,10 +165,15 @@ def photo_paths(folder):
         raise InputError(folder, f"holds no photographs ({', '.join(PHOTO_SUFFIXES + RAW_SUFFIXES[:3])}, ...)")
     paths = [os.path.join(folder, n) for n in names]
     raw = [is_raw(p) for p in paths]
-    if any(raw) and not all(raw):
-        odd = paths[raw.index(not raw[0])]
-        raise InputError(odd, f"is {'not ' if raw[0] else ''}camera RAW, unlike {names[0]}: a session is all RAW or none")
-    return paths
+    if all(raw) or not any(raw):
+        return paths
+    stems = {os.path.splitext(p)[0] for p, r in zip(paths, raw) if r}
+    lone = [p for p, r in zip(paths, raw) if not r and os.path.splitext(p)[0] not in stems]
+    if not lone:  # a camera's RAW+JPEG: the RAW is what it recorded
+        return [p for p, r in zip(paths, raw) if r]
+    first_raw = os.path.basename(next(p for p, r in zip(paths, raw) if r))
+    raise InputError(lone[0], f"is not camera RAW, unlike {first_raw}: a session is all RAW (with or without the "
+                              "camera's JPEGs) or none")
 
 
 def _check_destination(out):
@@ -320,7 +326,7 @@ def _intensity(luminance, record, circles, mode, white):
     return 1.0
 
 
-def _report(folder, records, tracks, focal, box, mode, align):
+def _report(folder, records, tracks, focal, box, mode, align, development):
     """Write prepare.json; returns the summary line."""
     kept = [r for r in records if r.kept]
     residual = max(r.residual for r in records)
@@ -331,6 +337,7 @@ def _report(folder, records, tracks, focal, box, mode, align):
         "camera_shake_px": [round(t.shake, 3) for t in tracks],
         "view": "perspective" if focal else "orthographic", "crop": list(box), "normalise": mode,
         "align": align, "alignment_residual_px": round(residual, 3),
+        "camera_raw": development.describe() if development else None,
         "photographs": [{"name": r.name, "kept": r.kept, "light": None if r.light is None else r.light.round(6).tolist(),
                          "confidence": r.confidence, "disagreement_deg": r.disagreement, "gain": r.gain,
                          "warp": r.warp.round(6).tolist(), "residual_px": round(r.residual, 3),

@@ -15,21 +15,25 @@ from dataclasses import dataclass
 import functools
 import os
 import shutil
+import tempfile
 
 import numpy as np
 import rawpy
+import tifffile
 
 from .encoding import srgb16
-from .errors import InputError
+from .errors import InputError, OutputError
 from .imageio import ImageInfo, image_info, write_image
 
 RAW_SUFFIXES = (".cr2", ".cr3", ".nef", ".nrw", ".arw", ".dng", ".orf", ".rw2", ".raf", ".pef", ".srw", ".3fr",
                 ".iiq", ".erf", ".mrw", ".x3f")
 TIFF_SUFFIXES = (".tif", ".tiff")
-PHOTOMETRIC_CFA = 32803  # TIFF/EP and DNG: a colour filter array mosaic
+RAW_PHOTOMETRIC = (32803, 34892)  # TIFF/EP and DNG: a colour filter array mosaic, linear raw
+DNG_VERSION = 50706
 DEMOSAICS = ("dht", "aahd", "ahd", "vng", "dcb", "ppg", "linear")  # LibRaw's, for Bayer sensors
 DEFAULT_DEMOSAIC = "dht"
 DEVELOPED_BYTES_PER_PX = 6  # 16-bit RGB
+DEVELOPING_BYTES_PER_PX = 40  # measured 37 at 6 Mpx: LibRaw's mosaic and image, its output, the encoded copy
 
 
 @dataclass(frozen=True)
@@ -47,23 +51,30 @@ class Development:
 
 
 def is_raw(path):
-    """Whether ``path`` is camera RAW: by its suffix, or a TIFF whose pixels are a CFA mosaic."""
+    """Whether ``path`` is camera RAW: by its suffix, or a TIFF that is a DNG or holds a sensor's mosaic."""
     lower = path.lower()
     if lower.endswith(RAW_SUFFIXES):
         return True
-    if lower.endswith(TIFF_SUFFIXES) and os.path.isfile(path):
-        try:
-            return image_info(path).metadata.get("tiff:PhotometricInterpretation") == PHOTOMETRIC_CFA
-        except InputError:
-            return False
-    return False
+    return lower.endswith(TIFF_SUFFIXES) and os.path.isfile(path) and _tiff_holds_raw(path)
+
+
+def _tiff_holds_raw(path):
+    """A DNG (its first image says so, whatever it shows: cameras put a preview there), or a TIFF/EP
+    whose first image or one of its SubIFDs is a CFA mosaic or linear raw."""
+    try:
+        with tifffile.TiffFile(path) as tif:
+            first = tif.pages[0]
+            images = [first, *(first.pages or ())]
+            return DNG_VERSION in first.tags or any(p.photometric in RAW_PHOTOMETRIC for p in images)
+    except (tifffile.TiffFileError, OSError, ValueError, IndexError):
+        return False
 
 
 def raw_size(path):
     """(width, height) of a RAW photograph as it develops (turned as the camera recorded), read from its header."""
     with _opened(path) as raw:
         sizes = raw.sizes
-        return (sizes.height, sizes.width) if sizes.flip in (5, 6) else (sizes.width, sizes.height)
+        return (sizes.height, sizes.width) if sizes.flip & 4 else (sizes.width, sizes.height)  # 4: a quarter turn
 
 
 def raw_info(path):
@@ -71,6 +82,7 @@ def raw_info(path):
     metadata the file's EXIF (where OpenImageIO reads the container) and LibRaw's camera facts."""
     width, height = raw_size(path)
     with _opened(path) as raw:
+        _check_colours(raw, path)
         sizes, other = raw.sizes, raw.other
         metadata = _container_metadata(path)
         metadata.update({"raw:black": [int(b) for b in raw.black_level_per_channel], "raw:white": int(raw.white_level),
@@ -123,16 +135,26 @@ def developed_image(path, development=Development()):
 
 
 def develop(paths, folder, development=Development(), jobs=None, progress=lambda it, total: it):
-    """Develop RAW ``paths`` into 16-bit sRGB TIFFs in ``folder``, ``jobs`` at a time (default:
-    the cores); returns their paths in order. InputError naming the first RAW file that does not develop."""
-    _check_space(paths, folder)
+    """Develop RAW ``paths`` into 16-bit sRGB TIFFs in ``folder``, ``jobs`` at a time (default: as many
+    as the cores and the free memory allow); returns their paths in order. InputError naming the first
+    RAW file that does not develop, OutputError naming the scratch disk when it fills."""
+    sizes = [raw_size(p) for p in paths]
+    _check_space(sizes, len(paths))
     names = [os.path.join(folder, f"{k:05d}.tif") for k in range(len(paths))]
 
     def one(k):
-        write_image(names[k], developed_image(paths[k], development))
+        pixels = developed_image(paths[k], development)
+        if pixels.shape[:2] != sizes[k][::-1]:  # pixels not square, a sensor LibRaw stretches
+            raise InputError(paths[k], "develops to {}x{}, not the {}x{} its header says".format(
+                pixels.shape[1], pixels.shape[0], *sizes[k]))
+        try:
+            write_image(names[k], pixels)
+        except OutputError as e:
+            raise OutputError(tempfile.gettempdir(), f"cannot hold {os.path.basename(paths[k])} developed "
+                                                     f"({e.message}; set TMPDIR to a larger disk)") from None
         return k
 
-    with ThreadPoolExecutor(jobs or os.cpu_count() or 1) as pool:
+    with ThreadPoolExecutor(jobs or _jobs(sizes[0])) as pool:
         for _ in progress(pool.map(one, range(len(paths))), len(paths)):
             pass
     return names
@@ -146,7 +168,7 @@ def _opened(path):
     try:
         with rawpy.imread(path) as raw:
             yield raw
-    except rawpy.LibRawError as e:
+    except (rawpy.LibRawError, rawpy.NotSupportedError) as e:
         raise InputError(path, f"cannot read as camera RAW ({_reason(e)})") from None
 
 
@@ -183,15 +205,22 @@ def _container_metadata(path):
         return {}
 
 
-def _check_space(paths, folder):
-    """InputError before any developing when ``folder``'s disk cannot hold the developed photographs."""
-    need = sum(_pixels(p) for p in paths) * DEVELOPED_BYTES_PER_PX
-    free = shutil.disk_usage(folder).free
+def _check_space(sizes, count):
+    """OutputError before any developing when the scratch disk cannot hold the developed photographs."""
+    need = sum(w * h for w, h in sizes) * DEVELOPED_BYTES_PER_PX
+    scratch = tempfile.gettempdir()
+    free = shutil.disk_usage(scratch).free
     if need > free:
-        raise InputError(folder, f"developing {len(paths)} RAW photographs needs {need / 2**30:.1f} GiB of scratch "
-                                 f"space, {free / 2**30:.1f} GiB is free (set TMPDIR to a larger disk)")
+        raise OutputError(scratch, f"developing {count} RAW photographs needs {need / 2**30:.1f} GiB of scratch "
+                                   f"space, {free / 2**30:.1f} GiB is free (set TMPDIR to a larger disk)")
 
 
-def _pixels(path):
-    width, height = raw_size(path)
-    return width * height
+def _jobs(size):
+    """Photographs developed at once: one per core, as many as half the free memory holds."""
+    width, height = size
+    try:
+        with open("/proc/meminfo") as f:
+            free = next(int(line.split()[1]) * 1024 for line in f if line.startswith("MemAvailable:"))
+    except (OSError, StopIteration, ValueError):
+        return os.cpu_count() or 1
+    return max(1, min(os.cpu_count() or 1, int(free / 2 // (width * height * DEVELOPING_BYTES_PER_PX))))

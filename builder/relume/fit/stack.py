@@ -107,7 +107,7 @@ def open_stack(stack, encoding="auto", non_finite="error", development=Developme
         return _raw_stack(lp, paths, encoding, non_finite, development)
     specs = [image_info(p) for p in paths]
     first = specs[0]
-    _check_sizes(paths, [(s.width, s.height) for s in specs])
+    check_sizes(paths, [(s.width, s.height) for s in specs])
     for path, spec in zip(paths[1:], specs[1:]):
         if spec.channels != first.channels:
             raise InputError(path, f"image has {spec.channels} channels, but {os.path.basename(paths[0])} has {first.channels}")
@@ -126,11 +126,12 @@ def _raw_stack(lp, paths, encoding, non_finite, development):
     if encoding != "auto":
         raise InputError(lp.path, f"--encoding {encoding} does not apply to camera RAW (read linear from the sensor)")
     sizes = [raw_size(p) for p in paths]
-    _check_sizes(paths, sizes)
+    check_sizes(paths, sizes)
     return Stack(lp.path, tuple(paths), lp.directions, *sizes[0], 3, "uint16", "srgb", non_finite, raw=development)
 
 
-def _check_sizes(paths, sizes):
+def check_sizes(paths, sizes):
+    """InputError naming the first image whose (width, height) in ``sizes`` is not the first's."""
     for path, (w, h) in zip(paths[1:], sizes[1:]):
         if (w, h) != sizes[0]:
             raise InputError(path, f"image is {w}x{h}, but {os.path.basename(paths[0])} is {sizes[0][0]}x{sizes[0][1]}")

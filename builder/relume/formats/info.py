@@ -36,8 +36,11 @@ def _file_info(path, as_json):
     print(f"bytes     {summary['bytes']:,} ({8 * summary['bytes'] / (c.width * c.height):.2f} bits per pixel)")
 
 
-TURNS = {0: "as the sensor holds it", 3: "turned 180 degrees", 5: "turned 90 degrees anticlockwise",
-         6: "turned 90 degrees clockwise"}  # LibRaw's orientation codes, as the camera recorded it
+# LibRaw's orientation codes (of EXIF's 1-8): how the developed photograph is turned from the sensor's
+TURNS = {0: "as the sensor holds it", 1: "mirrored left to right", 2: "mirrored top to bottom",
+         3: "turned 180 degrees", 4: "turned 90 degrees anticlockwise and mirrored",
+         5: "turned 90 degrees anticlockwise", 6: "turned 90 degrees clockwise",
+         7: "turned 90 degrees clockwise and mirrored"}
 
 
 def _raw_info(path, as_json):
@@ -53,7 +56,7 @@ def _raw_info(path, as_json):
         return
     d = summary["developed"]
     print(f"file      {path} (camera RAW{', ' + summary['camera'] if summary['camera'] else ''})")
-    print(f"size      {info.width} x {info.height} px as developed ({TURNS.get(summary['orientation'], 'turned')})")
+    print(f"size      {info.width} x {info.height} px as developed ({TURNS[summary['orientation']]})")
     print(f"sensor    {summary['sensor']}, black {'/'.join(map(str, summary['black']))}, white {summary['white']}, "
           f"white balance as shot {' '.join(f'{v:g}' for v in summary['as_shot_white_balance'])}")
     focal = summary["focal_length_mm"]
@@ -91,7 +94,8 @@ def print_info(face):
               f"lights, or rbf where all are under {choice['rbf_below_db']} dB: {tried}")
     raw = face.info.get("relume", {}).get("stack", {}).get("camera_raw")
     if raw:
-        print(f"source    camera RAW: demosaic {raw['demosaic']}, white balance {raw['white_balance']}, {raw['colour']}")
+        print(f"source    camera RAW: demosaic {raw['demosaic']}, white balance {raw['white_balance']}, "
+              f"{raw['colour']}")
     q = summary.get("relit_psnr_estimate")
     print(f"error     {'8-bit quantisation ~%.1f dB PSNR at the captured lights' % q if q else 'not recorded'}")
     for w in summary.get("warnings", []):
