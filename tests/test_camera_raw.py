@@ -119,8 +119,9 @@ def test_developed_in_parallel_as_one_at_a_time(tmp_path):
         write_dng(paths[-1], smooth_frame() * (0.5 + k / 8))
     (tmp_path / "one").mkdir()
     (tmp_path / "two").mkdir()
-    one = develop(paths, str(tmp_path / "one"), jobs=1)
-    two = develop(paths, str(tmp_path / "two"), jobs=2)
+    size = (FRAME[1], FRAME[0])
+    one = develop(paths, str(tmp_path / "one"), size, jobs=1)
+    two = develop(paths, str(tmp_path / "two"), size, jobs=2)
     for a, b, k in zip(one, two, range(4)):
         assert np.array_equal(read_image(a, dtype=np.uint16), read_image(b, dtype=np.uint16))
     assert read_image(one[3]).mean() > read_image(one[0]).mean()  # in order

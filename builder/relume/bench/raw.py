@@ -41,7 +41,7 @@ def developing(ctx):
                 folder = os.path.join(ctx.work, f"developed-{name}-{run}-{jobs}")
                 os.makedirs(folder)
                 times[f"{jobs} job{'s' if jobs > 1 else ''}"].append(
-                    _timed(lambda: develop(paths, folder, development, jobs)))
+                    _timed(lambda: develop(paths, folder, (width, height), development, jobs)))
                 shutil.rmtree(folder)  # 0.6 GB a run at full size
         floor, one, two = (statistics.median(times[k]) / mpx for k in ("libraw", "1 job", "2 jobs"))
         rows.append([name + (" (default)" if name == DEFAULT_DEMOSAIC else ""), f"{floor:.3f}", f"{one:.3f}",

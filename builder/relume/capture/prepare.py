@@ -104,11 +104,13 @@ def _readable(paths, options):
     if not is_raw(paths[0]):
         yield paths, None
         return
-    check_sizes(paths, [raw_size(p) for p in paths])
+    sizes = [raw_size(p) for p in paths]
+    check_sizes(paths, sizes)
     balance = balance_from_grey(paths[0], options.grey) if options.grey else None
     development = Development(options.demosaic, balance)
     with scratch_folder("relume-raw-") as folder:
-        developed = develop(paths, folder, development, progress=lambda items, total: bar(items, total, "develop"))
+        developed = develop(paths, folder, sizes[0], development,
+                            progress=lambda items, total: bar(items, total, "develop"))
         yield developed, development
 
 

@@ -73,17 +73,15 @@ def _tiff_holds_raw(path):
 def raw_size(path):
     """(width, height) of a RAW photograph as it develops (turned as the camera recorded), read from its header."""
     with _opened(path) as raw:
-        sizes = raw.sizes
-        return (sizes.height, sizes.width) if sizes.flip & 4 else (sizes.width, sizes.height)  # 4: a quarter turn
+        return _size(raw)
 
 
 def raw_info(path):
     """The ImageInfo of a RAW photograph as it develops (oriented, 3 channels, 16-bit sRGB), its
     metadata the file's EXIF (where OpenImageIO reads the container) and LibRaw's camera facts."""
-    width, height = raw_size(path)
     with _opened(path) as raw:
         _check_colours(raw, path)
-        sizes, other = raw.sizes, raw.other
+        (width, height), sizes, other = _size(raw), raw.sizes, raw.other
         metadata = _container_metadata(path)
         metadata.update({"raw:black": [int(b) for b in raw.black_level_per_channel], "raw:white": int(raw.white_level),
                          "raw:as_shot": [round(float(m), 4) for m in raw.camera_whitebalance[:3]],
@@ -134,19 +132,19 @@ def developed_image(path, development=Development()):
     return np.take(_encoded16(), linear16(path, development))
 
 
-def develop(paths, folder, development=Development(), jobs=None, progress=lambda it, total: it):
-    """Develop RAW ``paths`` into 16-bit sRGB TIFFs in ``folder``, ``jobs`` at a time (default: as many
-    as the cores and the free memory allow); returns their paths in order. InputError naming the first
-    RAW file that does not develop, OutputError naming the scratch disk when it fills."""
-    sizes = [raw_size(p) for p in paths]
-    _check_space(sizes, len(paths))
+def develop(paths, folder, size, development=Development(), jobs=None, progress=lambda it, total: it):
+    """Develop RAW ``paths``, each ``size`` (width, height) by its header (the caller checked), into
+    16-bit sRGB TIFFs in ``folder``, ``jobs`` at a time (default: as many as the cores and the free
+    memory allow); returns their paths in order. InputError naming the first RAW file that does not
+    develop, OutputError naming the scratch disk when it fills."""
+    _check_space(size, len(paths))
     names = [os.path.join(folder, f"{k:05d}.tif") for k in range(len(paths))]
 
     def one(k):
         pixels = developed_image(paths[k], development)
-        if pixels.shape[:2] != sizes[k][::-1]:  # pixels not square, a sensor LibRaw stretches
+        if pixels.shape[:2] != size[::-1]:  # pixels not square, a sensor LibRaw stretches
             raise InputError(paths[k], "develops to {}x{}, not the {}x{} its header says".format(
-                pixels.shape[1], pixels.shape[0], *sizes[k]))
+                pixels.shape[1], pixels.shape[0], *size))
         try:
             write_image(names[k], pixels)
         except OutputError as e:
@@ -154,7 +152,7 @@ def develop(paths, folder, development=Development(), jobs=None, progress=lambda
                                                      f"({e.message}; set TMPDIR to a larger disk)") from None
         return k
 
-    with ThreadPoolExecutor(jobs or _jobs(sizes[0])) as pool:
+    with ThreadPoolExecutor(jobs or _jobs(size)) as pool:
         for _ in progress(pool.map(one, range(len(paths))), len(paths)):
             pass
     return names
@@ -170,6 +168,12 @@ def _opened(path):
             yield raw
     except (rawpy.LibRawError, rawpy.NotSupportedError) as e:
         raise InputError(path, f"cannot read as camera RAW ({_reason(e)})") from None
+
+
+def _size(raw):
+    """(width, height) as the photograph develops: LibRaw's flip bit 4 is a quarter turn."""
+    sizes = raw.sizes
+    return (sizes.height, sizes.width) if sizes.flip & 4 else (sizes.width, sizes.height)
 
 
 @functools.lru_cache(maxsize=1)
@@ -205,9 +209,9 @@ def _container_metadata(path):
         return {}
 
 
-def _check_space(sizes, count):
-    """OutputError before any developing when the scratch disk cannot hold the developed photographs."""
-    need = sum(w * h for w, h in sizes) * DEVELOPED_BYTES_PER_PX
+def _check_space(size, count):
+    """OutputError before any developing when the scratch disk cannot hold ``count`` developed photographs."""
+    need = count * size[0] * size[1] * DEVELOPED_BYTES_PER_PX
     scratch = tempfile.gettempdir()
     free = shutil.disk_usage(scratch).free
     if need > free:

@@ -103,8 +103,9 @@ def open_stack(stack, encoding="auto", non_finite="error", development=Developme
     per image). development: how camera RAW photographs are developed.
     """
     lp, paths = stack_files(stack)
-    if any(is_raw(p) for p in paths):
-        return _raw_stack(lp, paths, encoding, non_finite, development)
+    raw = [is_raw(p) for p in paths]
+    if any(raw):
+        return _raw_stack(lp, paths, raw, encoding, non_finite, development)
     specs = [image_info(p) for p in paths]
     first = specs[0]
     check_sizes(paths, [(s.width, s.height) for s in specs])
@@ -118,9 +119,9 @@ def open_stack(stack, encoding="auto", non_finite="error", development=Developme
                  encoding, non_finite)
 
 
-def _raw_stack(lp, paths, encoding, non_finite, development):
-    """A stack of camera RAW photographs, checked from their headers; developed as 16-bit sRGB."""
-    other = next((p for p in paths if not is_raw(p)), None)
+def _raw_stack(lp, paths, raw, encoding, non_finite, development):
+    """A stack of camera RAW photographs (``raw``: which paths are), checked from their headers."""
+    other = next((p for p, r in zip(paths, raw) if not r), None)
     if other:
         raise InputError(other, "is not camera RAW, unlike the stack's other images: a stack is all RAW or none")
     if encoding != "auto":
@@ -145,7 +146,8 @@ def developed(stack, jobs=None):
         yield stack
         return
     with scratch_folder("relume-raw-") as folder:
-        paths = develop(stack.paths, folder, stack.raw, jobs, lambda items, total: bar(items, total, "develop"))
+        paths = develop(stack.paths, folder, (stack.width, stack.height), stack.raw, jobs,
+                        lambda items, total: bar(items, total, "develop"))
         yield replace(stack, paths=tuple(paths), sources=stack.paths)
 
 
