@@ -385,11 +385,17 @@ test('a story takes the focus, Escape closes it, and reduced motion skips the an
   await idle(page);
   await page.locator('.hotspot-list').getByRole('button', { name: 'The centre' }).press('Enter');
   await page.waitForFunction(() => document.activeElement?.textContent === 'The centre');
+  // every zoom set from the click on: reduced motion jumps from 1 to the show's 2, none between, however slow the frames come
+  await page.evaluate(() => {
+    const { viewer } = window.relume;
+    const setView = viewer.setView.bind(viewer);
+    window.zooms = [];
+    viewer.setView = (view) => { window.zooms.push(view.zoom); return setView(view); };
+  });
   await page.getByRole('button', { name: 'Show me' }).click();
-  // within a second, before the 1.2 s animation could end (a loaded machine may take a few frames)
-  await page.waitForFunction(() => Math.abs(window.relume.viewer.view.zoom - 2) < 1e-6, null, { timeout: 1000 }).catch(() => {});
-  const view = await page.evaluate(() => window.relume.viewer.view);
-  assert.ok(Math.abs(view.zoom - 2) < 1e-6, JSON.stringify(view));
+  await page.waitForFunction(() => Math.abs(window.relume.viewer.view.zoom - 2) < 1e-6);
+  const zooms = await page.evaluate(() => window.zooms);
+  assert.ok(zooms.length > 0 && zooms.every((z) => z === 1 || Math.abs(z - 2) < 1e-6), JSON.stringify(zooms));
   await page.keyboard.press('Escape');
   await page.waitForFunction(() => document.querySelector('.story').hidden);
   await context.close();
