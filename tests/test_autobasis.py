@@ -94,14 +94,14 @@ def test_auto_lowers_the_quality_from_the_one_given(small_stack, tmp_path):
 
 
 def test_coarser_jpeg_costs_more_plane_error():
-    from relume.make.quality import jpeg_plane_error
+    from relume.make.quality import QuantisedTiles
 
     rng = np.random.default_rng(2)
     yy, xx = np.mgrid[0:64, 0:64] / 64
     tile = np.stack([np.sin(6 * xx + k) * np.cos(5 * yy) for k in range(6)], -1) + rng.normal(0, 0.05, (64, 64, 6))
     scale, bias = np.full(6, 2.4), np.full(6, -1.2)
-    errors = [np.sqrt(np.diag(jpeg_plane_error([tile.astype(np.float32)], scale, bias, q))).mean()
-              for q in (98, 90, 75)]
+    tiles = QuantisedTiles([tile.astype(np.float32)], None, scale, bias)
+    errors = [np.sqrt(np.diag(tiles.jpeg_error(q))).mean() for q in (98, 90, 75)]
     assert errors[0] < errors[1] < errors[2]
     assert errors[0] >= 2.4 / 255 / np.sqrt(12) * 0.9  # never below the 8-bit step itself
 

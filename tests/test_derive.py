@@ -104,3 +104,24 @@ def test_srgb_stacks_are_linearised_for_the_normals(coin):
     albedo = colour_albedo(albedo_y, encoded.mean(axis=0) / 255.0, "srgb")  # stored like the stack: encoded
     target = from_linear(coin.albedo, "srgb")
     assert np.median(np.abs(albedo - target)[coin.mask]) < 0.03
+
+
+@pytest.mark.parametrize("n", [12, 49, 260])
+def test_surface_solves_each_pixels_trimmed_samples_as_written_out_by_hand(n):
+    # ties at both trim ranks (bytes from a few levels) and a band that is a strided view of its stack, as
+    # the build's lower third is: every kept sample counts, ties with the cut kept together
+    rng = np.random.default_rng(n)
+    lights = light_directions(n)
+    stack = (rng.integers(0, 12, (n, 9, 7)) * 21).astype(np.uint8)
+    y8 = stack[:, 2:]
+    table = light_table(1.0 / 255, "srgb")
+    normal, albedo = surface(y8, table, lights)
+    dark, bright = trim_counts(n)
+    for r, c in np.ndindex(y8.shape[1:]):
+        samples = y8[:, r, c]
+        ranked = np.sort(samples)
+        kept = (samples >= ranked[dark]) & (samples <= ranked[n - 1 - bright])
+        l = lights[kept].astype(np.float64)
+        g = np.linalg.solve(l.T @ l, l.T @ table[samples[kept]].astype(np.float64))
+        assert albedo[r, c] == pytest.approx(np.linalg.norm(g), rel=1e-4)
+        assert np.abs(normal[r, c] - g / np.linalg.norm(g)).max() < 1e-4

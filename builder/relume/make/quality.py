@@ -106,7 +106,7 @@ def auto_quality(level, mask, scale, bias, basis, lights, choice, options):
     synthetic coin and up to 0.8 dB too hopeful for halved chroma at 192 px; on the object it comes
     within 0.2 dB above to 1 dB below the error measured at held-out lights (against the float fit)."""
     nrelight = 3 * basis.images
-    tiles, masks = _sample_tiles(level, mask, options.tile_size)
+    tiles = QuantisedTiles(*_sample_tiles(level, mask, options.tile_size), scale[:nrelight], bias[:nrelight])
     table = basis.name not in choice.get("loo_psnr", {})
     own = choice["fit_psnr"] if table else choice["loo_psnr"][basis.name]
     fit_mse = 10 ** (-own / 10)
@@ -116,7 +116,7 @@ def auto_quality(level, mask, scale, bias, basis, lights, choice, options):
 
     def predicted(tiles_choice):
         quality, chroma = tiles_choice
-        error = jpeg_plane_error(tiles, scale[:nrelight], bias[:nrelight], quality, chroma == "4:4:4", masks)
+        error = tiles.jpeg_error(quality, chroma == "4:4:4")
         tiles_db = relit_psnr(basis, lights, error)
         return -10 * math.log10(fit_mse + (10 ** (-tiles_db / 10) if tiles_db else 0.0))
 
@@ -153,24 +153,30 @@ def _sample_tiles(level, mask, size, count=4):
     return tiles, masks
 
 
-def jpeg_plane_error(tiles, scale, bias, quality, full_chroma=True, masks=None):
-    """(planes, planes) mean product of the planes' errors after 8-bit
-    quantisation and JPEG at ``quality`` (with full chroma, or halved each
-    way), over the pixels of ``masks`` (a (h, w) bool per tile; default all):
-    its diagonal is each plane's squared RMS error; off it, how an
-    image's three planes err together (JPEG codes them through one luma)."""
-    squared, count = np.zeros((len(scale), len(scale))), 0
-    for k, tile in enumerate(tiles):
-        values = tile[..., : len(scale)]
-        data = quantise(values, scale, bias)
-        back = np.empty_like(data)
-        for first in range(0, len(scale), 3):
-            back[..., first : first + 3] = jpeg_round_trip(data[..., first : first + 3], quality, full_chroma)
-        error = dequantise(back, scale, bias) - values
-        error = (error if masks is None else error[masks[k]]).reshape(-1, len(scale)).astype(np.float64)
-        squared += error.T @ error
-        count += len(error)
-    return squared / max(count, 1)
+class QuantisedTiles:
+    """Tiles (a list of (h, w, >= planes) float32) quantised once, for the error that JPEG at each
+    quality adds over the pixels of ``masks`` (a (h, w) bool per tile; default all): ``jpeg_error``."""
+
+    def __init__(self, tiles, masks, scale, bias):
+        self.scale, self.bias = scale, bias
+        self.bytes = [quantise(tile[..., : len(scale)], scale, bias) for tile in tiles]
+        self.tiles = [tile[..., : len(scale)] for tile in tiles]
+        self.masks = masks or [np.ones(tile.shape[:2], bool) for tile in tiles]
+
+    def jpeg_error(self, quality, full_chroma=True):
+        """(planes, planes) mean product of the planes' errors after 8-bit quantisation and JPEG at
+        ``quality`` (with full chroma, or halved each way): its diagonal is each plane's squared RMS
+        error; off it, how an image's three planes err together (JPEG codes them through one luma)."""
+        planes = len(self.scale)
+        squared, count = np.zeros((planes, planes)), 0
+        for data, mask, tile in zip(self.bytes, self.masks, self.tiles):
+            back = np.empty_like(data)
+            for first in range(0, planes, 3):
+                back[..., first : first + 3] = jpeg_round_trip(data[..., first : first + 3], quality, full_chroma)
+            error = (dequantise(back[mask], self.scale, self.bias) - tile[mask]).astype(np.float64)
+            squared += error.T @ error
+            count += len(error)
+        return squared / max(count, 1)
 
 
 def relit_psnr(basis, lights, error):
