@@ -152,6 +152,24 @@ test('the study view: pick od, probe two points as relume profile does, measure 
   await context.close();
 });
 
+test('a probe whose tiles fail to load says so, not that no surface is there, and the next click probes again', async () => {
+  const { context, page, errors } = await openStudy();
+  let down = true;
+  await page.route('**/faces/beta-obverse/plane_*_files/**', (route) => (down ? route.fulfill({ status: 503, body: 'down' }) : route.continue()));
+  await page.locator('button[data-tool=probe]').click();
+  await clickImage(page, [60, 80]);
+  const said = page.locator('.probe-failed');
+  await said.waitFor({ timeout: 30000 });
+  assert.match(await said.textContent(), /^A \(60, 80\): its tiles did not load/);
+  assert.equal(await page.locator('.probe-stat').count(), 0);
+  down = false;
+  await clickImage(page, [100, 55]);
+  await page.locator('.probe-stat').nth(1).waitFor({ timeout: 30000 });
+  assert.equal(await said.count(), 0);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('the kiosk shows none of it: a study link draws natural light, with no panel and no marks but the scale bar', async () => {
   const context = await site.browser.newContext({ viewport: { width: 1280, height: 800 } });
   const page = await context.newPage();

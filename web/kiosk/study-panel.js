@@ -197,7 +197,10 @@ export class StudyPanel {
     }
     const face = viewer.face;
     const layer = viewer.layersOf('relight')[0];
-    const profiles = await Promise.all(points.map((p) => probeProfile(face, layer, p, PROBE_RADIUS).catch(() => null)));
+    const profiles = await Promise.all(points.map((p) => probeProfile(face, layer, p, PROBE_RADIUS).catch((error) => {
+      console.warn(`probe at ${p.join(', ')}: ${error.message}`);
+      return { error };
+    })));
     if (ticket !== this.probed || face !== viewer.face) return;
     this.plot.replaceChildren(...this.plotted(points, profiles));
   }
@@ -205,6 +208,8 @@ export class StudyPanel {
   plotted(points, profiles) {
     const { lang } = this.app;
     const names = points.map((p, k) => `${'AB'[k]} (${p.map((v) => formatNumber(Math.round(v), lang)).join(', ')})`);
+    const failed = profiles.findIndex((p) => p?.error);
+    if (failed >= 0) return [h('p', `${names[failed]}: ${say(lang, 'probeFailed')}`, 'probe-none probe-failed')];
     if (profiles.some((p) => !p)) return [h('p', say(lang, 'probeBackground'), 'probe-none')];
     const shown = profiles.map((p) => profileLuminance(p.values));
     const rows = shown.map((s, k) => {

@@ -53,26 +53,30 @@ export async function layerTexels(face, layerName, pixels, signal) {
     if (!byTile.has(key)) byTile.set(key, { col, row, pixels: [] });
     byTile.get(key).pixels.push([px, py]);
   }
-  const out = [];
-  for (const { col, row, pixels: inTile } of byTile.values()) {
+  // every image of every tile at once: a probe waits for one round trip, not one per image
+  const tiles = await Promise.all([...byTile.values()].map(async ({ col, row, pixels: inTile }) => {
     const x0 = Math.max(0, col * face.tileSize - face.overlap);
     const y0 = Math.max(0, row * face.tileSize - face.overlap);
     const texels = inTile.map(() => new Float32Array(3 * images.length));
-    for (const j of stored) {
-      const bitmap = await fetchImage(tileUrl(face, images[j], level.number, col, row), signal);
-      const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-      const context = canvas.getContext('2d', { colorSpace: 'srgb' });
-      context.drawImage(bitmap, 0, 0);
-      bitmap.close();
-      const { data } = context.getImageData(0, 0, canvas.width, canvas.height);
+    await Promise.all(stored.map(async (j) => {
+      const data = tileBytes(await fetchImage(tileUrl(face, images[j], level.number, col, row), signal));
       inTile.forEach(([px, py], k) => {
-        const at = 4 * ((py - y0) * canvas.width + (px - x0));
-        for (let c = 0; c < 3; c++) texels[k][3 * j + c] = data[at + c] / 255;
+        const at = 4 * ((py - y0) * data.width + (px - x0));
+        for (let c = 0; c < 3; c++) texels[k][3 * j + c] = data.data[at + c] / 255;
       });
-    }
-    out.push(...texels);
-  }
-  return out;
+    }));
+    return texels;
+  }));
+  return tiles.flat();
+}
+
+/** The RGBA bytes ({data, width}) of a decoded tile, which it closes. */
+function tileBytes(bitmap) {
+  const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+  const context = canvas.getContext('2d', { colorSpace: 'srgb' });
+  context.drawImage(bitmap, 0, 0);
+  bitmap.close();
+  return context.getImageData(0, 0, canvas.width, canvas.height);
 }
 
 /** [r, g, b] of one pixel's texels relit at `light` by the layer's rule (the shader's sum, LRGB's product). */
