@@ -63,6 +63,15 @@ test("a mode's parameters are its defaults and the given ones, each checked", ()
   assert.throws(() => checkedParams('shading', { kd: 1 }), /it takes: none/);
 });
 
+test("a spectral band's layers are the ones the builder writes and its band view reads, mode by mode", () => {
+  const { band, map, written, modes } = constants.band_layers;
+  assert.deepEqual(Object.keys(modes), Object.keys(MODES));
+  for (const [mode, layers] of Object.entries(modes)) {
+    assert.deepEqual(modeLayers(mode, band, map), layers, mode);
+    for (const name of layers) assert.ok(written.includes(name), `${mode}: ${name} is written`);
+  }
+});
+
 test("the modes table is the builder's, exactly", () => {
   assert.deepEqual(MODES, constants.modes);
   assert.deepEqual(Object.keys(MODES), Object.keys(constants.modes)); // and in the same order
