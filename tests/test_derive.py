@@ -121,7 +121,7 @@ def test_surface_solves_each_pixels_trimmed_samples_as_written_out_by_hand(n):
         samples = y8[:, r, c]
         ranked = np.sort(samples)
         kept = (samples >= ranked[dark]) & (samples <= ranked[n - 1 - bright])
-        l = lights[kept].astype(np.float64)
-        g = np.linalg.solve(l.T @ l, l.T @ table[samples[kept]].astype(np.float64))
+        used = lights[kept].astype(np.float64)
+        g = np.linalg.solve(used.T @ used, used.T @ table[samples[kept]].astype(np.float64))
         assert albedo[r, c] == pytest.approx(np.linalg.norm(g), rel=1e-4)
         assert np.abs(normal[r, c] - g / np.linalg.norm(g)).max() < 1e-4
