@@ -120,10 +120,10 @@ def _rendered(args, light, params):
         return render(map_view(band_view(face, args.band) if args.band else face, args.layer), light, args.level,
                       args.mode, params)
     if args.layer:
-        from .face.manifest import read_face
+        from .face.manifest import band_layer, read_face
         from .face.render import render_layer
 
-        name = f"band:{args.band}:{args.layer}" if args.band else args.layer
+        name = band_layer(args.band, args.layer) if args.band else args.layer
         return render_layer(read_face(args.face), name, args.level)
     if args.band:
         from .face.manifest import band_view, read_face

@@ -91,20 +91,27 @@ class Face:
         raise InputError(self.path, f"face has no level {number} (levels: {numbers})")
 
 
+def band_layer(band, part=None):
+    """The name of spectral band ``band``'s relightable layer (``band:NAME``), or of its ``part`` (its
+    normals, albedo or a map: ``band:NAME:PART``): the one spelling of them (web/viewer/modes.js
+    restates it; tests/vectors/constants.json holds the two equal)."""
+    return f"band:{band}:{part}" if part else f"band:{band}"
+
+
 def face_bands(face):
     """Names of the face's spectral bands (``relume build --band``)."""
-    return [name[5:] for name in face.layers if name.startswith("band:") and name.count(":") == 1]
+    return [name[5:] for name in face.layers if name.startswith(band_layer("")) and name.count(":") == 1]
 
 
 def band_view(face, band):
     """The face as a viewer of its spectral band ``band`` sees it: that band's layers in the places of the
     relight layer, the normals, the albedo and the maps; InputError naming the face's bands if it has no
     such band."""
-    layer = face.layers.get(f"band:{band}")
+    layer = face.layers.get(band_layer(band))
     if layer is None:
         have = face_bands(face)
         raise InputError(face.path, f"has no band {band!r} ({'bands: ' + ', '.join(have) if have else 'no bands'})")
-    own = {name.split(":")[-1]: v for name, v in face.layers.items() if name.startswith(f"band:{band}:")}
+    own = {name.split(":")[-1]: v for name, v in face.layers.items() if name.startswith(band_layer(band) + ":")}
     return replace(face, basis=layer.basis, layers={**face.layers, **own, "relight": layer})
 
 
@@ -113,7 +120,7 @@ def map_layers(face):
     and the albedo, a band's own (``band:NAME:od``) among them."""
     derived = ("normals", "albedo")
     return [name for name, layer in face.layers.items()
-            if layer.basis is None and name.split(":")[-1] not in derived and not name.startswith("band:")]
+            if layer.basis is None and name.split(":")[-1] not in derived and not name.startswith(band_layer(""))]
 
 
 def map_view(face, name):

@@ -18,12 +18,12 @@ import sys
 
 import numpy as np
 
-from ..core.bases import BASES, THETA_MAX, YCC_BASES, GreyBasis, TableBasis, reference_vectors, vector_lights
-from ..make.layout import face_layers
+from ..core.bases import BASES, THETA_MAX, YCC_BASES, TableBasis, reference_vectors, vector_lights
 from .atnormal import grid_size, uniform_table
 from .composite import PICKS
 from .false_colour import STOPS
-from .manifest import Face, Layer, OPENLIME_THETA_MAX, band_view, openlime_layer, openlime_levels, rule_basis, rule_spec
+from .manifest import (Face, Layer, OPENLIME_THETA_MAX, band_layer, band_view, openlime_layer, openlime_levels, rule_basis,
+                       rule_spec)
 from .modes import MODES
 from .neighbourhood import detail_lights
 from .render import made_up_layer, reference_uniforms
@@ -60,14 +60,15 @@ def constants():
 
 
 def band_layers(band="ir", maps=("od", "lo")):
-    """The layers of a face with a spectral band and maps as the builder names them (``face_layers``),
-    and, mode by mode, the stored layer each of the mode's layers is in that band's view
-    (``manifest.band_view``; the map mode's map the first of ``maps``)."""
-    written = face_layers(BASES["hsh3"], maps=maps, bands=[(band, GreyBasis(BASES["hsh2"]))])
-    layers = {name: Layer(name, [], np.zeros(0), np.zeros(0), basis=layer.get("rule")) for name, layer in written.items()}
+    """The layers of a face with a spectral band and maps, named as the builder names them
+    (``manifest.band_layer``), and, mode by mode, the stored layer each of the mode's layers is in that
+    band's view (``manifest.band_view``; the map mode's map the first of ``maps``)."""
+    own = [band_layer(band), *(band_layer(band, part) for part in ("normals", "albedo", *maps))]
+    written = ["relight", "normals", "albedo", *maps, *own]
+    layers = {name: Layer(name, [], np.zeros(0), np.zeros(0)) for name in written}
     view = band_view(Face("", 1, 1, BASES["hsh3"], THETA_MAX, 256, 1, "jpg", [], layers, {}), band).layers
     stored = {id(layer): name for name, layer in layers.items()}
-    return {"band": band, "map": maps[0], "written": list(written),
+    return {"band": band, "map": maps[0], "written": written,
             "modes": {name: [stored[id(view[maps[0] if layer == "map" else layer])] for layer in m.layers]
                       for name, m in MODES.items()}}
 

@@ -2,6 +2,7 @@
 by layer (the relight planes, the normals, the albedo, the analysis maps, each
 spectral band's own), and what each layer's manifest entry says of them."""
 
+from ..face.manifest import band_layer
 from ..fit.analyse import OD_THRESHOLD
 from .quality import layer_tiles
 
@@ -20,11 +21,11 @@ def face_layers(basis, constant=(), maps=(), bands=()):
                         "constant": []}
     start = first + 6 + 3 * len(maps)
     for name, grey in bands:
-        parts = [("", [f"{name}_{j}" for j in range(grey.images)]), (":normals", [f"{name}_normals"]),
-                 (":albedo", [f"{name}_albedo"]), *((f":{m}", [f"{name}_map_{m}"]) for m in maps)]
-        for suffix, images in parts:
-            layers[f"band:{name}{suffix}"] = {"images": images, "planes": slice(start, start + 3 * len(images)),
-                                              "constant": [], **({"rule": grey} if not suffix else {})}
+        parts = [(None, [f"{name}_{j}" for j in range(grey.images)]), ("normals", [f"{name}_normals"]),
+                 ("albedo", [f"{name}_albedo"]), *((m, [f"{name}_map_{m}"]) for m in maps)]
+        for part, images in parts:
+            layers[band_layer(name, part)] = {"images": images, "planes": slice(start, start + 3 * len(images)),
+                                              "constant": [], **({"rule": grey} if not part else {})}
             start += 3 * len(images)
     return layers
 
@@ -59,12 +60,12 @@ def layer_records(layers, scale, bias, source, options):
     for name in options.layers:
         planes[name]["encoding"] = MAP_ENCODINGS[name]
     for name, band, grey, _ in source.band_stacks:
-        planes[f"band:{name}"].update(rule=grey, encoding=f"grey band {name}: {grey.name} terms, one plane each, "
+        planes[band_layer(name)].update(rule=grey, encoding=f"grey band {name}: {grey.name} terms, one plane each, "
                                                           f"fitted to its own {band.count} lights")
-        planes[f"band:{name}:normals"]["encoding"] = planes["normals"]["encoding"] + f", from band {name}"
-        planes[f"band:{name}:albedo"]["encoding"] = f"grey reflectance of band {name}, {band.encoding} like its stack"
+        planes[band_layer(name, "normals")]["encoding"] = planes["normals"]["encoding"] + f", from band {name}"
+        planes[band_layer(name, "albedo")]["encoding"] = f"grey reflectance of band {name}, {band.encoding} like its stack"
         for m in options.layers:
-            planes[f"band:{name}:{m}"]["encoding"] = MAP_ENCODINGS[m] + f", of band {name}"
+            planes[band_layer(name, m)]["encoding"] = MAP_ENCODINGS[m] + f", of band {name}"
     if options.format == "jpg":
         for name, layer in planes.items():
             quality, full = layer_tiles(name, options.jpeg_quality, options.jpeg_chroma)
