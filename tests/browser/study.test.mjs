@@ -196,7 +196,7 @@ test("a curator's show asks the kiosk for a map of a band, and natural light bri
   await page.getByRole('button', { name: 'Show me' }).click();
   await page.waitForFunction(() => window.relume.viewer.mode === 'map');
   assert.deepEqual(await page.evaluate(() => [window.relume.viewer.map, window.relume.viewer.band]), ['od', 'ir']);
-  assert.match(await page.locator('.map-legend').textContent(), /Outlier directions0.*lights/); // what the colours count
+  assert.match(await page.locator('.map-legend').textContent(), /Outlier directions \(IR\)0.*lights/); // what the colours count, of which band
   await page.evaluate(() => window.relume.viewer.whenIdle());
   if (SHOTS) await page.screenshot({ path: `${SHOTS}/kiosk-show-map.png` });
   await page.getByRole('button', { name: 'Close' }).click();

@@ -12,13 +12,14 @@ export function shortNumber(value, lang) {
   return new Intl.NumberFormat(lang, { maximumSignificantDigits: 3 }).format(value);
 }
 
-/** The legend of the map `viewer` draws, in `lang`; `titled`: with the map's name above it. */
+/** The legend of the map `viewer` draws, in `lang`; `titled`: with the map's name above it, and its band's. */
 export function mapLegend(viewer, lang, titled = false) {
   const [low, high] = viewer.mapRange();
   const bar = h('div', '', 'legend-bar');
   bar.style.background = gradient();
   const legend = h('div', '', 'legend');
-  if (titled) legend.append(h('strong', say(lang, `map-${viewer.map}`)));
+  const band = viewer.band ? ` (${viewer.band.toUpperCase()})` : ''; // an infrared map's colours are not the visible one's
+  if (titled) legend.append(h('strong', `${say(lang, `map-${viewer.map}`)}${band}`));
   legend.append(h('span', shortNumber(low, lang), 'legend-low'), bar, h('span', shortNumber(high, lang), 'legend-high'),
     h('small', say(lang, `unit-${viewer.map.split('-')[0]}`)));
   return legend;

@@ -91,16 +91,19 @@ class Face:
         raise InputError(self.path, f"face has no level {number} (levels: {numbers})")
 
 
+BAND_PREFIX = "band:"
+
+
 def band_layer(band, part=None):
     """The name of spectral band ``band``'s relightable layer (``band:NAME``), or of its ``part`` (its
     normals, albedo or a map: ``band:NAME:PART``): the one spelling of them (web/viewer/modes.js
     restates it; tests/vectors/constants.json holds the two equal)."""
-    return f"band:{band}:{part}" if part else f"band:{band}"
+    return f"{BAND_PREFIX}{band}:{part}" if part else f"{BAND_PREFIX}{band}"
 
 
 def face_bands(face):
     """Names of the face's spectral bands (``relume build --band``)."""
-    return [name[5:] for name in face.layers if name.startswith(band_layer("")) and name.count(":") == 1]
+    return [name[len(BAND_PREFIX):] for name in face.layers if name.startswith(BAND_PREFIX) and name.count(":") == 1]
 
 
 def band_view(face, band):
@@ -120,7 +123,7 @@ def map_layers(face):
     and the albedo, a band's own (``band:NAME:od``) among them."""
     derived = ("normals", "albedo")
     return [name for name, layer in face.layers.items()
-            if layer.basis is None and name.split(":")[-1] not in derived and not name.startswith(band_layer(""))]
+            if layer.basis is None and name.split(":")[-1] not in derived and not name.startswith(BAND_PREFIX)]
 
 
 def map_view(face, name):

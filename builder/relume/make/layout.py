@@ -61,7 +61,7 @@ def layer_records(layers, scale, bias, source, options):
         planes[name]["encoding"] = MAP_ENCODINGS[name]
     for name, band, grey, _ in source.band_stacks:
         planes[band_layer(name)].update(rule=grey, encoding=f"grey band {name}: {grey.name} terms, one plane each, "
-                                                          f"fitted to its own {band.count} lights")
+                                                         f"fitted to its own {band.count} lights")
         planes[band_layer(name, "normals")]["encoding"] = planes["normals"]["encoding"] + f", from band {name}"
         planes[band_layer(name, "albedo")]["encoding"] = f"grey reflectance of band {name}, {band.encoding} like its stack"
         for m in options.layers:
