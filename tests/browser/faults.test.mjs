@@ -8,6 +8,7 @@ import assert from 'node:assert/strict';
 import { rmSync } from 'node:fs';
 import { join } from 'node:path';
 
+import { BACKOFF } from '../../web/viewer/loader.js';
 import { launch, makeCollection, relume, serve, tempDir } from './harness.mjs';
 
 const OUTAGE_MS = 5000;
@@ -64,6 +65,27 @@ function completion(page, ms, kiosk = false) {
   return Promise.race([done, late]);
 }
 
+/**
+ * Milliseconds from opening the face page to its view complete, every tile
+ * served: what a load costs on this machine, loaded or not. (A 256 px view
+ * draws the finest level at 1:1, as the 512 px view of the random loss does.)
+ */
+async function coldLoadMs() {
+  const { context, page } = await pageWithStalls(256, 256);
+  const start = Date.now();
+  await page.goto(face.url);
+  await page.waitForFunction(() => window.viewer?.face);
+  const done = await completion(page, 120000);
+  await context.close();
+  return done - start;
+}
+let cold;
+const coldLoad = () => (cold ??= coldLoadMs());
+
+/** The loader's back-off, without its jitter, summed over `failures` failed attempts of one image. */
+const backoffMs = (failures) => Array.from({ length: failures }, (_, k) => Math.min(BACKOFF.capMs, BACKOFF.firstMs * 2 ** k))
+  .reduce((a, b) => a + b, 0);
+
 /** A deterministic coin toss per URL and attempt: mulberry32 seeded by both. */
 function lost(url, attempt, share) {
   let h = SEED ^ attempt;
@@ -74,7 +96,8 @@ function lost(url, attempt, share) {
   return ((t ^ (t >>> 14)) >>> 0) / 4294967296 < share;
 }
 
-test('after a 5 s outage of every tile, the view completes within 10 s of the server\'s return, without input; the notice comes and goes', async (t) => {
+test('after a 5 s outage of every tile, the view completes within one back-off and a cold load of the server\'s return, without input; the notice comes and goes', async (t) => {
+  const coldMs = await coldLoad();
   const { context, page, errors } = await pageWithStalls(256, 256);
   let down = true;
   let firstRefused = null;
@@ -95,8 +118,9 @@ test('after a 5 s outage of every tile, the view completes within 10 s of the se
   if (wait > 0) await page.waitForTimeout(wait);
   down = false;
   const back = Date.now();
-  const done = await completion(page, 10000);
-  t.diagnostic(`outage ${back - firstRefused} ms; after the server came back: first tile asked for ${firstServed - back} ms, view complete ${done - back} ms`);
+  // the next retry is due within the back-off's cap; from the first tile that comes, the others are brought forward
+  const done = await completion(page, BACKOFF.capMs + coldMs);
+  t.diagnostic(`outage ${back - firstRefused} ms; after the server came back: first tile asked for ${firstServed - back} ms, view complete ${done - back} ms; a cold load ${coldMs} ms`);
   assert.equal(await page.isVisible('.relume-notice'), false);
   const stalls = await page.evaluate(() => window.stalls);
   assert.deepEqual(stalls.map((s) => s.stalled), [true, false]);
@@ -106,7 +130,8 @@ test('after a 5 s outage of every tile, the view completes within 10 s of the se
   await context.close();
 });
 
-test('with 30 % of tile requests lost at random, the view completes within 30 s', async (t) => {
+test('with 30 % of tile requests lost at random, the view completes within a cold load and the back-off of its most failed image', async (t) => {
+  const coldMs = await coldLoad();
   const { context, page, errors } = await pageWithStalls(512, 512); // 2 px per image px: every tile of the finest level
   const attempts = new Map();
   let refused = 0;
@@ -121,9 +146,12 @@ test('with 30 % of tile requests lost at random, the view completes within 30 s'
   const start = Date.now();
   await page.goto(`${face.url}`);
   await page.waitForFunction(() => window.viewer?.face);
-  const done = await completion(page, 30000);
-  t.diagnostic(`${attempts.size} tile images, ${refused} requests lost (seed ${SEED}); view complete after ${done - start} ms`);
+  const done = await completion(page, coldMs + backoffMs(12));
+  const failures = Math.max(...attempts.values()) - 1;
+  t.diagnostic(`${attempts.size} tile images, ${refused} requests lost (seed ${SEED}), at most ${failures} of one image; `
+    + `view complete after ${done - start} ms; a cold load ${coldMs} ms`);
   assert.ok(refused > 0.2 * attempts.size, `only ${refused} of ${attempts.size} lost`);
+  assert.ok(done - start <= coldMs + backoffMs(failures), `${done - start} ms: more than ${coldMs} + ${backoffMs(failures)} ms`);
   assert.equal(await page.isVisible('.relume-notice'), false);
   assert.deepEqual(errors, []);
   await context.close();

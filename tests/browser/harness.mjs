@@ -2,7 +2,7 @@
 // playwright-core (WebGL2 on SwiftShader), and `relume serve` in a child process.
 
 import { spawn, spawnSync } from 'node:child_process';
-import { after, before } from 'node:test';
+import { after, afterEach, before } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, rmSync, unlinkSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -13,12 +13,24 @@ import { chromium } from 'playwright-core';
 export const ROOT = new URL('../../', import.meta.url).pathname;
 export const PYTHON = process.env.RELUME_PYTHON ?? join(ROOT, '.venv/bin/python');
 
-export function launch() {
-  return chromium.launch({
+const browsers = [];
+
+export async function launch() {
+  const browser = await chromium.launch({
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--no-sandbox'],
   });
+  browsers.push(browser);
+  return browser;
 }
+
+// A test that fails before closing its pages would leave them running (an
+// attract loop drawing every frame) and starve the tests after it.
+afterEach(async () => {
+  for (const browser of browsers.filter((b) => b.isConnected())) {
+    await Promise.all(browser.contexts().map((context) => context.close()));
+  }
+});
 
 /** Run the relume command line; throws with its stderr if it fails. */
 export function relume(...args) {

@@ -42,7 +42,7 @@ export class AttractLoop {
       app.viewer.setLight(0.75 * Math.cos(a), 0.75 * Math.sin(a));
       this.frame = app.lifetime.requestAnimationFrame(step);
     };
-    this.frame = app.lifetime.requestAnimationFrame(step);
+    step(begin); // the first coin at once, not on a frame that a loaded machine may give late
   }
 
   stop() {
