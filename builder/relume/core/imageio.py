@@ -160,17 +160,18 @@ def _open(path):
     return inp
 
 
-def image_bytes(pixels, ext, quality=JPEG_QUALITY, full_chroma=True):
+def image_bytes(pixels, ext, quality=JPEG_QUALITY, full_chroma=True, fast=False):
     """(H, W, C) uint8 or uint16 pixels (C = 1, 3 or 4; RGB order) as the
     bytes of a ``ext`` file: JPEG at ``quality`` (full-resolution chroma
     unless ``full_chroma`` is False: tiles' chroma holds coefficients, not
-    colour), lossless WebP, PNG, uncompressed TIFF. ValueError for other suffixes."""
+    colour), lossless WebP, PNG (packed quickly rather than tightly when
+    ``fast``), uncompressed TIFF. ValueError for other suffixes."""
     ext = ext.lower().lstrip(".")
     if ext not in ENCODED:
         raise ValueError(f"cannot write .{ext} images (known: {', '.join(ENCODED)}, exr)")
     if ext in ("jpg", "jpeg") and pixels.ndim == 3 and pixels.shape[2] == 4:
         pixels = pixels[..., :3]  # JPEG has no alpha
-    ok, data = cv2.imencode(f".{ext}", _bgr(pixels), _parameters(ext, quality, full_chroma))
+    ok, data = cv2.imencode(f".{ext}", _bgr(pixels), _parameters(ext, quality, full_chroma, fast))
     if not ok:
         raise ValueError(f"OpenCV could not encode a {pixels.shape} {pixels.dtype} image as .{ext}")
     return data.tobytes()
@@ -182,16 +183,17 @@ def decoded_grey(data):
     return cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_GRAYSCALE)
 
 
-def write_image(path, pixels, quality=JPEG_QUALITY, full_chroma=True):
+def write_image(path, pixels, quality=JPEG_QUALITY, full_chroma=True, fast=False):
     """Write pixels as the image file ``path`` names by its suffix, atomically:
     (H, W, C) uint8 or uint16 for JPEG, PNG, WebP and TIFF; float32 for
-    OpenEXR. OutputError (naming ``path``) if it cannot be written."""
+    OpenEXR. ``fast``: a PNG packed quickly, for files read once (synthetic
+    frames). OutputError (naming ``path``) if it cannot be written."""
     ext = os.path.splitext(path)[1].lower().lstrip(".")
     if ext == "exr":
         _write_exr(path, np.ascontiguousarray(pixels, np.float32))
         return
     try:
-        data = image_bytes(pixels, ext, quality, full_chroma)
+        data = image_bytes(pixels, ext, quality, full_chroma, fast)
     except ValueError as e:
         raise OutputError(path, str(e)) from None
     write_file(path, [data])
@@ -230,7 +232,7 @@ def _write_exr(path, pixels):
             raise OutputError(path, f"cannot write ({out.geterror().strip() or 'OpenEXR writer failed'})")
 
 
-def _parameters(ext, quality, full_chroma):
+def _parameters(ext, quality, full_chroma, fast=False):
     if ext in ("jpg", "jpeg"):
         sampling = cv2.IMWRITE_JPEG_SAMPLING_FACTOR_444 if full_chroma else cv2.IMWRITE_JPEG_SAMPLING_FACTOR_420
         # Huffman tables fitted to the image: the same pixels in 22-24 % fewer
@@ -240,7 +242,8 @@ def _parameters(ext, quality, full_chroma):
     if ext == "webp":
         return [cv2.IMWRITE_WEBP_QUALITY, 101]  # above 100: lossless
     if ext == "png":
-        return [cv2.IMWRITE_PNG_COMPRESSION, 6]
+        # zlib level 1 writes a 512 px camera frame 3-4x faster than 6, in 5-25 % more bytes
+        return [cv2.IMWRITE_PNG_COMPRESSION, 1 if fast else 6]
     return [cv2.IMWRITE_TIFF_COMPRESSION, 1]  # none: written in milliseconds
 
 

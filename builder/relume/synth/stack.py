@@ -154,12 +154,13 @@ def _shadow(height, light, steps=24):
         return np.ones_like(height)
     slope = light[2] / horizontal  # height gained per pixel toward the light
     reach = min(height.max() / max(slope, 1e-3), height.shape[0] / 4)
-    yy, xx = np.mgrid[0 : height.shape[0], 0 : height.shape[1]].astype(np.float32)
     dx, dy = light[0] / horizontal, -light[1] / horizontal  # image rows grow down
     blocked = np.zeros_like(height, bool)
     for t in np.linspace(1, max(reach, 1), steps):
-        mx, my = (xx + dx * t).astype(np.float32), (yy + dy * t).astype(np.float32)
-        ahead = cv2.remap(height, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        # the height t pixels toward the light: a shift, which warpAffine makes without maps of coordinates
+        shift = np.float32([[1, 0, dx * t], [0, 1, dy * t]])
+        ahead = cv2.warpAffine(height, shift, height.shape[::-1], flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                               borderMode=cv2.BORDER_REPLICATE)
         blocked |= ahead > height + slope * t + 0.05
     lit = 1 - blocked.astype(np.float32)
     return cv2.GaussianBlur(lit, (0, 0), 0.7)
@@ -230,7 +231,7 @@ def write_frame(path, pixels, bits, encode=False):
         pixels = from_linear(pixels, "srgb")
     peak = 255 if bits == 8 else 65535
     data = np.rint(np.clip(pixels, 0, 1) * peak).astype(np.uint8 if bits == 8 else np.uint16)
-    write_image(path, data, quality=95, full_chroma=False)
+    write_image(path, data, quality=95, full_chroma=False, fast=True)
 
 
 def synth(out, options=SynthOptions(), progress=lambda it, total: it):
