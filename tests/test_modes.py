@@ -4,9 +4,12 @@ test_shaders.py): what each mode promises, checked on built faces."""
 import numpy as np
 import pytest
 
-from relume.face.manifest import read_face
+from relume.core.bases import BASES, THETA_MAX, YCC_BASES
+from relume.core.lights import light_directions
+from relume.face.manifest import Layer, read_face
 from relume.face.neighbourhood import blurred, detail_lights, half, unsharp
-from relume.face.render import read_level, relight, render_float
+from relume.face.render import made_up_layer, read_level, relight, relit_luminance, render_float, shade
+from relume.fit.solve import LUMA
 from relume.make.build import Options, build
 
 LIGHT = np.array([0.5, -0.3, 0.81]) / np.linalg.norm([0.5, -0.3, 0.81])
@@ -82,3 +85,13 @@ def test_the_dynamic_detail_lights_are_centred_on_the_light():
     assert np.allclose(lights[1], LIGHT)
     assert np.allclose(lights[0] @ LIGHT, lights[2] @ LIGHT) and lights[0] @ LIGHT < 0.99
     assert np.allclose(np.linalg.norm(detail_lights(LIGHT, 0.5), axis=1), 1)
+
+
+@pytest.mark.parametrize("basis", [*BASES.values(), *YCC_BASES.values()], ids=lambda b: b.name)
+def test_the_luminance_at_many_lights_at_once_is_the_shader_s_at_each(basis):
+    scale, bias = made_up_layer(basis)
+    layer = Layer("relight", [f"plane_{j}" for j in range(basis.images)], scale, bias, basis=basis)
+    texels = np.random.default_rng(3).random((4, 5, 3 * basis.images), dtype=np.float32)
+    lights = light_directions(30)
+    one_by_one = np.stack([shade(texels, scale, bias, basis, light, THETA_MAX) @ LUMA for light in lights], axis=-1)
+    np.testing.assert_allclose(relit_luminance(layer, texels, lights, THETA_MAX), one_by_one, rtol=1e-4, atol=1e-4)

@@ -29,11 +29,8 @@ def uniform_table(basis, scale, bias, theta_max):
     """(grid * grid, 3 * images + 1, 3) float32: per node (x + y * grid) the
     columns of each image's 3x3 matrix M_j (row 3j + input channel), then the
     bias: the texels of the viewer's table texture (RGB, one row per node)."""
-    rows = []
-    for light in octahedral_nodes(grid_size(basis)):
-        matrices, offset = shader_uniforms(basis, scale, bias, light, theta_max)
-        rows.append(np.concatenate([matrices.reshape(-1, 3), offset[None]]))
-    return np.asarray(rows, np.float32)
+    matrices, offsets = shader_uniforms(basis, scale, bias, octahedral_nodes(grid_size(basis)), theta_max)
+    return np.concatenate([matrices.reshape(len(offsets), -1, 3), offsets[:, None]], axis=1)
 
 
 def corners(normals, grid):

@@ -115,10 +115,24 @@ def derived_normals(face, data):
     out = np.zeros(data.shape[:2] + (3,), np.float32)
     for y0 in range(0, len(data), BAND):
         texels = data[y0 : y0 + BAND].astype(np.float32) / np.float32(255)
-        luminance = np.stack([layer_values(layer, texels, l, face.theta_max) @ LUMA for l in lights])
+        luminance = np.maximum(relit_luminance(layer, texels, lights, face.theta_max), 0).transpose(2, 0, 1)
         # a fitted face's values are what a viewer displays: sRGB, as FittedSource takes them
-        out[y0 : y0 + BAND] = band_surface(np.maximum(luminance, 0)[..., None], 1.0, "srgb", lights)[0]
+        out[y0 : y0 + BAND] = band_surface(np.ascontiguousarray(luminance)[..., None], 1.0, "srgb", lights)[0]
     return out
+
+
+def relit_luminance(layer, texels, lights, theta_max):
+    """(h, W, N) float32 luminance (LUMA) of a layer's texels (h, W, P) in
+    [0, 1] relit at each of N lights, as ``shade`` relights them: all the
+    lights in one product rather than one light at a time."""
+    matrices, offsets = shader_uniforms(layer.basis, layer.scale, layer.bias, lights, theta_max)
+    weights = matrices.reshape(len(lights), -1, 3)  # (N, P, 3): each texel's share of each colour
+    if layer.basis.colorspace != "lrgb":  # the colour is linear in the texels: LUMA folds into the weights
+        return texels @ (weights @ LUMA).T + offsets @ LUMA
+    per_light = weights.transpose(1, 0, 2).reshape(weights.shape[1], -1)  # (P, N * 3)
+    relit = (texels @ per_light).reshape(*texels.shape[:2], *offsets.shape)
+    colour = texels[..., :3] * layer.scale[:3].astype(np.float32) + layer.bias[:3].astype(np.float32)
+    return ((relit + offsets) * colour[..., None, :]) @ LUMA
 
 
 def render(face, light, number=None, mode="relight", params=None):

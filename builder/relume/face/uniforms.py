@@ -20,13 +20,17 @@ def plane_offset(basis, light):
 
 
 def shader_uniforms(basis, scale, bias, light, theta_max):
-    """The relight pass's uniforms for one light.
+    """The relight pass's uniforms for one light (3,), or for each of N (N, 3).
 
     Returns matrices (images, 3, 3) float32, M[j, c_in, c_out] (flattened in
     C order, GLSL's column-major mat3), and bias (3,) float32, such that
-    colour = sum_j texel_j @ M[j] + bias (times the colour image for LRGB).
+    colour = sum_j texel_j @ M[j] + bias (times the colour image for LRGB);
+    for N lights, (N, images, 3, 3) and (N, 3).
     """
-    w = plane_weights(basis, light, theta_max)  # (3 outputs, P planes)
+    lights = np.asarray(light, np.float64)
+    many = lights.reshape(-1, 3)
+    w = basis.plane_weights(many, theta_max)  # (N, 3 outputs, P planes)
     ws = w * np.asarray(scale)
-    matrices = ws.reshape(3, -1, 3).transpose(1, 2, 0)
-    return matrices.astype(np.float32), (w @ np.asarray(bias) + plane_offset(basis, light)).astype(np.float32)
+    matrices = ws.reshape(len(many), 3, -1, 3).transpose(0, 2, 3, 1).astype(np.float32)
+    offsets = (w @ np.asarray(bias) + basis.plane_offsets(many)).astype(np.float32)
+    return (matrices, offsets) if lights.ndim == 2 else (matrices[0], offsets[0])
