@@ -56,6 +56,40 @@ export function tempDir(prefix = 'relume-browser-') {
   return mkdtempSync(join(tmpdir(), prefix));
 }
 
+let worker = null;
+
+/**
+ * Run the relume command line in the file's one worker process (relume_worker.py), started on first use;
+ * resolves to its stdout, rejects with its stderr if it fails. For calls made many times, such as renders.
+ */
+export function relumeInWorker(...args) {
+  worker ??= startWorker();
+  return new Promise((resolve, reject) => {
+    worker.waiting.push((answer) => (answer.status === 0 ? resolve(answer.stdout)
+      : reject(new Error(`relume ${args.join(' ')}: ${answer.stderr}`))));
+    worker.child.stdin.write(`${JSON.stringify(args.map(String))}\n`);
+  });
+}
+
+function startWorker() {
+  const child = spawn(PYTHON, [join(ROOT, 'tests/browser/relume_worker.py')], { cwd: ROOT, stdio: ['pipe', 'pipe', 'inherit'] });
+  const started = { child, waiting: [] };
+  let buffer = '';
+  child.stdout.on('data', (d) => {
+    buffer += d;
+    for (let end = buffer.indexOf('\n'); end >= 0; end = buffer.indexOf('\n')) {
+      started.waiting.shift()(JSON.parse(buffer.slice(0, end)));
+      buffer = buffer.slice(end + 1);
+    }
+  });
+  child.on('exit', (code) => {
+    for (const answer of started.waiting.splice(0)) answer({ status: code ?? 1, stdout: '', stderr: 'the worker ended' });
+  });
+  return started;
+}
+
+after(() => worker?.child.kill());
+
 /** Start `relume serve PATH` on a free port; resolves to {url, stop()}. */
 export function serve(path) {
   const child = spawn(PYTHON, ['-m', 'relume', 'serve', path, '--port', '0'], { cwd: ROOT });
@@ -146,8 +180,8 @@ export function testSite(prefix, options = {}) {
 export async function renderPsnr(page, light, mode, target, params = {}, extra = [], band = null) {
   const reference = join(target.face, `reference-${Date.now()}.png`);
   const given = Object.entries(params).flatMap(([key, value]) => ['--param', `${key}=${value}`]);
-  relume('render', target.face, '--light', ...light, '--mode', mode, ...given, ...extra, ...(band ? ['--band', band] : []),
-    '-o', reference);
+  await relumeInWorker('render', target.face, '--light', ...light, '--mode', mode, ...given, ...extra,
+    ...(band ? ['--band', band] : []), '-o', reference);
   try {
     const result = await pagePsnr(page, reference, true);
     assert.equal(result.uncovered, -1, `pixel ${result.uncovered} covered by the face but not drawn`);

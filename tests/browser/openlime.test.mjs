@@ -10,7 +10,7 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, rmSync, statSync } from 'node:fs';
 import { join } from 'node:path';
 
-import { PYTHON, ROOT, launch, openFacePage, pagePsnr, relume, serve, tempDir } from './harness.mjs';
+import { PYTHON, ROOT, launch, openFacePage, pagePsnr, relumeInWorker, serve, tempDir } from './harness.mjs';
 
 const HSH = join(ROOT, '../shared/data/openlime-hsh-sample');
 const BLN = join(ROOT, '../shared/data/openlime-bln-sample');
@@ -55,7 +55,7 @@ async function drawsAsRendered(t, page, face, name) {
   for (const light of [[0.55, -0.15, 0.821], [-0.2, 0.6, 0.775]]) {
     await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
     const reference = join(work, `${name}.png`);
-    relume('render', face, '--light', ...light, '-o', reference);
+    await relumeInWorker('render', face, '--light', ...light, '-o', reference);
     const psnr = await psnrAgainst(page, reference);
     t.diagnostic(`${name} light ${light}: ${psnr.toFixed(1)} dB`);
     assert.ok(psnr >= 45, `${name}: PSNR ${psnr.toFixed(1)} dB for light ${light}`);
@@ -74,7 +74,7 @@ test('the Relight/OpenLIME sample opens and draws what relume render draws', { s
     const light = [0.3, -0.4, 0.866];
     await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
     const reference = join(work, 'hsh.png');
-    relume('render', HSH, '--light', ...light, '-o', reference);
+    await relumeInWorker('render', HSH, '--light', ...light, '-o', reference);
     const psnr = await psnrAgainst(page, reference);
     t.diagnostic(`hsh light ${light}: ${psnr.toFixed(1)} dB`);
     assert.ok(psnr >= 45, `PSNR ${psnr.toFixed(1)} dB`);
@@ -124,7 +124,7 @@ for (const [name, data] of [['bilinear mrgb', 'plane_0.tzb'], ['bilinear mycc', 
       const light = [0.3, -0.4, 0.866];
       await page.evaluate((l) => { window.viewer.setLight(...l); return window.viewer.whenIdle(); }, light);
       const reference = join(work, 'tarzoom.png');
-      relume('render', sample, '--light', ...light, '--level', 0, '-o', reference);
+      await relumeInWorker('render', sample, '--light', ...light, '--level', 0, '-o', reference);
       const psnr = await psnrAgainst(page, reference);
       t.diagnostic(`${name} light ${light}: ${psnr.toFixed(1)} dB`);
       assert.ok(psnr >= 45, `PSNR ${psnr.toFixed(1)} dB`);
