@@ -19,7 +19,6 @@ import tempfile
 
 import numpy as np
 import rawpy
-import tifffile
 
 from .encoding import srgb16
 from .errors import InputError, OutputError
@@ -61,6 +60,8 @@ def is_raw(path):
 def _tiff_holds_raw(path):
     """A DNG (its first image says so, whatever it shows: cameras put a preview there), or a TIFF/EP
     whose first image or one of its SubIFDs is a CFA mosaic or linear raw."""
+    import tifffile  # here: 0.1 s of every command's start, for TIFF input only
+
     try:
         with tifffile.TiffFile(path) as tif:
             first = tif.pages[0]

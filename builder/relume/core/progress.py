@@ -5,14 +5,14 @@ from contextlib import contextmanager
 import os
 import sys
 
-from tqdm import tqdm
-
 _SILENT = False  # a worker's bars would fight the one bar of the process it works for
 _KEPT = None  # a list while a worker keeps its warnings to send back (its stderr is not the user's)
 
 
 def bar(iterable=None, total=None, desc=None, unit=""):
     """A tqdm bar on stderr, disabled unless stderr is a terminal."""
+    from tqdm import tqdm  # here: its import is 0.1 s of every command that shows no bar (render, validate)
+
     return tqdm(iterable, total=total, desc=desc, unit=unit, leave=False, file=sys.stderr,
                 disable=_SILENT or not sys.stderr.isatty(), dynamic_ncols=True)
 
