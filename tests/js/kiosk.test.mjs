@@ -10,7 +10,7 @@ import { IdleWatch } from '../../web/kiosk/idle.js';
 import { formatRoute, parseRoute, pathUrl, samePlace } from '../../web/kiosk/routes.js';
 import { columnsFor } from '../../web/kiosk/screens.js';
 import { showMeAt } from '../../web/kiosk/show-me.js';
-import { STRINGS, languageName, say } from '../../web/kiosk/strings.js';
+import { STRINGS, bandName, languageName, say } from '../../web/kiosk/strings.js';
 import { Camera } from '../../web/viewer/camera.js';
 import { fakeTimers } from './timers.mjs';
 
@@ -102,6 +102,8 @@ test('every language the kiosk speaks has every word English has, and falls back
   assert.equal(say('es', 'idleTitle'), '¿Sigue ahí?');
   assert.equal(say('pt', 'obverse'), 'Obverse');
   assert.equal(languageName('pt'), 'pt');
+  // a band by its name, in capitals, in every language; visible light in the visitor's words
+  assert.deepEqual([bandName('ir', 'de'), bandName(null, 'de'), bandName(undefined, 'fr')], ['IR', 'Sichtbares Licht', STRINGS.fr.bandVisible]);
 });
 
 test('prose keeps its small markup and turns links into elements the app makes', () => {

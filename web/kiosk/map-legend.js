@@ -5,7 +5,7 @@
 
 import { gradient } from '../viewer/false-colour.js';
 import { h } from './dom.js';
-import { say } from './strings.js';
+import { bandName, say } from './strings.js';
 
 /** A number as `lang` writes it, to three significant digits. */
 export function shortNumber(value, lang) {
@@ -18,7 +18,7 @@ export function mapLegend(viewer, lang, titled = false) {
   const bar = h('div', '', 'legend-bar');
   bar.style.background = gradient();
   const legend = h('div', '', 'legend');
-  const band = viewer.band ? ` (${viewer.band.toUpperCase()})` : ''; // an infrared map's colours are not the visible one's
+  const band = viewer.band ? ` (${bandName(viewer.band, lang)})` : ''; // an infrared map's colours are not the visible one's
   if (titled) legend.append(h('strong', `${say(lang, `map-${viewer.map}`)}${band}`));
   legend.append(h('span', shortNumber(low, lang), 'legend-low'), bar, h('span', shortNumber(high, lang), 'legend-high'),
     h('small', say(lang, `unit-${viewer.map.split('-')[0]}`)));

@@ -19,6 +19,11 @@ export function formatNumber(value, lang) {
   return new Intl.NumberFormat(lang).format(value);
 }
 
+/** A spectral band's name as shown ('IR' for ir), or visible light's in `lang` for none. */
+export function bandName(band, lang) {
+  return band ? band.toUpperCase() : say(lang, 'bandVisible');
+}
+
 /** The language's own name, for the switch. */
 export function languageName(lang) {
   return STRINGS[lang]?.language ?? lang;

@@ -16,7 +16,7 @@ import { formatLength, pixelSize } from './measure.js';
 import { plotProfiles, profileLuminance, profileStats } from './profile-plot.js';
 import { exportView, download } from './study-export.js';
 import { StudyMarks } from './study-marks.js';
-import { formatNumber, say } from './strings.js';
+import { bandName, formatNumber, say } from './strings.js';
 
 const STEPS = 1000; // a slider's steps across its range
 const COMPOSITE = '+composite'; // the band picker's value for a false-colour composite (no band is named so)
@@ -121,7 +121,7 @@ export class StudyPanel {
     const { viewer } = app;
     const names = viewer.face?.bands ?? [];
     if (!names.length) return [];
-    const options = ['', ...names].map((name) => [name, name ? name.toUpperCase() : say(app.lang, 'bandVisible')]);
+    const options = ['', ...names].map((name) => [name, bandName(name, app.lang)]);
     options.push([COMPOSITE, say(app.lang, 'composite')]);
     const select = this.picker('studyBand', options, viewer.composite ? COMPOSITE : viewer.band ?? '', (value) => {
       if (value === COMPOSITE) viewer.setMode('relight'); // a composite relights its sources: no mode's sliders apply
@@ -139,7 +139,7 @@ export class StudyPanel {
   channel(channel, k, bands) {
     const { app } = this;
     const { viewer } = app;
-    const options = [...bands.map((b) => [b, b.toUpperCase()]), ...['visible', 'red', 'green', 'blue'].map((s) => [s, say(app.lang, `source-${s}`)])];
+    const options = [...bands.map((b) => [b, bandName(b, app.lang)]), ...['visible', 'red', 'green', 'blue'].map((s) => [s, say(app.lang, `source-${s}`)])];
     const select = this.picker(`channel-${channel}`, options, viewer.composite[k], (value) => {
       viewer.setComposite(viewer.composite.map((s, i) => (i === k ? value : s)));
       app.rememberLightAndView();
@@ -230,7 +230,7 @@ export class StudyPanel {
     const light = viewer.light.map((v) => v.toFixed(2)).join(', ');
     const what = viewer.composite ? [this.compositeCaption()] : [say(app.lang, `mode-${viewer.mode}`)];
     if (viewer.mode === 'map' && !viewer.composite) what.push(`${say(app.lang, `map-${viewer.map}`)} (${viewer.map})`);
-    if (!viewer.composite) what.push(viewer.band ? viewer.band.toUpperCase() : say(app.lang, 'bandVisible'));
+    if (!viewer.composite) what.push(bandName(viewer.band, app.lang));
     what.push(`${say(app.lang, 'light')} (${light})`);
     const size = this.size();
     const lines = [`${app.text(coin.name)}, ${say(app.lang, app.route.side)}`, what.join(' · ')];
@@ -245,7 +245,7 @@ export class StudyPanel {
   /** 'False-colour composite: R IR, G visible red, B visible green'. */
   compositeCaption() {
     const { app } = this;
-    const name = (s) => (app.viewer.face.bands.includes(s) ? s.toUpperCase() : say(app.lang, `source-${s}`));
+    const name = (s) => (app.viewer.face.bands.includes(s) ? bandName(s, app.lang) : say(app.lang, `source-${s}`));
     return `${say(app.lang, 'composite')}: ${app.viewer.composite.map((s, k) => `${'RGB'[k]} ${name(s)}`).join(', ')}`;
   }
 
