@@ -101,9 +101,18 @@ def band_layer(band, part=None):
     return f"{BAND_PREFIX}{band}:{part}" if part else f"{BAND_PREFIX}{band}"
 
 
+def band_part(name):
+    """(band, part) that a layer's name ``band_layer`` spelled holds (part None for the band's
+    relightable layer), or None for a layer of visible light."""
+    if not name.startswith(BAND_PREFIX):
+        return None
+    band, _, part = name[len(BAND_PREFIX):].partition(":")
+    return band, part or None
+
+
 def face_bands(face):
     """Names of the face's spectral bands (``relume build --band``)."""
-    return [name[len(BAND_PREFIX):] for name in face.layers if name.startswith(BAND_PREFIX) and name.count(":") == 1]
+    return [split[0] for split in map(band_part, face.layers) if split and split[1] is None]
 
 
 def band_view(face, band):

@@ -10,6 +10,7 @@ import numpy as np
 from ..core.bases import TableBasis
 from ..core.imageio import jpeg_round_trip
 from ..face.deepzoom import present
+from ..face.manifest import band_part
 from ..face.quantise import dequantise, quantise
 from ..fit.autobasis import BUILD_MARGIN_DB
 
@@ -72,10 +73,10 @@ def layer_tiles(layer, quality, chroma):
     the bytes on a coin and the icon); a spectral band's like the relight tiles, with full chroma."""
     if layer == "relight":
         return quality, chroma == "4:4:4"
-    kind = layer.split(":")
-    if len(kind) == 2:  # band:NAME, a spectral band's terms, three to an image: as the relight tiles, full chroma
+    band = band_part(layer)
+    if band and band[1] is None:  # a spectral band's terms, three to an image: as the relight tiles, full chroma
         return quality, True
-    return min(quality, DERIVED_QUALITY), kind[-1] == "normals"
+    return min(quality, DERIVED_QUALITY), layer.split(":")[-1] == "normals"
 
 
 def tile_format(basis, requested="auto"):
