@@ -245,19 +245,19 @@ def test_a_relight_ycc_face_relights_as_relight_renders_it(tmp_path):
     face = tmp_path / "ycc"
     ycc = ycc_face(shared("openlime-ptm-sample"), face)
     r = planes_of(face, ycc, None)
-    for x, y in LIGHTS:
-        relit = relume_relit(tmp_path, face, x, y, None)
-        assert psnr(relit, openlime_render(ycc, r, light_weights(ycc, x, y))) >= 45, (x, y)  # measured 59.1-59.2
+    relit = {(x, y): relume_relit(tmp_path, face, x, y, None) for x, y in LIGHTS}
+    for (x, y), image in relit.items():
+        assert psnr(image, openlime_render(ycc, r, light_weights(ycc, x, y))) >= 45, (x, y)  # measured 59.1-59.2
         swapped = r[..., [0, 2, 1, *range(3, r.shape[-1])]]  # Cb and Cr the other way round
-        assert psnr(relit, openlime_render(ycc, swapped, light_weights(ycc, x, y))) < 35  # measured 10.2
+        assert psnr(image, openlime_render(ycc, swapped, light_weights(ycc, x, y))) < 35  # measured 10.2
     shown = relume("info", face)
     assert shown.returncode == 0 and "yptm (ptm, ycc, 6 terms)" in shown.stdout
     # re-tiled into a Relume face, it keeps the rule and relights the same
     assert relume("build", face, "--out", tmp_path / "built").returncode == 0
     built = json.loads((tmp_path / "built" / "info.json").read_text())
     assert built["relume"]["basis"] == "yptm" and built["colorspace"] == "ycc"
-    for x, y in LIGHTS:
-        assert psnr(relume_relit(tmp_path, tmp_path / "built", x, y, None), relume_relit(tmp_path, face, x, y, None)) >= 40
+    for (x, y), image in relit.items():
+        assert psnr(relume_relit(tmp_path, tmp_path / "built", x, y, None), image) >= 40
     assert_refused(relume("export", face, "-o", tmp_path / "coin.ptm"), "ycc", "neither a .rti nor a .ptm")
     assert not (tmp_path / "coin.ptm").exists()
 
