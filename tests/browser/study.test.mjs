@@ -72,6 +72,12 @@ test('the study view: pick od, probe two points as relume profile does, measure 
   await clickImage(page, A);
   await clickImage(page, B);
   await page.locator('.probe-stat').nth(1).waitFor({ timeout: 30000 });
+  // the panel runs on below the fold: the result is brought into view as it comes
+  const onScreen = await page.locator('.probe-stat').nth(1).evaluate((row) => {
+    const r = row.getBoundingClientRect();
+    return document.elementFromPoint(r.x + r.width / 2, r.y + r.height / 2)?.closest('.probe-stat') === row;
+  });
+  assert.ok(onScreen, 'the probe result is off screen');
   const probe = await page.evaluate(() => window.relume.coinScreen.study.marks.marks.probe);
   const shown = await page.locator('.probe-stat').evaluateAll((rows) => rows.map((r) => Number(r.dataset.peakMean)));
   for (const [k, point] of probe.entries()) {

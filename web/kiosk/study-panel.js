@@ -203,6 +203,7 @@ export class StudyPanel {
     })));
     if (ticket !== this.probed || face !== viewer.face) return;
     this.plot.replaceChildren(...this.plotted(points, profiles));
+    this.plot.scrollIntoView({ block: 'nearest' }); // the panel may end below the fold: the scholar sees the result come
   }
 
   plotted(points, profiles) {
