@@ -1,6 +1,6 @@
-"""The relight pass's uniforms for one light: the basis' weight of every
-stored plane, folded into the dequantisation as the viewer folds them before
-each frame (web/viewer/light.js)."""
+"""The relight pass's uniforms for a light (or for many at once): the basis'
+weight of every stored plane, folded into the dequantisation as the viewer
+folds them before each frame (web/viewer/light.js)."""
 
 import numpy as np
 
