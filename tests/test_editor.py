@@ -19,7 +19,7 @@ import pytest
 
 from conftest import relume
 from relume.site import document
-from relume.site.content import ContentErrors
+from relume.core.errors import ContentErrors
 
 URL = re.compile(r"^http://127\.0\.0\.1:(\d+)/editor/\?token=([A-Za-z0-9_-]+)$")
 

@@ -11,10 +11,9 @@ import sys
 import threading
 
 from . import commands
-from .core.errors import ReportedError
+from .core.errors import ContentErrors, ReportedError
 from .core.progress import quiet_libraries
 from .face.modes import MODES
-from .site.content import ContentErrors
 
 
 class _Parser(argparse.ArgumentParser):

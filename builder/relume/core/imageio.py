@@ -242,8 +242,9 @@ def _parameters(ext, quality, full_chroma, fast=False):
     if ext == "webp":
         return [cv2.IMWRITE_WEBP_QUALITY, 101]  # above 100: lossless
     if ext == "png":
-        # zlib level 1 writes a 512 px camera frame 3-4x faster than 6, in 5-25 % more bytes
-        return [cv2.IMWRITE_PNG_COMPRESSION, 1 if fast else 6]
+        # zlib level 4 writes a 1 Mpx render or a 16-bit normal map 2-3x faster than 6,
+        # in 3-7 % more bytes; level 1 a 512 px camera frame 3-4x faster, in 5-25 % more
+        return [cv2.IMWRITE_PNG_COMPRESSION, 1 if fast else 4]
     return [cv2.IMWRITE_TIFF_COMPRESSION, 1]  # none: written in milliseconds
 
 

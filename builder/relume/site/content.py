@@ -15,7 +15,7 @@ import threading
 
 from lxml import etree
 
-from ..core.errors import InputError
+from ..core.errors import ContentErrors, InputError
 from ..core.paths import SCHEMA, UI_WORDS
 from ..face.modes import get_mode, mode_params, parse_params
 from .face_source import face_offers, face_size, face_source
@@ -47,15 +47,6 @@ class Collection:
 
     def warning_lines(self):
         return [f"{self.path}:{w.line}:{w.column}: warning: {w.message}" for w in self.warnings]
-
-
-class ContentErrors(Exception):
-    """Every problem of a collection file, one ``FILE:LINE:COL: message`` line each
-    (and the warnings found on the way, for the editor, which shows them too)."""
-
-    def __init__(self, path, problems, warnings=()):
-        self.path, self.problems, self.warnings = path, problems, list(warnings)
-        super().__init__("\n".join(f"{path}:{p.line}:{p.column}: {p.message}" for p in problems))
 
 
 def read_collection(path, data=None):

@@ -16,8 +16,8 @@ import re
 import tempfile
 
 from ..core.atomic import locked
-from ..core.errors import InputError, OutputError, ReportedError
-from .content import ContentErrors, Problem, parse, read_bytes, source_text
+from ..core.errors import ContentErrors, InputError, OutputError, ReportedError
+from .content import Problem, parse, read_bytes, source_text
 
 # The marks source_text knows, in the order it tries them (UTF-32 LE starts like UTF-16 LE),
 # and the codec that writes the text after each without a second mark.

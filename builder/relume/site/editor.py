@@ -15,12 +15,12 @@ import sys
 import threading
 import traceback
 
-from ..core.errors import ReportedError
+from ..core.errors import ContentErrors, ReportedError
 from ..face.manifest import MANIFEST
 from ..fit import stack
 from ..formats import is_fitted, is_tiled
 from . import document, uploads
-from .content import ContentErrors, read_collection
+from .content import read_collection
 from .site import build_site
 
 MAX_SOURCES = 1000

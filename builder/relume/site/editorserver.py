@@ -21,10 +21,10 @@ import sys
 import traceback
 from urllib.parse import parse_qs, urlsplit
 
-from ..core.errors import InputError, OutputError, ReportedError
+from ..core.errors import ContentErrors, InputError, OutputError, ReportedError
 from ..core.paths import WEB
 from . import uploads
-from .content import ContentErrors, parse
+from .content import parse
 from .document import Changed, Unsavable
 from .editor import Editor, default_site
 from .serve import Handler, Server, url_path
