@@ -1,6 +1,10 @@
+import contextlib
+import io
 import os
+import signal
 import subprocess
 import sys
+import tempfile
 
 import pytest
 
@@ -23,6 +27,32 @@ def relume(*args, cwd=None):
     """Run the command line as a user does; returns CompletedProcess."""
     return subprocess.run([sys.executable, "-m", "relume", *map(str, args)], capture_output=True, text=True,
                           cwd=cwd, timeout=600)
+
+
+def relume_here(*args):
+    """The command line run in this process, as ``relume`` returns it: for tests that run a command
+    many times for what it draws (a process start costs about a second). Not for builds: their
+    forked band reader must not fork pytest."""
+    from relume.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    handler = signal.getsignal(signal.SIGTERM)  # main() handles SIGTERM as an interrupt: not pytest's
+    saved = os.dup(2)
+    with tempfile.TemporaryFile("w+") as said:  # the command's messages go to file descriptor 2
+        os.dup2(said.fileno(), 2)
+        try:
+            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                try:
+                    code = main([str(a) for a in args])
+                except SystemExit as e:  # argparse's refusals
+                    code = e.code
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            signal.signal(signal.SIGTERM, handler)
+        said.seek(0)
+        messages = err.getvalue() + said.read()
+    return subprocess.CompletedProcess(["relume", *map(str, args)], code, out.getvalue(), messages)
 
 
 def assert_refused(result, *words, tmp_path=None, before=None):

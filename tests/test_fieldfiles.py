@@ -13,7 +13,7 @@ import cv2
 import numpy as np
 import pytest
 
-from conftest import assert_refused, relume
+from conftest import assert_refused, relume, relume_here
 from relume.core.bases import get_basis
 from relume.formats import open_coefficients
 from relume.face.render import relight, render_coefficients
@@ -155,8 +155,8 @@ def test_export_read_back_relights_the_same(tmp_path, faces, basis, name, args, 
     result = relume("export", faces / basis, "-o", out, *args)
     assert result.returncode == 0, result.stderr
     for light in LIGHTS:
-        assert relume("render", faces / basis, "--light", *light, "-o", tmp_path / "face.png").returncode == 0
-        result = relume("render", out, "--light", *light, "-o", tmp_path / "file.png")
+        assert relume_here("render", faces / basis, "--light", *light, "-o", tmp_path / "face.png").returncode == 0
+        result = relume_here("render", out, "--light", *light, "-o", tmp_path / "file.png")
         assert result.returncode == 0, result.stderr
         face, file = (cv2.imread(str(tmp_path / f), cv2.IMREAD_UNCHANGED) for f in ("face.png", "file.png"))
         covered = face[..., 3] > 0
@@ -174,7 +174,7 @@ def test_build_from_rti_keeps_the_relighting_and_derives_normals(tmp_path, faces
     assert info["relume"]["basis"] == "hsh3" and "virtual dome" in info["relume"]["fit"]["lights"]
     for mode in ("relight", "normals"):
         for face, png in ((faces / "hsh3", "a.png"), (rebuilt, "b.png")):
-            assert relume("render", face, "--light", 0.3, 0.4, 0.8, "--mode", mode, "-o", tmp_path / png).returncode == 0
+            assert relume_here("render", face, "--light", 0.3, 0.4, 0.8, "--mode", mode, "-o", tmp_path / png).returncode == 0
         a, b = read_image(str(tmp_path / "a.png")), read_image(str(tmp_path / "b.png"))
         covered = (a[..., 3] > 0) & (b[..., 3] > 0)
         if mode == "relight":

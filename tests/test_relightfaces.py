@@ -23,7 +23,7 @@ import cv2
 import numpy as np
 import pytest
 
-from conftest import assert_refused, relume, shared
+from conftest import assert_refused, relume, relume_here, shared
 from relume.bench.metrics import psnr
 from relume.core.imageio import read_image
 
@@ -133,7 +133,7 @@ def openlime_render(info, r, base, split=None):
 def relume_relit(tmp_path, face, x, y, level):
     out = tmp_path / f"relit_{x}_{y}.png"
     args = ["--level", level] if level is not None else []
-    result = relume("render", face, "--light", x, y, np.sqrt(1 - x * x - y * y), "-o", out, *args)
+    result = relume_here("render", face, "--light", x, y, np.sqrt(1 - x * x - y * y), "-o", out, *args)
     assert result.returncode == 0, result.stderr
     return read_image(str(out))[..., :3].astype(np.float64)
 
@@ -295,8 +295,8 @@ def test_a_relight_data_driven_face_builds_into_a_relume_face_that_relights_the_
     for x, y in LIGHTS:
         sample_png, face_png = tmp_path / "sample.png", tmp_path / "face.png"
         light = (x, y, np.sqrt(1 - x * x - y * y))
-        assert relume("render", path, "--light", *light, "-o", sample_png).returncode == 0
-        assert relume("render", face, "--light", *light, "-o", face_png).returncode == 0
+        assert relume_here("render", path, "--light", *light, "-o", sample_png).returncode == 0
+        assert relume_here("render", face, "--light", *light, "-o", face_png).returncode == 0
         a, b = read_image(str(sample_png))[..., :3], read_image(str(face_png))[..., :3]
         assert psnr(a, b) >= 40, (x, y)
 

@@ -6,7 +6,7 @@ import os
 import numpy as np
 import pytest
 
-from conftest import assert_refused, relume, shared
+from conftest import assert_refused, relume, relume_here, shared
 from relume.core.bases import get_basis
 from relume.bench.accuracy import accuracy_row
 from relume.bench.metrics import psnr
@@ -131,7 +131,7 @@ def the_coin(face, tmp_path):
     import cv2
 
     out = tmp_path / "above.png"
-    assert relume("render", face, "--light", 0, 0, 1, "-o", out, "--level", 1).returncode == 0
+    assert relume_here("render", face, "--light", 0, 0, 1, "-o", out, "--level", 1).returncode == 0
     grey = cv2.cvtColor(read_image(str(out))[..., :3].astype(np.float32), cv2.COLOR_RGB2GRAY)
     return cv2.erode((grey > 0.25).astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool)
 
@@ -143,7 +143,7 @@ def test_specular_on_the_openlime_face_sharpens_the_relief_without_glare(tmp_pat
     shown = {}
     for mode in ("relight", "specular", "shading"):
         out = tmp_path / f"{mode}.png"
-        result = relume("render", face, "--light", *light, "-o", out, "--mode", mode, "--level", 1)
+        result = relume_here("render", face, "--light", *light, "-o", out, "--mode", mode, "--level", 1)
         assert result.returncode == 0, result.stderr
         shown[mode] = clipped_and_contrast(out)
     (plain_clip, plain_contrast), (clip, contrast) = shown["relight"], shown["specular"]
@@ -152,7 +152,7 @@ def test_specular_on_the_openlime_face_sharpens_the_relief_without_glare(tmp_pat
     assert contrast > 1.3 * plain_contrast
     # RTIViewer's own ks (0.7) whitens the coin: the lobe is that strong on bright gold
     out = tmp_path / "glare.png"
-    assert relume("render", face, "--light", *light, "-o", out, "--mode", "specular", "--param", "ks=0.7",
+    assert relume_here("render", face, "--light", *light, "-o", out, "--mode", "specular", "--param", "ks=0.7",
                   "--level", 1).returncode == 0
     assert clipped_and_contrast(out)[0] > plain_clip + 0.05
 
@@ -169,7 +169,7 @@ def test_each_enhancement_raises_the_relief_on_the_openlime_coin_and_clips_littl
     shown = {}
     for name in ["relight", *ENHANCEMENTS]:
         out = tmp_path / f"{name}.png"
-        result = relume("render", face, "--light", *light, "-o", out, "--mode", name, "--level", 1)
+        result = relume_here("render", face, "--light", *light, "-o", out, "--mode", name, "--level", 1)
         assert result.returncode == 0, result.stderr
         shown[name] = clipped_and_contrast(out, coin)
     plain_clip, plain_contrast = shown["relight"]
