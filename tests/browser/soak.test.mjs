@@ -1,13 +1,15 @@
 // A kiosk that runs for days, in Chromium, on the test collection: cycle after
 // cycle a visitor opens a coin from a category, lets its tiles load, goes back,
-// opens another, flips it and goes home; the idle timeout resets the kiosk into
-// the attract loop, and a touch ends it. The page's memory (JS heap after a
+// opens another, flips it and goes home; the idle countdown resets the kiosk into
+// the attract loop, and a touch ends it. The test starts the countdown itself, as
+// the idle timeout would (the timeout is kiosk.test.mjs's): a timeout short enough
+// for a quick soak also fired between a busy machine's taps, mid-cycle. The page's memory (JS heap after a
 // forced GC, DOM nodes, event listeners, through CDP) and the WebGL objects
 // alive (counted by wrapping WebGL2's create and delete calls) must stay flat,
 // the page must never make a second WebGL context, and nothing may reach the
 // console as an error.
 //
-// RELUME_SOAK_CYCLES sets the number of cycles (default 12, about 7 s each here;
+// RELUME_SOAK_CYCLES sets the number of cycles (default 12, about 5 s each here;
 // the tracker's soak is 300: `RELUME_SOAK_CYCLES=300 node --test tests/browser/soak.test.mjs`).
 // The figures are printed on every run.
 
@@ -97,8 +99,9 @@ async function cycle(page) {
   await leaveAttract(page);
 }
 
-/** No touch: the idle timeout, its countdown, the reset, the attract loop on the featured coin; then a touch. */
+/** The idle countdown, as the timeout starts it; the reset, the attract loop on the featured coin; then a touch. */
 async function leaveAttract(page) {
+  await page.evaluate(() => window.relume.kiosk.idle.warn());
   await page.waitForSelector('.attract:not([hidden])', { timeout: 15000 });
   // the light sweeps every frame, so the viewer is never idle for long: wait for the face's first tiles on screen
   await page.waitForFunction(() => window.relume.viewer.face?.base.includes('/alpha-obverse/')
@@ -136,8 +139,8 @@ test(`${CYCLES} coin openings and closings with the attract loop between them: m
   });
   page.on('pageerror', (e) => errors.push(e.message));
   await page.addInitScript(countWebgl);
-  // the kiosk warns after 3 s without a touch and resets 1 s later: a visitor's taps come well within that, even on a busy machine
-  await page.goto(`${site.server.url}?kiosk&idle=3&countdown=1`);
+  // no timeout of its own during the run (leaveAttract starts the countdown); the reset comes 1 s after it starts
+  await page.goto(`${site.server.url}?kiosk&idle=3600&countdown=1`);
   await page.waitForFunction(() => window.relume);
   const cdp = await context.newCDPSession(page);
   await cdp.send('Performance.enable');
@@ -148,7 +151,7 @@ test(`${CYCLES} coin openings and closings with the attract loop between them: m
   };
   const every = Math.max(1, Math.floor((CYCLES - WARM_UP) / SAMPLES));
   const started = Date.now();
-  // a kiosk just started is idle: it resets into the attract loop (its first face, its shaders compiled), left by a touch
+  // a kiosk just started goes idle: it resets into the attract loop (its first face, its shaders compiled), left by a touch
   await leaveAttract(page);
   console.log(`soak: ${HEADER}`);
   await mark(0);
