@@ -21,10 +21,12 @@ def stack(tmp_path_factory):
     return open_stack(str(folder))
 
 
-def test_the_bands_are_the_images_rows(stack):
+@pytest.mark.parametrize("decoders", [1, 4])
+def test_the_bands_are_the_images_rows(stack, decoders):
     spans = [(0, 16), (16, 32), (32, 40)]
     whole = np.stack([imageio.read_image(p, 3, np.uint8) for p in stack.paths])
-    with BandReader(stack.paths, stack.width, 3, np.uint8, spans) as reader:
+    with BandReader(stack.paths, stack.width, 3, np.uint8, spans, decoders) as reader:
+        assert len(reader.pids) == decoders
         for k, (y0, y1) in enumerate(spans):
             assert np.array_equal(reader.band(k), whole[:, y0:y1])
 
@@ -35,6 +37,18 @@ def test_an_image_that_does_not_decode_is_the_callers_error(stack, tmp_path):
         broken.write_bytes(f.read()[:200])
     with BandReader([str(broken)], stack.width, 3, np.uint8, [(0, 40)]) as reader:
         with pytest.raises(InputError, match="broken.jpg"):
+            reader.band(0)
+
+
+def test_with_decoders_sharing_the_images_the_first_that_does_not_decode_is_named(stack, tmp_path):
+    paths = list(stack.paths)
+    for k in (3, 5):  # in the second and third decoders' shares of six images
+        broken = tmp_path / f"broken{k}.jpg"
+        with open(paths[k], "rb") as f:
+            broken.write_bytes(f.read()[:200])
+        paths[k] = str(broken)
+    with BandReader(paths, stack.width, 3, np.uint8, [(0, 40)], decoders=3) as reader:
+        with pytest.raises(InputError, match="broken3.jpg"):
             reader.band(0)
 
 

@@ -13,6 +13,7 @@ The values are as stored (what a screen shows), like the accuracy benchmark.
 """
 
 import math
+import os
 
 import numpy as np
 
@@ -71,7 +72,10 @@ def sample_stack(stack):
     """(N, h, w, C) float64 samples in [0, 1] on a regular grid of about SAMPLE pixels, and its stride."""
     stride = sample_stride(stack)
     peak = decoded_type(stack.bits)[1]
-    return joined_sample([sampled_rows(band, y0, stride, peak) for y0, _, band in bands(stack)]), stride
+    # the pass only samples what it decodes: every core decodes, and the bands are not copied
+    every = bands(stack, shared=True, decoders=os.cpu_count() or 1)
+    rows = [sampled_rows(band, y0, stride, peak) for y0, _, band in every]
+    return joined_sample(rows), stride
 
 
 def sample_stride(stack):

@@ -23,40 +23,53 @@ from ..core.orphans import die_with_parent
 
 class BandReader:
     """Decodes ``spans`` ([(y0, y1)]) of the images ``paths`` as ``(N, y1 - y0, W, C)`` arrays of
-    ``dtype``; an image that does not decode raises its InputError in the caller."""
+    ``dtype``; an image that does not decode raises its InputError in the caller. ``decoders``
+    children share the images between them, for a caller that only waits (a sampling pass)."""
 
-    def __init__(self, paths, width, channels, dtype, spans):
+    def __init__(self, paths, width, channels, dtype, spans, decoders=1):
         self.shape = (len(paths), width, channels)
         self.dtype, self.spans = np.dtype(dtype), spans
         size = len(paths) * max(y1 - y0 for y0, y1 in spans) * width * channels * self.dtype.itemsize
         self.buffers = [mmap.mmap(-1, max(size, 1)) for _ in range(2)]
-        self.conn, child = multiprocessing.Pipe()
+        self.conns, self.pids = [], []
         sys.stdout.flush()
         sys.stderr.flush()
+        for images in np.array_split(np.arange(len(paths)), max(1, min(decoders, len(paths)))):
+            self._fork(paths, images, spans)
+        if spans:
+            self._ask(0)
+
+    def _fork(self, paths, images, spans):
+        """A child decoding ``images`` (indices into ``paths``) of each band asked for."""
+        conn, child = multiprocessing.Pipe()
         parent = os.getpid()
         with warnings.catch_warnings():  # the child only decodes: the threads it does not inherit are not its business
             warnings.simplefilter("ignore", DeprecationWarning)
-            self.pid = os.fork()
-        if self.pid == 0:  # the child: never returns into the caller's code
+            pid = os.fork()
+        if pid == 0:  # the child: never returns into the caller's code
             code = 0
             try:
                 die_with_parent(parent)  # a caller killed mid-band leaves no decoder behind
-                self.conn.close()
-                _serve(child, paths, self.buffers, self.shape, self.dtype, spans)
+                for end in (conn, *self.conns):  # the caller's ends: closing them must reach the children
+                    end.close()
+                _serve(child, paths, images, self.buffers, self.shape, self.dtype, spans)
             except BaseException:
                 code = 1
             finally:
                 os._exit(code)
         child.close()
-        if spans:
-            self._ask(0)
+        self.conns.append(conn)
+        self.pids.append(pid)
 
     def band(self, k):
         """Band ``k`` (asked for in order, each once): a view of shared memory, valid until band k + 1 is asked for."""
-        try:
-            failed = self.conn.recv()
-        except EOFError:
-            raise RuntimeError("band reader: the decoding process died") from None
+        replies = []
+        for conn in self.conns:
+            try:
+                replies.append(conn.recv())
+            except EOFError:
+                raise RuntimeError("band reader: the decoding process died") from None
+        failed = next((reply for reply in replies if reply), None)  # the first image's failure, as one reader says
         if failed:
             raise failed
         if k + 1 < len(self.spans):
@@ -66,7 +79,8 @@ class BandReader:
         return np.ndarray((n, y1 - y0, w, c), self.dtype, buffer=self.buffers[k % 2])
 
     def _ask(self, k):
-        self.conn.send(k)
+        for conn in self.conns:
+            conn.send(k)
 
     def __enter__(self):
         return self
@@ -75,21 +89,23 @@ class BandReader:
         self.close()
 
     def close(self):
-        self.conn.close()
-        try:
-            os.kill(self.pid, signal.SIGKILL)  # it may be decoding a band no one will read
-        except ProcessLookupError:
-            pass
-        os.waitpid(self.pid, 0)
+        for conn in self.conns:
+            conn.close()
+        for pid in self.pids:
+            try:
+                os.kill(pid, signal.SIGKILL)  # it may be decoding a band no one will read
+            except ProcessLookupError:
+                pass
+            os.waitpid(pid, 0)
         for b in self.buffers:
             b.close()
 
 
-def _serve(conn, paths, buffers, shape, dtype, spans):
-    """The child's loop: decode each band asked for into its buffer; reply None, or the exception."""
+def _serve(conn, paths, images, buffers, shape, dtype, spans):
+    """The child's loop: decode its ``images`` of each band asked for into its buffer; reply None, or the exception."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the caller's to handle; its death ends us
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    inputs = [RowReader(p) for p in paths]
+    inputs = {i: RowReader(paths[i]) for i in images}
     n, w, c = shape
     while True:
         try:
@@ -99,7 +115,7 @@ def _serve(conn, paths, buffers, shape, dtype, spans):
         y0, y1 = spans[k]
         band = np.ndarray((n, y1 - y0, w, c), dtype, buffer=buffers[k % 2])
         try:
-            for i, inp in enumerate(inputs):
+            for i, inp in inputs.items():
                 band[i] = inp.rows(y0, y1, c, dtype)
             conn.send(None)
         except ReportedError as e:

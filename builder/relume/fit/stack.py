@@ -174,22 +174,23 @@ def band_rows(stack, budget=BAND_BYTES):
     return int(max(1, min(stack.height, budget // row)))
 
 
-def bands(stack, rows=None, shared=False):
+def bands(stack, rows=None, shared=False, decoders=1):
     """Yield ``(y0, y1, band)`` over the stack, top to bottom.
 
     band: (N, y1 - y0, width, channels) in the stack's native type (see
     ``imageio.decoded_type``); float samples that are not finite stop the build or
     are set to 0 (``stack.non_finite``). A child process decodes the next
-    band while the caller works on this one (``band_reader``). With ``shared``
-    the band is the reader's own buffer, valid until the next one is asked for
-    (no copy); else the caller's to keep.
+    band while the caller works on this one (``band_reader``; ``decoders``
+    children share its images, for a caller that does little with each band).
+    With ``shared`` the band is the reader's own buffer, valid until the next
+    one is asked for (no copy); else the caller's to keep.
     """
     if stack.raw is not None and not stack.sources:
         raise RuntimeError("a camera RAW stack's pixels are read once it is developed (fit.stack.developed)")
     rows = rows or band_rows(stack)
     dtype = decoded_type(stack.bits)[0]
     spans = [(y0, min(stack.height, y0 + rows)) for y0 in range(0, stack.height, rows)]
-    with BandReader(stack.paths, stack.width, stack.channels, dtype, spans) as reader:
+    with BandReader(stack.paths, stack.width, stack.channels, dtype, spans, decoders) as reader:
         for k, (y0, y1) in enumerate(spans):
             band = reader.band(k)
             band = band if shared else band.copy()
