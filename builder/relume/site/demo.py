@@ -10,9 +10,11 @@ import json
 import os
 import shutil
 
+from ..core.errors import InputError
 from ..core.paths import DEMO
 from ..synth.stack import SynthOptions, synth
 from .site import build_site
+from .workers import in_processes
 
 # Each face of the demo: its legend and the seed of its patina.
 STACKS = {
@@ -45,16 +47,32 @@ def make_demo(folder, progress=None):
     older Relume) is rendered again."""
     content = os.path.join(folder, "content")
     shutil.copytree(DEMO, content, dirs_exist_ok=True)
-    for name in STACKS:
-        stack, options = os.path.join(content, "stacks", name), stack_options(name)
-        made = json.loads(json.dumps(asdict(options)))  # as the file holds it (tuples become lists)
-        if _made_with(stack) != made:
-            shutil.rmtree(stack, ignore_errors=True)
-            synth(stack, options, progress=progress)
-            with open(os.path.join(stack, MADE_WITH), "w", encoding="utf-8") as f:
-                json.dump(made, f)
+    stacks = [(os.path.join(content, "stacks", name), stack_options(name)) for name in STACKS]
+    stale = [(stack, options) for stack, options in stacks if _made_with(stack) != _as_held(options)]
+    if len(stale) > 1 and (os.cpu_count() or 1) > 1:  # a stack a core: six in about half the time on two
+        for _ in progress(in_processes(_render, stale, os.cpu_count(), _lost), len(stale)):
+            pass
+    else:
+        for stack, options in stale:
+            _render(stack, options, progress)
     site = os.path.join(folder, "site")
     return site, build_site(os.path.join(content, "collection.xml"), site)
+
+
+def _render(stack, options, progress=lambda items, total: items):
+    """Render one demo stack afresh, then say with which options (the mark that it is whole)."""
+    shutil.rmtree(stack, ignore_errors=True)
+    synth(stack, options, progress=progress)
+    with open(os.path.join(stack, MADE_WITH), "w", encoding="utf-8") as f:
+        json.dump(_as_held(options), f)
+
+
+def _lost(task):
+    return InputError(task[0], "the process rendering this demo stack died (killed, or out of memory)")
+
+
+def _as_held(options):
+    return json.loads(json.dumps(asdict(options)))  # as the file holds it (tuples become lists)
 
 
 def _made_with(stack):

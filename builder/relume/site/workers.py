@@ -32,25 +32,35 @@ def run_faces(tasks, jobs=1, scheduler=None):
 
 
 def _in_processes(tasks, jobs):
+    def lost(task):
+        # the pool breaks every face under way at once: this one's worker, or another's, died
+        return WorkerLost(task[0].name, "a worker process died while this face or another was being built "
+                                        "(killed, or out of memory); the faces that finished are kept: build "
+                                        "the site again to go on")
+
+    for result in in_processes(_make_face_elsewhere, tasks, jobs, lost):
+        yield _reported(result)
+
+
+def in_processes(function, tasks, jobs, lost):
+    """Yield ``function(*task)`` for each of ``tasks`` as it finishes, in up to ``jobs`` worker
+    processes that die with this one; ``lost(task)`` is the error raised if a worker dies."""
     # spawn: fork would copy the caller's threads' locks half-held, and workers forked by a forkserver
     # outlive a killed build (their parent is the server, not the build)
     context = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context, initializer=_worker_started,
                                initargs=(os.getpid(),))
-    running = {pool.submit(_make_face_elsewhere, *task): task[0].name for task in tasks}
+    running = {pool.submit(function, *task): task for task in tasks}
     finished = False
     try:
         for done in as_completed(running):
             try:
-                yield _reported(done.result())
+                yield done.result()
             except BrokenProcessPool:
-                # the pool breaks every face under way at once: this one's worker, or another's, died
-                raise WorkerLost(running[done], "a worker process died while this face or another was being "
-                                                "built (killed, or out of memory); the faces that finished are "
-                                                "kept: build the site again to go on") from None
+                raise lost(running[done]) from None
         finished = True
     finally:
-        if not finished:  # an interrupt or a failed face: the faces under way are not waited for
+        if not finished:  # an interrupt or a failure: the tasks under way are not waited for
             for process in list(pool._processes.values()):  # concurrent.futures has no public way before 3.14
                 process.kill()
         pool.shutdown(wait=finished, cancel_futures=True)
