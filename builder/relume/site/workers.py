@@ -9,6 +9,8 @@ from concurrent.futures.process import BrokenProcessPool
 import multiprocessing
 import os
 import signal
+import socket
+from urllib.parse import urlsplit
 
 from ..core import progress
 from ..core.errors import InputError, ReportedError
@@ -92,6 +94,7 @@ def _on_cluster(tasks, address):
         from distributed.scheduler import KilledWorker
     except ImportError:
         raise InputError(address, "--scheduler needs Dask: pip install 'relume[cluster]'") from None
+    _listening(address)
     try:
         client = Client(address, timeout="15s")
     except (OSError, TimeoutError, ValueError) as e:
@@ -112,3 +115,22 @@ def _on_cluster(tasks, address):
                                               "Relume's environment (pip install 'relume[cluster]')") from None
         finally:
             client.cancel(list(names))
+
+
+def _listening(address):
+    """InputError at once where nothing listens at a ``tcp://`` address: Dask would retry it
+    for its whole timeout. Where the port cannot be tried, Dask's own connection says why."""
+    parts = urlsplit(address)
+    try:
+        port = parts.port
+    except ValueError:
+        return
+    if parts.scheme != "tcp" or not parts.hostname or port is None:
+        return
+    try:
+        socket.create_connection((parts.hostname, port), timeout=5).close()
+    except ConnectionRefusedError:
+        raise InputError(address, "no Dask scheduler answers there: nothing listens at that port "
+                                  "(start one with: dask scheduler)") from None
+    except OSError:
+        return
