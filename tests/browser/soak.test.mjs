@@ -3,8 +3,9 @@
 // opens another, flips it and goes home; the idle countdown resets the kiosk into
 // the attract loop, and a touch ends it. The test starts the countdown itself, as
 // the idle timeout would (the timeout is kiosk.test.mjs's): a timeout short enough
-// for a quick soak also fired between a busy machine's taps, mid-cycle. The page's memory (JS heap after a
-// forced GC, DOM nodes, event listeners, through CDP) and the WebGL objects
+// for a quick soak also fired between a busy machine's taps, mid-cycle.
+// The page's memory (JS heap after a forced GC, DOM nodes, event listeners,
+// through CDP) and the WebGL objects
 // alive (counted by wrapping WebGL2's create and delete calls) must stay flat,
 // the page must never make a second WebGL context, and nothing may reach the
 // console as an error.
