@@ -332,10 +332,8 @@ test('a manifest with any numeric field broken shows a message within 2 s of a s
   const page = await context.newPage();
   await page.goto(server.url); // the viewer's modules and shaders in the cache: what follows times the manifest
   await page.waitForFunction(() => window.viewer?.face);
-  // the bound: 2 s beyond the opening of the sound manifest, timed the same way (a loaded machine is slower at both)
-  const opening = Date.now();
-  await page.goto(server.url, { waitUntil: 'commit' });
-  await page.waitForFunction(() => window.viewer?.face);
+  const opening = Date.now(); // the bound: 2 s beyond a sound manifest's opening, timed the same way
+  await page.goto(server.url, { waitUntil: 'commit' }).then(() => page.waitForFunction(() => window.viewer?.face));
   const limit = 2000 + (Date.now() - opening);
   const logged = [];
   page.on('console', (m) => logged.push(m.text()));
@@ -441,12 +439,11 @@ test('a drag that starts on an overlay moves the light; a double tap zooms in', 
   const light = await page.evaluate(() => window.viewer.light);
   assert.ok(light[0] < -0.5 && light[1] < -0.4, `light ${light} (from ${start})`);
   const cdp = await context.newCDPSession(page);
-  const tap = async () => {
-    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: 200, y: 60, id: 0 }] });
-    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
-  };
-  await tap();
-  await tap();
+  // the taps' own times, 0.1 s apart: on a loaded machine two dispatches can land past the 300 ms a double tap allows
+  for (const t of [0, 0.1].map((d) => Date.now() / 1000 + d)) {
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: 200, y: 60, id: 0 }], timestamp: t });
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [], timestamp: t + 0.02 });
+  }
   const view = await page.evaluate(() => window.viewer.view);
   assert.ok(Math.abs(view.zoom - 2) < 1e-9, `zoom ${view.zoom}`);
   await context.close();
