@@ -61,26 +61,17 @@ function completion(page, ms, kiosk = false) {
     await (inKiosk ? window.relume.viewer : window.viewer).whenIdle();
     return Date.now();
   }, kiosk);
-  const late = new Promise((_, reject) => setTimeout(() => reject(new Error(`the view did not complete within ${ms} ms`)), ms));
-  return Promise.race([done, late]);
+  let timer;
+  const late = new Promise((_, reject) => { timer = setTimeout(() => reject(new Error(`the view did not complete within ${ms} ms`)), ms); });
+  return Promise.race([done, late]).finally(() => clearTimeout(timer)); // a timer left would hold the file open till it ran
 }
 
-/**
- * Milliseconds from opening the face page to its view complete, every tile
- * served: what a load costs on this machine, loaded or not. (A 256 px view
- * draws the finest level at 1:1, as the 512 px view of the random loss does.)
- */
-async function coldLoadMs() {
-  const { context, page } = await pageWithStalls(256, 256);
-  const start = Date.now();
+/** Date.now() at which `page`, opening the face page, completes its view. */
+async function loaded(page, ms = 300000) {
   await page.goto(face.url);
   await page.waitForFunction(() => window.viewer?.face);
-  const done = await completion(page, 120000);
-  await context.close();
-  return done - start;
+  return completion(page, ms);
 }
-let cold;
-const coldLoad = () => (cold ??= coldLoadMs());
 
 /** The loader's back-off, without its jitter, summed over `failures` failed attempts of one image. */
 const backoffMs = (failures) => Array.from({ length: failures }, (_, k) => Math.min(BACKOFF.capMs, BACKOFF.firstMs * 2 ** k))
@@ -96,8 +87,7 @@ function lost(url, attempt, share) {
   return ((t ^ (t >>> 14)) >>> 0) / 4294967296 < share;
 }
 
-test('after a 5 s outage of every tile, the view completes within one back-off and a cold load of the server\'s return, without input; the notice comes and goes', async (t) => {
-  const coldMs = await coldLoad();
+test('after a 5 s outage of every tile, the view completes within one back-off and a whole load of the server\'s return, without input; the notice comes and goes', async (t) => {
   const { context, page, errors } = await pageWithStalls(256, 256);
   let down = true;
   let firstRefused = null;
@@ -118,9 +108,13 @@ test('after a 5 s outage of every tile, the view completes within one back-off a
   if (wait > 0) await page.waitForTimeout(wait);
   down = false;
   const back = Date.now();
-  // the next retry is due within the back-off's cap; from the first tile that comes, the others are brought forward
-  const done = await completion(page, BACKOFF.capMs + coldMs);
-  t.diagnostic(`outage ${back - firstRefused} ms; after the server came back: first tile asked for ${firstServed - back} ms, view complete ${done - back} ms; a cold load ${coldMs} ms`);
+  // the next retry is due within the back-off's cap; from the first tile that comes, the others are brought forward.
+  // A whole load from the server's return, beside it, is what loading costs on this machine as it is loaded now.
+  const whole = await pageWithStalls(256, 256);
+  const [wholeDone, done] = await Promise.all([loaded(whole.page), completion(page, 300000)]);
+  t.diagnostic(`outage ${back - firstRefused} ms; after the server came back: first tile asked for ${firstServed - back} ms, view complete ${done - back} ms; a whole load beside it ${wholeDone - back} ms`);
+  assert.ok(done - back <= BACKOFF.capMs + wholeDone - back, `${done - back} ms: more than ${BACKOFF.capMs} + ${wholeDone - back} ms`);
+  await whole.context.close();
   assert.equal(await page.isVisible('.relume-notice'), false);
   const stalls = await page.evaluate(() => window.stalls);
   assert.deepEqual(stalls.map((s) => s.stalled), [true, false]);
@@ -130,8 +124,11 @@ test('after a 5 s outage of every tile, the view completes within one back-off a
   await context.close();
 });
 
-test('with 30 % of tile requests lost at random, the view completes within a cold load and the back-off of its most failed image', async (t) => {
-  const coldMs = await coldLoad();
+test('with 30 % of tile requests lost at random, the view completes within a whole load beside it and the back-off of its most failed image', async (t) => {
+  // The reference loads in the same browser at the same time, every tile served:
+  // on a machine loaded by other work, both pay the same for it.
+  const whole = await pageWithStalls(512, 512);
+  await whole.page.route(TILES, (route) => route.continue());
   const { context, page, errors } = await pageWithStalls(512, 512); // 2 px per image px: every tile of the finest level
   const attempts = new Map();
   let refused = 0;
@@ -144,17 +141,17 @@ test('with 30 % of tile requests lost at random, the view completes within a col
     return attempt % 2 ? route.abort('failed') : route.fulfill({ status: 503, body: 'busy' });
   });
   const start = Date.now();
-  await page.goto(`${face.url}`);
-  await page.waitForFunction(() => window.viewer?.face);
-  const done = await completion(page, coldMs + backoffMs(12));
+  const [wholeDone, done] = await Promise.all([loaded(whole.page), loaded(page)]);
   const failures = Math.max(...attempts.values()) - 1;
+  const wholeMs = wholeDone - start;
   t.diagnostic(`${attempts.size} tile images, ${refused} requests lost (seed ${SEED}), at most ${failures} of one image; `
-    + `view complete after ${done - start} ms; a cold load ${coldMs} ms`);
+    + `view complete after ${done - start} ms; the whole load beside it ${wholeMs} ms`);
   assert.ok(refused > 0.2 * attempts.size, `only ${refused} of ${attempts.size} lost`);
-  assert.ok(done - start <= coldMs + backoffMs(failures), `${done - start} ms: more than ${coldMs} + ${backoffMs(failures)} ms`);
+  assert.ok(done - start <= wholeMs + backoffMs(failures), `${done - start} ms: more than ${wholeMs} + ${backoffMs(failures)} ms`);
   assert.equal(await page.isVisible('.relume-notice'), false);
   assert.deepEqual(errors, []);
-  await context.close();
+  assert.deepEqual(whole.errors, []);
+  await Promise.all([context.close(), whole.context.close()]);
 });
 
 test('the kiosk through an outage: the notice in the visitor\'s language, a face that cannot open said in words, and back by itself', async (t) => {

@@ -52,13 +52,15 @@ test('the theme\'s colours, fonts and logo are on the home screen, and its media
 });
 
 test('a category and a coin show their own media; the attract loop calls in the theme\'s words with its logo', async () => {
-  const { context, page, errors } = await open('?idle=2&countdown=1', '#/category/first');
+  // The timeout itself is kiosk.test.mjs's: here the countdown is started by hand, so a slow page load cannot run it out first.
+  const { context, page, errors } = await open('?idle=600&countdown=1', '#/category/first');
   await page.waitForSelector('.category-screen .media img');
   assert.equal(await page.textContent('.category-screen .media figcaption'), 'Of the room');
   await page.click('.card');
   await page.waitForSelector('.details .media img');
   assert.equal(await page.textContent('.details .media figcaption'), 'Of the coin');
-  await page.waitForSelector('.attract:not([hidden])', { timeout: 8000 });
+  await page.evaluate(() => window.relume.kiosk.idle.warn());
+  await page.waitForSelector('.attract:not([hidden])');
   await page.waitForFunction(() => document.querySelector('.attract-logo')?.complete);
   if (SHOTS) await page.screenshot({ path: `${SHOTS}/themed-attract.png` });
   assert.equal(await page.textContent('.attract-call'), 'Touch to light a coin');
