@@ -5,12 +5,19 @@ naming the file and what is wrong; 1 only for a bug.
 """
 
 import argparse
+import os
 import re
 import signal
 import sys
 import threading
 
-from . import commands
+# Relume spreads its work over processes (--jobs, the band reader's decoders) and fits with BLAS one
+# thread a process (make.build): the threads OpenBLAS starts when numpy is imported would only cost
+# each command about 0.15 s of CPU and compete with those processes. Set before that import; a
+# user's own setting stands.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+from . import commands  # noqa: E402 (after the setting above)
 from .core.errors import ContentErrors, ReportedError
 from .core.progress import quiet_libraries
 from .face.modes import MODES
