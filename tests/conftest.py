@@ -31,7 +31,7 @@ def relume(*args, cwd=None):
 
 def relume_here(*args):
     """The command line run in this process, as ``relume`` returns it: for tests that run a command
-    many times for what it draws (a process start costs about a second). Not for builds: their
+    many times for what it draws (a process start costs about half a second). Not for builds: their
     forked band reader must not fork pytest."""
     from relume.cli import main
 

@@ -13,7 +13,7 @@ import threading
 
 # Relume spreads its work over processes (--jobs, the band reader's decoders) and fits with BLAS one
 # thread a process (make.build): the threads OpenBLAS starts when numpy is imported would only cost
-# each command about 0.15 s of CPU and compete with those processes. Set before that import; a
+# each command about 0.3 s of CPU and compete with those processes. Set before that import; a
 # user's own setting stands.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 

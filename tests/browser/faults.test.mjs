@@ -12,6 +12,7 @@ import { BACKOFF } from '../../web/viewer/loader.js';
 import { launch, makeCollection, relume, serve, tempDir } from './harness.mjs';
 
 const OUTAGE_MS = 5000;
+const VIEW_MS = 300000; // a view not complete by then is stuck: the tests' own bounds are tighter
 const SEED = 20240611; // the random loss: change it to explore, keep it to reproduce
 let work;
 let browser;
@@ -67,10 +68,10 @@ function completion(page, ms, kiosk = false) {
 }
 
 /** Date.now() at which `page`, opening the face page, completes its view. */
-async function loaded(page, ms = 300000) {
+async function loaded(page) {
   await page.goto(face.url);
   await page.waitForFunction(() => window.viewer?.face);
-  return completion(page, ms);
+  return completion(page, VIEW_MS);
 }
 
 /** The loader's back-off, without its jitter, summed over `failures` failed attempts of one image. */
@@ -111,7 +112,7 @@ test('after a 5 s outage of every tile, the view completes within one back-off a
   // the next retry is due within the back-off's cap; from the first tile that comes, the others are brought forward.
   // A whole load from the server's return, beside it, is what loading costs on this machine as it is loaded now.
   const whole = await pageWithStalls(256, 256);
-  const [wholeDone, done] = await Promise.all([loaded(whole.page), completion(page, 300000)]);
+  const [wholeDone, done] = await Promise.all([loaded(whole.page), completion(page, VIEW_MS)]);
   t.diagnostic(`outage ${back - firstRefused} ms; after the server came back: first tile asked for ${firstServed - back} ms, view complete ${done - back} ms; a whole load beside it ${wholeDone - back} ms`);
   assert.ok(done - back <= BACKOFF.capMs + wholeDone - back, `${done - back} ms: more than ${BACKOFF.capMs} + ${wholeDone - back} ms`);
   await whole.context.close();
