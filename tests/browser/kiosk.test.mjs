@@ -218,9 +218,11 @@ test('the face page opens a face of the site within the CSP', async () => {
 });
 
 test('after the idle timeout a countdown, then a full reset into the attract loop; a touch ends it', async () => {
-  const { context, page } = await open('?idle=2&countdown=2', '#/coin/alpha/obverse/hotspot/alpha-centre?lang=de', { hasTouch: true });
+  const { context, page } = await open('?idle=600&countdown=2', '#/coin/alpha/obverse/hotspot/alpha-centre?lang=de', { hasTouch: true });
   await idle(page);
   assert.ok(await visible(page, 'Die Mitte der Münze.'));
+  assert.deepEqual(await page.evaluate(() => { const { timeout, countdown } = window.relume.kiosk.idle.options; return { timeout, countdown }; }),
+    { timeout: 600, countdown: 2 }, 'the URL sets the idle timeout and countdown');
   // Kiosk mode: no selection, no context menu, no page zoom.
   const kiosk = await page.evaluate(() => ({
     select: getComputedStyle(document.body).userSelect,
@@ -230,6 +232,9 @@ test('after the idle timeout a countdown, then a full reset into the attract loo
   }));
   assert.deepEqual(kiosk, { select: 'none', menu: true, zoom: true,
     viewport: 'width=device-width, initial-scale=1, maximum-scale=1, user-scalable=no' });
+  // The timeout shortened only now: with 2 s from the page's start, a slow load on a busy machine
+  // ran it out before the story was checked.
+  await page.evaluate(() => { const watch = window.relume.kiosk.idle; watch.options.timeout = 2; watch.restart(); });
   await page.waitForSelector('.idle-warning:not([hidden])', { timeout: 5000 });
   assert.match(await page.textContent('.idle-warning'), /Sind Sie noch da\?/);
   await page.waitForSelector('.attract:not([hidden])', { timeout: 5000 });
