@@ -115,6 +115,36 @@ def test_the_patina_follows_the_seed():
     assert np.array_equal(a.height, c.height) and not np.allclose(a.albedo, c.albedo)
 
 
+def chroma(albedo):
+    """(H, W) how coloured each linear RGB albedo is: the spread of its channels over their mean."""
+    return (albedo.max(axis=-1) - albedo.min(axis=-1)) / np.maximum(albedo.mean(axis=-1), 1e-6)
+
+
+def test_each_metal_has_its_colour_and_patina(obverse):
+    silver, electrum = (make_coin(SIZE, LEGEND, 21, "portrait", wear=0, metal=m) for m in ("silver", "electrum"))
+    assert np.array_equal(silver.height, obverse.height)  # the same coin struck in another metal
+    hollow = recess(obverse.height, SIZE)
+    inside = obverse.mask & (np.hypot(*grid(SIZE)) < 0.9)
+    deep, flat = (hollow > 0.5) & inside, (hollow < 0.05) & inside
+    assert np.median(chroma(silver.albedo)[inside]) < 0.1 < np.median(chroma(obverse.albedo)[inside])  # grey
+    assert (silver.albedo @ LUMA)[deep].mean() < 0.6 * (silver.albedo @ LUMA)[flat].mean()  # tarnished recesses
+    green = silver.albedo[..., 1] / silver.albedo[..., 0]
+    assert abs(green[deep].mean() - green[flat].mean()) < 0.1  # dark, not green
+    r, g, b = np.median(electrum.albedo[flat], axis=0)
+    assert r > 1.3 * g and g > 2 * b  # yellow
+    assert (electrum.albedo @ LUMA)[flat].mean() > (obverse.albedo @ LUMA)[flat].mean()
+    with pytest.raises(ValueError, match="metal"):
+        make_coin(32, metal="tin")
+
+
+def test_the_demo_coins_are_struck_in_the_metals_their_xml_names():
+    root = ET.parse(os.path.join(DEMO, "collection.xml")).getroot()
+    named = {coin.get("id"): coin.find("material[@{http://www.w3.org/XML/1998/namespace}lang='en']").text.lower()
+             for coin in root.iter("coin")}
+    assert {name: stack_options(name).metal for name in STACKS} == {
+        name: named[name.split("-")[0]] for name in STACKS}
+
+
 def test_the_highest_points_are_flattened_and_polished(obverse):
     values = np.linspace(0, 1.5, 301, dtype=np.float32)
     pressed, worn = flatten(values)
@@ -136,6 +166,11 @@ def test_the_command_line_draws_the_design(tmp_path):
     assert np.abs(normals[0].astype(int) - normals[1]).mean() > 1
     refused = relume("synth", tmp_path / "x", "--design", "bust")
     assert refused.returncode == 2 and "bust" in refused.stderr
+    made = relume("synth", tmp_path / "silver", "--size", 48, "--lights", 2, "--test-lights", 0, "--metal", "silver")
+    assert made.returncode == 0, made.stderr
+    albedo = cv2.imread(str(tmp_path / "silver" / "truth" / "albedo.png"))[..., ::-1].astype(np.float32)
+    mask = cv2.imread(str(tmp_path / "silver" / "truth" / "mask.png"), cv2.IMREAD_GRAYSCALE) > 0
+    assert np.median(chroma(albedo)[mask]) < 0.1
 
 
 def shapes():

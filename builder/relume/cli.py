@@ -107,7 +107,7 @@ def _parser():
     from .make.build import Options
     from .make.quality import CHROMA, TABLE_QUALITY, TILE_QUALITY
     from .synth.capture import SPHERE_STYLES, CaptureOptions
-    from .synth.design import DESIGNS
+    from .synth.design import DESIGNS, METALS
     from .synth.stack import SynthOptions
 
     p = _Parser(prog="relume", description="Relightable images of coins (RTI).")
@@ -225,6 +225,9 @@ def _parser():
     s.add_argument("--seed", type=int, help=f"default {SynthOptions.seed}")
     s.add_argument("--design", choices=DESIGNS,
                    help=f"the relief: a laureate head or a wreath around S C (default {SynthOptions.design})")
+    s.add_argument("--metal", choices=METALS,
+                   help=f"what the coin is struck in, and so its patina: green on bronze, tarnish on silver, dirt on "
+                        f"electrum (default {SynthOptions.metal})")
     s.add_argument("--spheres", type=int, default=0, choices=(0, 1, 2),
                    help="photographs of a capture session instead: the coin beside 1 or 2 mirror spheres "
                         "and a white target, no light file (input for relume prepare)")

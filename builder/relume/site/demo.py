@@ -22,6 +22,8 @@ STACKS = {
     "moneta-obverse": ("RELVME - MONETA - SC", 21), "moneta-reverse": ("S - C - MONETA - RELVME", 22),
     "stater-obverse": ("LVX - RELVMINIS", 31), "stater-reverse": ("STATER - LVX - AVG", 32),
 }
+# Each coin's metal, as its <material> in the demo's XML says.
+METAL = {"aurelia": "silver", "moneta": "bronze", "stater": "electrum"}
 SIZE = 512  # the hotspots in the demo's XML are in pixels of this size
 # Where each face's legend is worn away (degrees clockwise from 12 o'clock): over MONETA on the moneta's
 # obverse (its hotspot "A worn legend"), elsewhere on stretches of the rim that the legends and hotspots leave.
@@ -33,11 +35,12 @@ MADE_WITH = "synth.json"  # beside a demo stack: the options it was rendered wit
 
 
 def stack_options(name, **changes):
-    """The SynthOptions of demo face ``name``: its legend, seed and worn arc, a laureate head on the
-    obverses and a wreath around S C on the reverses; ``changes`` override any (the benchmark's size)."""
+    """The SynthOptions of demo face ``name``: its legend, seed, worn arc and metal, a laureate head on
+    the obverses and a wreath around S C on the reverses; ``changes`` override any (the benchmark's size)."""
     legend, seed = STACKS[name]
     design = "wreath" if name.endswith("-reverse") else "portrait"
-    options = SynthOptions(size=SIZE, lights=49, test_lights=0, legend=legend, seed=seed, design=design, wear=WORN[name])
+    options = SynthOptions(size=SIZE, lights=49, test_lights=0, legend=legend, seed=seed, design=design, wear=WORN[name],
+                           metal=METAL[name.split("-")[0]])
     return replace(options, **changes)
 
 

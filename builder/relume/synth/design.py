@@ -8,6 +8,7 @@ by a distance transform so that it rises from the field as a struck relief.
 Angles of the rim are degrees clockwise from 12 o'clock.
 """
 
+from dataclasses import dataclass
 import math
 
 import cv2
@@ -251,20 +252,44 @@ def recess(height, size):
     return np.clip(low / (3 * s), 0, 1).astype(np.float32)
 
 
-def patina(height, worn, noise, size):
-    """(albedo (H, W, 3), specular (H, W)) of bronze under a relief-following patina:
-    green and dark in the recesses, bronze on the raised parts, polished (lighter, glossier) where ``worn``
-    (0-1); ``noise`` (H, W, about -1..1) mottles it."""
+@dataclass(frozen=True)
+class Metal:
+    """A coin's metal and what ages it, in linear RGB: ``base`` as struck, ``polished`` where handled,
+    ``patina`` where it collects (the recesses), ``toned`` of it on the flat field, ``mottle`` how
+    much the seed's noise moves it; ``gloss`` the specular strength where clean (``gloss_patina`` under it)."""
+
+    base: tuple
+    polished: tuple
+    patina: tuple
+    toned: float
+    mottle: float
+    gloss: float
+    gloss_patina: float
+
+
+METALS = {
+    "bronze": Metal((0.50, 0.29, 0.14), (0.72, 0.48, 0.26), (0.12, 0.28, 0.18), 0.30, 0.6, 0.35, 0.05),  # green
+    "silver": Metal((0.40, 0.40, 0.39), (0.76, 0.76, 0.74), (0.08, 0.075, 0.07), 0.15, 0.4, 0.40, 0.08),  # tarnish
+    "electrum": Metal((0.56, 0.34, 0.07), (0.85, 0.60, 0.20), (0.15, 0.08, 0.03), 0.05, 0.3, 0.40, 0.08),  # dirt
+}
+
+
+def patina(height, worn, noise, size, metal="bronze"):
+    """(albedo (H, W, 3), specular (H, W)) of a ``metal`` (one of METALS) under a relief-following
+    patina: dark in the recesses (green on bronze, tarnish on silver, dirt on electrum), the metal on the
+    raised parts, polished (lighter, glossier) where ``worn`` (0-1); ``noise`` (H, W, about -1..1)
+    mottles it."""
+    if metal not in METALS:
+        raise ValueError(f"metal must be one of {', '.join(METALS)}, not {metal!r}")
+    m = METALS[metal]
     hollow, high = recess(height, size), recess(-height, size)  # below and above the neighbourhood
     s = size / 512
-    mix = np.clip(0.3 + 0.9 * hollow - 0.45 * high + 0.6 * noise, 0, 1) * (1 - 0.9 * worn)
+    mix = np.clip(m.toned + 0.9 * hollow - 0.45 * high + m.mottle * noise, 0, 1) * (1 - 0.9 * worn)
     mix = cv2.GaussianBlur(mix, (0, 0), 3 * s)
     worn = cv2.GaussianBlur(worn, (0, 0), 3 * s)
-    bronze = np.array([0.50, 0.29, 0.14], np.float32)  # linear RGB
-    polished = np.array([0.72, 0.48, 0.26], np.float32)
-    green = np.array([0.12, 0.28, 0.18], np.float32)
-    metal = bronze + (polished - bronze) * worn[..., None]
-    albedo = metal * (1 - mix[..., None]) + green * mix[..., None]
+    base, polished, aged = (np.array(c, np.float32) for c in (m.base, m.polished, m.patina))
+    clean = base + (polished - base) * worn[..., None]
+    albedo = clean * (1 - mix[..., None]) + aged * mix[..., None]
     albedo *= 1 - 0.45 * (hollow ** 2)[..., None]
-    specular = 0.05 + 0.30 * (1 - mix) + 0.25 * worn
+    specular = m.gloss_patina + (m.gloss - m.gloss_patina) * (1 - mix) + 0.25 * worn
     return albedo.astype(np.float32), specular.astype(np.float32)

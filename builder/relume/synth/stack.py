@@ -40,6 +40,7 @@ class SynthOptions:
     seed: int = 1
     design: str = "portrait"  # the relief: "portrait" (a laureate head) or "wreath" (a wreath around S C)
     wear: float = None  # centre of the arc of worn legend, degrees clockwise from 12 o'clock; None: from the seed
+    metal: str = "bronze"  # design.METALS: bronze, silver or electrum, each with its own patina
     bands: tuple = ()  # spectral bands, each a grey stack of its own lights in BAND/; the first shows the pattern
 
 
@@ -55,11 +56,12 @@ class Coin:
     mask: np.ndarray
 
 
-def make_coin(size, legend="RELVME", seed=1, design="portrait", wear=None):
+def make_coin(size, legend="RELVME", seed=1, design="portrait", wear=None, metal="bronze"):
     """A coin filling most of a size x size frame: a raised rim, a relief ``design`` (``design.DESIGNS``:
     a laureate head or a wreath around S C), flattened and polished where it is highest, the ``legend``
     around the rim worn away over an arc centred ``wear`` degrees clockwise from 12 o'clock (default
-    ``design.worn_arc(seed)``), and a patina, mottled by the seed, that collects in the recesses."""
+    ``design.worn_arc(seed)``), struck in ``metal`` (``design.METALS``) under a patina, mottled by the seed,
+    that collects in the recesses."""
     rng = np.random.default_rng(seed)
     x, y = grid(size)
     r = np.hypot(x, y)
@@ -77,7 +79,7 @@ def make_coin(size, legend="RELVME", seed=1, design="portrait", wear=None):
     noise = cv2.GaussianBlur(rng.standard_normal((size, size)).astype(np.float32), (0, 0), 12 * s)
     noise = noise / (np.abs(noise).max() + 1e-6)
     worn = np.maximum(worn, (0.5 + 0.4 * arc) * np.clip((r - 0.91) / 0.03, 0, 1))  # the rim's top, handled
-    albedo, specular = patina(height, worn, noise, size)
+    albedo, specular = patina(height, worn, noise, size, metal)
     backdrop = 0.05 + 0.01 * rng.standard_normal((size, size, 1)).astype(np.float32)
     albedo = np.where(mask[..., None], albedo, backdrop)
     specular = np.where(mask, specular, 0.0).astype(np.float32)
@@ -239,7 +241,7 @@ def synth(out, options=SynthOptions(), progress=lambda it, total: it):
     if options.format == "jpg" and options.bits != 8:
         raise ValueError("JPEG holds 8 bits only")
     rng = np.random.default_rng(options.seed)
-    coin = make_coin(options.size, options.legend, options.seed, options.design, options.wear)
+    coin = make_coin(options.size, options.legend, options.seed, options.design, options.wear, options.metal)
     os.makedirs(os.path.join(out, "truth"), exist_ok=True)
     lights = light_directions(options.lights, options.light_set, options.seed)
     test = light_directions(options.test_lights, "free", options.seed + 100, min_elevation=20)
