@@ -9,7 +9,7 @@ import { rmSync } from 'node:fs';
 import { join } from 'node:path';
 
 import { BACKOFF } from '../../web/viewer/loader.js';
-import { launch, makeCollection, relume, serve, tempDir } from './harness.mjs';
+import { launch, makeSite, relume, serve, tempDir } from './harness.mjs';
 
 const OUTAGE_MS = 5000;
 const VIEW_MS = 300000; // a view not complete by then is stuck: the tests' own bounds are tighter
@@ -23,7 +23,7 @@ before(async () => {
   work = tempDir('relume-faults-');
   relume('synth', join(work, 'coin'), '--size', 256, '--lights', 25, '--test-lights', 0);
   relume('build', join(work, 'coin'), '--out', join(work, 'coin.face'), '--tile-size', 32);
-  relume('site', makeCollection(join(work, 'content')), '--out', join(work, 'site'));
+  makeSite(work);
   browser = await launch();
   face = await serve(join(work, 'coin.face'));
   site = await serve(join(work, 'site'));

@@ -4,7 +4,7 @@
 import { spawn, spawnSync } from 'node:child_process';
 import { after, afterEach, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, readFileSync, rmSync, unlinkSync } from 'node:fs';
+import { cpSync, existsSync, mkdtempSync, readFileSync, renameSync, rmSync, unlinkSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 
@@ -44,13 +44,39 @@ export function relume(...args) {
  * themed: with conftest's add_theme and add_media (the museum's look, media on the collection, a category, a coin).
  */
 export function makeCollection(folder, { themed = false } = {}) {
-  const dress = themed ? 'from conftest import add_media, add_theme; add_media(add_theme(xml)); ' : '';
-  const made = spawnSync(PYTHON, ['-c',
-    `import sys; sys.path.insert(0, "tests"); from conftest import make_collection; xml = make_collection(sys.argv[1]); ${dress}print(xml)`,
-    folder], { cwd: ROOT, encoding: 'utf8' });
-  if (made.status !== 0) throw new Error(made.stderr);
-  return made.stdout.trim();
+  cpSync(cached({ themed }, 'content'), folder, { recursive: true });
+  return join(folder, 'collection.xml');
 }
+
+/** The test collection in `work`/content and its site built by `relume site` in `work`/site (makeCollection's options). */
+export function makeSite(work, options = {}) {
+  makeCollection(join(work, 'content'), options);
+  cpSync(cached(options, 'site'), join(work, 'site'), { recursive: true });
+}
+
+/**
+ * The folder `part` ('content' or 'site') of the test collection made with `options`: made once for a run of
+ * `npm test`, whose files share RELUME_TEST_SITES (package.json), and copied by each file (its tests may write
+ * into theirs); made afresh in a file run on its own.
+ */
+function cached({ themed = false } = {}, part) {
+  const root = process.env.RELUME_TEST_SITES ?? (ownCache ??= tempDir('relume-collection-'));
+  const made = join(root, themed ? 'themed' : 'plain');
+  if (!existsSync(join(made, 'site'))) {
+    const building = mkdtempSync(join(root, 'building-'));
+    const dress = themed ? 'from conftest import add_media, add_theme; add_media(add_theme(xml)); ' : '';
+    const synth = spawnSync(PYTHON, ['-c',
+      `import sys; sys.path.insert(0, "tests"); from conftest import make_collection; xml = make_collection(sys.argv[1]); ${dress}`,
+      join(building, 'content')], { cwd: ROOT, encoding: 'utf8' });
+    if (synth.status !== 0) throw new Error(synth.stderr);
+    relume('site', join(building, 'content', 'collection.xml'), '--out', join(building, 'site'));
+    renameSync(building, made); // whole or not at all
+  }
+  return join(made, part);
+}
+
+let ownCache = null;
+after(() => ownCache && rmSync(ownCache, { recursive: true, force: true }));
 
 export function tempDir(prefix = 'relume-browser-') {
   return mkdtempSync(join(tmpdir(), prefix));
@@ -160,7 +186,7 @@ export function testSite(prefix, options = {}) {
   const site = {};
   before(async () => {
     site.work = tempDir(prefix);
-    relume('site', makeCollection(join(site.work, 'content'), options), '--out', join(site.work, 'site'));
+    makeSite(site.work, options);
     site.browser = await launch();
     site.server = await serve(join(site.work, 'site'));
   });
