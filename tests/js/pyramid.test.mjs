@@ -20,8 +20,10 @@ test('the level is the one whose texels are about a device pixel', () => {
   assert.equal(chooseLevel(big, 1e-6), 0);
 });
 
-test('the base level is the finest that holds the face in one tile', () => {
+test('the base level is the finest that holds the face in one tile, two levels or more below full resolution', () => {
   assert.equal(big.levels[baseLevel(big)].number, 8); // 256 px
+  const small = (size) => { const face = relumeFace('/face/', manifest(size, size)); return face.levels[baseLevel(face)]; };
+  assert.deepEqual([512, 320, 256, 3].map((size) => small(size).width), [128, 80, 64, 1]);
 });
 
 test('a fit-to-screen 1920x1080 view sees every tile of its level, a 4x corner view a quarter', () => {
