@@ -159,22 +159,27 @@ class QuantisedTiles:
     quality adds over the pixels of ``masks`` (a (h, w) bool per tile; default all): ``jpeg_error``."""
 
     def __init__(self, tiles, masks, scale, bias):
-        self.scale, self.bias = scale, bias
-        self.bytes = [quantise(tile[..., : len(scale)], scale, bias) for tile in tiles]
-        self.tiles = [tile[..., : len(scale)] for tile in tiles]
-        self.masks = masks or [np.ones(tile.shape[:2], bool) for tile in tiles]
+        self.scale = scale
+        self.step = (np.asarray(scale, np.float32) / np.float32(255))
+        self.tiles = []  # per tile: (its images in OpenCV's channel order, the object's pixels, their bytes and
+        for tile, mask in zip(tiles, masks or [None] * len(tiles)):  # quantisation error, (N, planes))
+            data = quantise(tile[..., : len(scale)], scale, bias)
+            images = [np.ascontiguousarray(data[..., first : first + 3][..., ::-1]) for first in range(0, len(scale), 3)]
+            pixels = np.flatnonzero(mask) if mask is not None else slice(None)
+            flat = data.reshape(-1, len(scale))[pixels]
+            quantised = dequantise(flat, scale, bias) - tile[..., : len(scale)].reshape(-1, len(scale))[pixels]
+            self.tiles.append((images, pixels, flat.astype(np.int16), quantised))
 
     def jpeg_error(self, quality, full_chroma=True):
         """(planes, planes) mean product of the planes' errors after 8-bit quantisation and JPEG at
         ``quality`` (with full chroma, or halved each way): its diagonal is each plane's squared RMS
-        error; off it, how an image's three planes err together (JPEG codes them through one luma)."""
+        error; off it, how an image's three planes err together (JPEG codes them through one luma).
+        The error is the JPEG's change of the bytes, in the planes' units, plus the quantisation's own."""
         planes = len(self.scale)
         squared, count = np.zeros((planes, planes)), 0
-        for data, mask, tile in zip(self.bytes, self.masks, self.tiles):
-            back = np.empty_like(data)
-            for first in range(0, planes, 3):
-                back[..., first : first + 3] = jpeg_round_trip(data[..., first : first + 3], quality, full_chroma)
-            error = (dequantise(back[mask], self.scale, self.bias) - tile[mask]).astype(np.float64)
+        for images, pixels, flat, quantised in self.tiles:
+            back = np.concatenate([jpeg_round_trip(image[..., ::-1], quality, full_chroma) for image in images], axis=-1)
+            error = (back.reshape(-1, planes)[pixels] - flat) * self.step + quantised
             squared += error.T @ error
             count += len(error)
         return squared / max(count, 1)
