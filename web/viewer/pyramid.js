@@ -18,6 +18,10 @@ export function chooseLevel(face, devicePixels) {
   return Math.max(0, Math.min(last, last - Math.max(0, k)));
 }
 
+// A 512 px face fits one 256 px tile a level below full resolution: as its base that level cost the kiosk
+// 22 % of what it fetched (0.23 of 1.04 MB) and came before the first sharp tile; two levels below it is 0.09 MB.
+const BASE_STEPS = 2;
+
 /**
  * The level fetched first, drawn until the view's own tiles come and wherever one fails: the finest that
  * holds the whole face in one tile, and at least BASE_STEPS coarser than full resolution.
@@ -26,10 +30,6 @@ export function baseLevel(face) {
   const last = face.levels.length - 1;
   return Math.max(0, Math.min(face.levels.findLastIndex((l) => l.cols === 1 && l.rows === 1), last - BASE_STEPS));
 }
-
-// A 512 px face fits one 256 px tile a level below full resolution: as its base that level cost the kiosk
-// 22 % of what it fetched (0.23 of 1.04 MB) and came before the first sharp tile; two levels below it is 0.09 MB.
-const BASE_STEPS = 2;
 
 /** A tile's area (overlap excluded) in image pixels: [x0, y0, x1, y1]. */
 export function tileRect(face, index, col, row) {

@@ -160,15 +160,17 @@ class QuantisedTiles:
 
     def __init__(self, tiles, masks, scale, bias):
         self.scale = scale
-        self.step = (np.asarray(scale, np.float32) / np.float32(255))
-        self.tiles = []  # per tile: (its images in OpenCV's channel order, the object's pixels, their bytes and
-        for tile, mask in zip(tiles, masks or [None] * len(tiles)):  # quantisation error, (N, planes))
+        self.step = np.asarray(scale, np.float32) / np.float32(255)  # a byte of each plane, in its units
+        # Per tile: its images in OpenCV's channel order; the object's pixels; their bytes and the
+        # quantisation's own error there, (N, planes) each.
+        self.tiles = []
+        for tile, mask in zip(tiles, masks or [None] * len(tiles)):
+            planes = tile[..., : len(scale)].reshape(-1, len(scale))
             data = quantise(tile[..., : len(scale)], scale, bias)
             images = [np.ascontiguousarray(data[..., first : first + 3][..., ::-1]) for first in range(0, len(scale), 3)]
             pixels = np.flatnonzero(mask) if mask is not None else slice(None)
             flat = data.reshape(-1, len(scale))[pixels]
-            quantised = dequantise(flat, scale, bias) - tile[..., : len(scale)].reshape(-1, len(scale))[pixels]
-            self.tiles.append((images, pixels, flat.astype(np.int16), quantised))
+            self.tiles.append((images, pixels, flat.astype(np.int16), dequantise(flat, scale, bias) - planes[pixels]))
 
     def jpeg_error(self, quality, full_chroma=True):
         """(planes, planes) mean product of the planes' errors after 8-bit quantisation and JPEG at
@@ -177,9 +179,9 @@ class QuantisedTiles:
         The error is the JPEG's change of the bytes, in the planes' units, plus the quantisation's own."""
         planes = len(self.scale)
         squared, count = np.zeros((planes, planes)), 0
-        for images, pixels, flat, quantised in self.tiles:
+        for images, pixels, flat, own in self.tiles:
             back = np.concatenate([jpeg_round_trip(image[..., ::-1], quality, full_chroma) for image in images], axis=-1)
-            error = (back.reshape(-1, planes)[pixels] - flat) * self.step + quantised
+            error = (back.reshape(-1, planes)[pixels] - flat) * self.step + own
             squared += error.T @ error
             count += len(error)
         return squared / max(count, 1)
