@@ -44,22 +44,22 @@ export function relume(...args) {
  * themed: with conftest's add_theme and add_media (the museum's look, media on the collection, a category, a coin).
  */
 export function makeCollection(folder, { themed = false } = {}) {
-  cpSync(cached({ themed }, 'content'), folder, { recursive: true });
+  cpSync(cached(themed, 'content'), folder, { recursive: true });
   return join(folder, 'collection.xml');
 }
 
 /** The test collection in `work`/content and its site built by `relume site` in `work`/site (makeCollection's options). */
-export function makeSite(work, options = {}) {
-  makeCollection(join(work, 'content'), options);
-  cpSync(cached(options, 'site'), join(work, 'site'), { recursive: true });
+export function makeSite(work, { themed = false } = {}) {
+  makeCollection(join(work, 'content'), { themed });
+  cpSync(cached(themed, 'site'), join(work, 'site'), { recursive: true });
 }
 
 /**
- * The folder `part` ('content' or 'site') of the test collection made with `options`: made once for a run of
+ * The folder `part` ('content' or 'site') of the test collection, `themed` or not: made once for a run of
  * `npm test`, whose files share RELUME_TEST_SITES (package.json), and copied by each file (its tests may write
  * into theirs); made afresh in a file run on its own.
  */
-function cached({ themed = false } = {}, part) {
+function cached(themed, part) {
   const root = process.env.RELUME_TEST_SITES ?? (ownCache ??= tempDir('relume-collection-'));
   const made = join(root, themed ? 'themed' : 'plain');
   if (!existsSync(join(made, 'site'))) {

@@ -164,13 +164,14 @@ class QuantisedTiles:
         # Per tile: its images in OpenCV's channel order; the object's pixels; their bytes and the
         # quantisation's own error there, (N, planes) each.
         self.tiles = []
+        n = len(scale)
         for tile, mask in zip(tiles, masks or [None] * len(tiles)):
-            planes = tile[..., : len(scale)].reshape(-1, len(scale))
-            data = quantise(tile[..., : len(scale)], scale, bias)
-            images = [np.ascontiguousarray(data[..., first : first + 3][..., ::-1]) for first in range(0, len(scale), 3)]
+            data = quantise(tile[..., :n], scale, bias)
+            images = [np.ascontiguousarray(data[..., first : first + 3][..., ::-1]) for first in range(0, n, 3)]
             pixels = np.flatnonzero(mask) if mask is not None else slice(None)
-            flat = data.reshape(-1, len(scale))[pixels]
-            self.tiles.append((images, pixels, flat.astype(np.int16), dequantise(flat, scale, bias) - planes[pixels]))
+            flat = data.reshape(-1, n)[pixels]
+            own = dequantise(flat, scale, bias) - tile[..., :n].reshape(-1, n)[pixels]
+            self.tiles.append((images, pixels, flat.astype(np.int16), own))
 
     def jpeg_error(self, quality, full_chroma=True):
         """(planes, planes) mean product of the planes' errors after 8-bit quantisation and JPEG at
