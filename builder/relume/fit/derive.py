@@ -10,6 +10,7 @@ import numpy as np
 
 from ..core.encoding import from_linear, to_linear
 from ..core.scratch import Scratch
+from .ranks import rank_values
 from .solve import LUMA, colour_ratio
 
 DARK_FRACTION = 0.20   # share of each pixel's samples dropped as shadow
@@ -67,22 +68,21 @@ def surface(y8, table, lights, scratch=None):
     y8: (N, h, W) uint8 luminance; table: (256,) float32, the linear
     luminance of each byte (``light_table``); lights: (N, 3) unit vectors.
     Returns normals (h, W, 3) unit vectors ((0, 0, 1) where undetermined)
-    and the luminance albedo (h, W), both float32. Works per pixel on the
-    row of its N samples; ranking is the same before and after linearising.
+    and the luminance albedo (h, W), both float32. Works per pixel on its
+    N samples; ranking is the same before and after linearising.
     """
     scratch = scratch or Scratch()
     n, h, w = y8.shape
-    # (P, N): one row per pixel; OpenCV's transpose of bytes is about 10x numpy's copy of a transposed view
-    rows = cv2.transpose(y8.reshape(n, -1), dst=scratch.get("rows", (h * w, n), np.uint8))
-    keep = _kept(rows, scratch)
-    values = cv2.LUT(rows, table, dst=scratch.get("values", rows.shape, np.float32))
+    samples = y8.reshape(n, h * w)  # (N, P): the band's own layout, one row per light
+    keep = _kept(samples, scratch)
+    values = cv2.LUT(samples, table, dst=scratch.get("values", samples.shape, np.float32))
     np.multiply(values, keep, out=values)
     lights = lights.astype(np.float32)
-    pairs = np.stack([lights[:, i] * lights[:, j] for i, j in _PAIRS], axis=1)  # (N, 6)
-    g = _solve_sym3(keep @ pairs, values @ lights)  # the 3x3 normal equations per pixel
-    length = np.linalg.norm(g, axis=1)
-    normal = np.where((length > 1e-6)[:, None], g / np.maximum(length, 1e-12)[:, None], np.float32([0, 0, 1]))
-    return normal.reshape(h, w, 3).astype(np.float32), length.reshape(h, w).astype(np.float32)
+    pairs = np.stack([lights[:, i] * lights[:, j] for i, j in _PAIRS])  # (6, N)
+    g = _solve_sym3(pairs @ keep, lights.T @ values)  # the 3x3 normal equations per pixel
+    length = np.sqrt(np.einsum("ip,ip->p", g, g))
+    unit = np.where(length > 1e-6, g / np.maximum(length, 1e-12), np.float32([[0], [0], [1]]))
+    return unit.T.reshape(h, w, 3).astype(np.float32), length.reshape(h, w).astype(np.float32)
 
 
 def colour_albedo(albedo_y, mean, encoding):
@@ -96,31 +96,29 @@ def colour_albedo(albedo_y, mean, encoding):
 _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 
-def _kept(rows, scratch):
-    """(P, N) float32 mask of each pixel's samples left after trimming both ends.
+def _kept(samples, scratch):
+    """(N, P) float32 mask of each pixel's samples left after trimming both ends.
 
-    rows: (P, N) uint8. Ranks come from sorting each row (ties are kept
-    together): OpenCV sorts rows of bytes about 30 % faster than numpy's radix
-    sort, and both several times faster than selecting in float.
+    samples: (N, P) uint8. The two cut values come from ``rank_values`` (ties
+    with a cut are kept together).
     """
-    p, n = rows.shape
-    keep = scratch.get("keep", rows.shape, np.float32)
+    n, p = samples.shape
+    keep = scratch.get("keep", samples.shape, np.float32)
     dark, bright = trim_counts(n)
     if dark == 0 and bright == 0:
         keep.fill(1)
         return keep
-    ranked = cv2.sort(rows, cv2.SORT_EVERY_ROW | cv2.SORT_ASCENDING, dst=scratch.get("ranked", rows.shape, np.uint8))
-    low, high = ranked[:, dark : dark + 1], ranked[:, n - 1 - bright : n - bright]
+    low, high = rank_values(samples, (dark, n - 1 - bright), scratch.get("ranks", (n + 1, p), np.uint8))
     # One wrapping subtraction: bytes below `low` wrap past `high - low`.
-    shifted = np.subtract(rows, low, out=scratch.get("shifted", rows.shape, np.uint8))
-    inside = np.less_equal(shifted, high - low, out=scratch.get("inside", rows.shape, bool))
+    shifted = np.subtract(samples, low, out=scratch.get("shifted", samples.shape, np.uint8))
+    inside = np.less_equal(shifted, high - low, out=scratch.get("inside", samples.shape, bool))
     np.copyto(keep, inside.view(np.uint8))  # from bytes: numpy casts bool to float about 7x slower
     return keep
 
 
 def _solve_sym3(a, b):
-    """Solve symmetric 3x3 systems given as (P, 6) upper triangles; (P, 3)."""
-    xx, xy, xz, yy, yz, zz = a.T
+    """Solve symmetric 3x3 systems given as (6, P) upper triangles; (3, P)."""
+    xx, xy, xz, yy, yz, zz = a
     c00 = yy * zz - yz * yz
     c01 = xz * yz - xy * zz
     c02 = xy * yz - xz * yy
@@ -130,10 +128,10 @@ def _solve_sym3(a, b):
     det = xx * c00 + xy * c01 + xz * c02
     ok = np.abs(det) > 1e-9
     inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
-    bx, by, bz = b.T
+    bx, by, bz = b
     return np.stack([
         (c00 * bx + c01 * by + c02 * bz) * inv,
         (c01 * bx + c11 * by + c12 * bz) * inv,
         (c02 * bx + c12 * by + c22 * bz) * inv,
-    ], axis=1)
+    ])
 
