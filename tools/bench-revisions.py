@@ -4,8 +4,9 @@
 
 OLD-REV is checked out (git worktree) beside the repository; each build runs in its own child process
 (the old checkout's builder, then this one's, in turn, RUNS times: 3 by default), with the stack's
-decode-only time measured between them. Prints medians as Markdown. The two builders share this
-checkout's virtual environment, so OLD-REV must need nothing it lacks.
+decode-only time measured between them. Prints medians as Markdown, with CPU time (less sensitive
+than wall time to what else shares the machine, though not to its clock). The two builders share
+this checkout's virtual environment, so OLD-REV must need nothing it lacks.
 """
 
 import json
@@ -23,7 +24,9 @@ stages = {}
 start = time.perf_counter()
 build(sys.argv[1], sys.argv[2], Options(basis="hsh3"), timings=stages)
 stages["whole build"] = time.perf_counter() - start
-stages["peak RSS MiB"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+own, children = (resource.getrusage(who) for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN))
+stages["CPU s (decoding child included)"] = sum(u.ru_utime + u.ru_stime for u in (own, children))
+stages["peak RSS MiB"] = own.ru_maxrss / 1024
 print(json.dumps(stages))
 """
 DECODE = "import sys; from relume.bench.common import decode_only; print(decode_only(sys.argv[1]))"

@@ -41,9 +41,10 @@ def luminance_bytes(band, peak, scratch=None):
     if band.dtype == np.uint8:
         if c == 1:
             return band[..., 0], 1.0 / 255
-        out = (scratch or Scratch()).get("luma", (n * h, w), np.uint8)
-        cv2.cvtColor(band.reshape(n * h, w, 3), cv2.COLOR_RGB2GRAY, dst=out)
-        return out.reshape(n, h, w), 1.0 / 255
+        out = (scratch or Scratch()).get("luma", (n, h, w), np.uint8)
+        for image, grey in zip(band, out):  # image by image: a band of some rows of a larger one is not one block
+            cv2.cvtColor(image, cv2.COLOR_RGB2GRAY, dst=grey)
+        return out, 1.0 / 255
     samples = band.astype(np.float32)
     y = samples[..., 0] if c == 1 else samples @ LUMA
     step = max(float(y.max()) if y.size else 0.0, 1e-12) / 255

@@ -76,8 +76,8 @@ class StackSource:
         first = 3 * self.basis.images
         spectral = sum(band_planes(grey, self.maps) for _, grey in self.grey_bands)
         rows = self.scratch.get("planes", (h, w, first + 6 + 3 * len(self.maps) + spectral), np.float32)
-        # the worker fits, then runs the photometric stereo of the band's lower third: the two threads then take
-        # about as long (measured: the fit costs about half what the stereo of the same rows does)
+        # the worker fits, then runs the photometric stereo of the band's lower third. Each thread fitting and
+        # solving half the band instead measured 4 % faster at 49 lights and 8 % slower at 260 (2026-12-25)
         split = h - h // 3
 
         def fit_then_lower_third():
