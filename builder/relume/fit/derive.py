@@ -109,7 +109,7 @@ def _kept(samples, scratch):
     if dark == 0 and bright == 0:
         keep.fill(1)
         return keep
-    low, high = rank_values(samples, (dark, n - 1 - bright), scratch.get("ranks", (n + 1, p), np.uint8))
+    low, high = rank_values(samples, (dark, n - 1 - bright), scratch)
     # One wrapping subtraction: bytes below `low` wrap past `high - low`.
     shifted = np.subtract(samples, low, out=scratch.get("shifted", samples.shape, np.uint8))
     inside = np.less_equal(shifted, high - low, out=scratch.get("inside", samples.shape, bool))

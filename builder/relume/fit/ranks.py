@@ -4,25 +4,37 @@ The trimmed photometric stereo needs two ranks of each pixel's N samples,
 not a sort. A sorting network is a fixed list of compare-exchanges, so it
 runs on whole rows of pixels at once (one ``np.minimum``/``np.maximum`` each,
 in the stack's own (N, P) layout); pruned to the comparators that reach the
-two ranks wanted, it costs about a sixth of sorting each pixel's 49 bytes with
-OpenCV, and about two thirds at 260.
+ranks wanted, it finds the photometric stereo's two in a tenth to a quarter of
+the time OpenCV takes to sort each pixel's 36-81 bytes, and half at 160. Its
+comparators grow as N log^2 N, each a numpy call, so past NETWORK_SAMPLES the
+sort is as fast on the bands a build works on (260 samples of 5,000-10,000
+pixels: 1,300-2,200 ns a pixel against 1,400).
 """
 
 import functools
 
+import cv2
 import numpy as np
+
+from ..core.scratch import Scratch
+
+NETWORK_SAMPLES = 200
 
 
 def rank_values(samples, ranks, scratch=None):
     """Values at ``ranks`` of each pixel's samples in ascending order.
 
-    samples: (N, P) array, N samples of P pixels (left unchanged).
+    samples: (N, P) uint8, N samples of P pixels (left unchanged).
     ranks: indices in 0..N-1. Returns a list of (P,) arrays, one per rank, in
-    the order given (views of a working copy, valid until the next call with
-    the same ``scratch`` buffer).
+    the order given, views of ``scratch``'s buffers (valid until its next use).
     """
     n, p = samples.shape
-    work = np.empty((n + 1, p), samples.dtype) if scratch is None else scratch
+    scratch = scratch or Scratch()
+    if n > NETWORK_SAMPLES:
+        pixels = cv2.transpose(samples, dst=scratch.get("pixels", (p, n), np.uint8))
+        ranked = cv2.sort(pixels, cv2.SORT_EVERY_ROW | cv2.SORT_ASCENDING, dst=scratch.get("ranked", (p, n), np.uint8))
+        return [ranked[:, r] for r in ranks]
+    work = scratch.get("network", (n + 1, p), np.uint8)
     np.copyto(work[:n], samples)
     rows, spare = list(work[:n]), work[n]
     for a, b, low, high in _plan(n, tuple(ranks)):
