@@ -19,7 +19,7 @@ def test_rank_values_are_those_of_each_pixels_sorted_samples(n):
     np.testing.assert_array_equal(samples, before)
 
 
-def test_the_network_serves_past_its_usual_size_and_the_sort_below_it(monkeypatch):
+def test_the_network_and_the_sort_give_the_same_ranks_whichever_serves(monkeypatch):
     samples = np.random.default_rng(2).integers(0, 256, (260, 50), dtype=np.uint8)
     expected = np.sort(samples, axis=0)[[52, 181]]
     for limit in (1000, 2):

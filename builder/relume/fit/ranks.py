@@ -63,8 +63,8 @@ def _plan(n, ranks):
 
 
 def _odd_even_merge(n):
-    """Comparators (a, b), a < b, of Batcher's network for the next power of two
-    above n, less those that touch a wire past n (padding that sorts last)."""
+    """Comparators (a, b), a < b, of Batcher's network for the least power of two
+    not below n, less those that touch a wire past n (padding that sorts last)."""
     size = 1 << max(0, (n - 1).bit_length())
     out, p = [], 1
     while p < size:
