@@ -103,7 +103,7 @@ def _kept(samples, scratch):
     samples: (N, P) uint8. The two cut values come from ``rank_values`` (ties
     with a cut are kept together).
     """
-    n, p = samples.shape
+    n = samples.shape[0]
     keep = scratch.get("keep", samples.shape, np.float32)
     dark, bright = trim_counts(n)
     if dark == 0 and bright == 0:
