@@ -26,6 +26,26 @@ def test_fit_recovers_the_planes_it_was_rendered_from(name):
     np.testing.assert_allclose(got, planes, atol=2e-4)
 
 
+@pytest.mark.parametrize("dtype", [np.uint8, np.float32])
+def test_a_fit_into_the_build_s_wider_rows_writes_its_planes_and_leaves_the_rest(dtype):
+    # The build fits into rows that also hold the normals and albedo; colour and grey bands take different paths.
+    basis, lights = get_basis("hsh3"), light_directions(49, "dome")
+    rng = np.random.default_rng(5)
+    solve = solver(basis.weights(lights))
+    for channels in (3, 1):
+        band = rng.integers(0, 256, (49, 6, 5000, channels)).astype(dtype)
+        alone, mean = fit_band(band, 255, basis, solve)
+        wide = np.full((6, 5000, 3 * basis.images + 6), 7.0, np.float32)
+        got, got_mean = fit_band(band, 255, basis, solve, out=wide)
+        assert np.shares_memory(got, wide)
+        np.testing.assert_array_equal(got, alone)
+        np.testing.assert_array_equal(got_mean, mean)
+        assert (wide[..., 3 * basis.images :] == 7.0).all()
+        reference = np.einsum("kn,nhwc->hwkc", solve.matrix[list(basis.storage)].astype(np.float64), band / 255.0)
+        np.testing.assert_allclose(alone, np.broadcast_to(reference, (6, 5000, basis.terms, 3)).reshape(6, 5000, -1),
+                                   atol=1e-4)
+
+
 def test_lrgb_recovers_colour_and_luminance():
     basis = get_basis("lptm")
     lights = light_directions(40, "dome")

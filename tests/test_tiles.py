@@ -1,7 +1,7 @@
 import cv2
 import numpy as np
 
-from relume.core.imageio import image_bytes
+from relume.core.imageio import image_bytes, opencv_order
 from relume.face.deepzoom import grid, present, tile_box
 
 
@@ -34,3 +34,13 @@ def test_jpeg_tiles_carry_huffman_tables_fitted_to_them():
     decode = lambda data: cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
     assert len(fitted) < 0.9 * len(standard)
     assert np.array_equal(decode(fitted), decode(standard.tobytes()))
+
+
+def test_a_tile_s_image_reaches_opencv_in_its_channel_order():
+    tile = np.random.default_rng(4).integers(0, 256, (40, 30, 9), np.uint8)  # three images of three planes
+    for first in (0, 3, 6):
+        image = tile[..., first : first + 3]
+        bgr = opencv_order(image)
+        assert bgr.flags.c_contiguous and np.array_equal(bgr, image[..., ::-1])
+    stored = np.ascontiguousarray(tile[..., 3:6][..., ::-1])
+    assert np.shares_memory(opencv_order(stored[..., ::-1]), stored)  # already BGR bytes: not copied

@@ -171,7 +171,7 @@ def image_bytes(pixels, ext, quality=JPEG_QUALITY, full_chroma=True, fast=False)
         raise ValueError(f"cannot write .{ext} images (known: {', '.join(ENCODED)}, exr)")
     if ext in ("jpg", "jpeg") and pixels.ndim == 3 and pixels.shape[2] == 4:
         pixels = pixels[..., :3]  # JPEG has no alpha
-    ok, data = cv2.imencode(f".{ext}", _bgr(pixels), _parameters(ext, quality, full_chroma, fast))
+    ok, data = cv2.imencode(f".{ext}", opencv_order(pixels), _parameters(ext, quality, full_chroma, fast))
     if not ok:
         raise ValueError(f"OpenCV could not encode a {pixels.shape} {pixels.dtype} image as .{ext}")
     return data.tobytes()
@@ -212,7 +212,7 @@ def jpeg_round_trip(pixels, quality, full_chroma=True):
     ``quality``, coded in memory without the fitted Huffman tables (they change
     the bytes, not the pixels)."""
     parameters = _parameters("jpg", quality, full_chroma)[:-2]
-    ok, data = cv2.imencode(".jpg", _bgr(pixels), parameters)
+    ok, data = cv2.imencode(".jpg", opencv_order(pixels), parameters)
     if not ok:
         raise OutputError("(memory)", "OpenCV could not encode a JPEG")
     return cv2.imdecode(data, cv2.IMREAD_COLOR)[..., ::-1]
@@ -248,11 +248,16 @@ def _parameters(ext, quality, full_chroma, fast=False):
     return [cv2.IMWRITE_TIFF_COMPRESSION, 1]  # none: written in milliseconds
 
 
-def _bgr(pixels):
+def opencv_order(pixels):
     """OpenCV's channel order, contiguous (one copy at most: OpenCV copies any other layout again)."""
     channels = pixels.shape[2] if pixels.ndim == 3 else 1
     if channels == 3:
-        return np.ascontiguousarray(pixels[..., ::-1])
+        if pixels[..., ::-1].flags.c_contiguous:  # a view of BGR bytes already
+            return pixels[..., ::-1]
+        out = np.empty(pixels.shape, pixels.dtype)  # a channel at a time: 5x faster than copying the reversed view
+        for c in range(3):
+            out[..., c] = pixels[..., 2 - c]
+        return out
     if channels == 4:
         return pixels[..., [2, 1, 0, 3]]
     return np.ascontiguousarray(pixels).reshape(pixels.shape[0], pixels.shape[1])

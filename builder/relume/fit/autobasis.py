@@ -104,18 +104,19 @@ def loo_psnr(samples, basis, lights, held=None):
     each light left out in turn (or only those indexed by ``held``)."""
     weights = basis.weights(lights)
     matrix = solver(weights, basis.name).matrix.astype(np.float64)
-    hat = weights @ matrix
+    leverage = np.einsum("nk,kn->n", weights, matrix)  # the hat matrix' diagonal
     # A light the fit cannot do without (h near 1) is one it cannot predict: keep that visible.
-    keep = np.maximum(1.0 - np.diag(hat), 1e-3)[:, None]
+    keep = np.maximum(1.0 - leverage, 1e-3)[:, None]
     n, p, c = samples.shape
     if basis.colorspace == "lrgb":
         y = samples @ LUMA.astype(np.float64) if c == 3 else samples[..., 0]
-        residual = (y - hat @ y) / keep
+        residual = (y - weights @ (matrix @ y)) / keep
         colour = colour_ratio(samples.mean(axis=0), fallback=1.0) if c == 3 else np.ones((p, 1))
         predicted = (y - residual)[..., None] * colour[None]
         error = samples - predicted
     else:
         flat = samples.reshape(n, -1)
-        error = (flat - hat @ flat) / keep
+        # through the coefficients: (N, N) @ samples would be N / K times the work
+        error = (flat - weights @ (matrix @ flat)) / keep
     mse = float(np.mean(error[held if held is not None else slice(None)] ** 2))
     return float("inf") if mse == 0 else -10 * math.log10(mse)

@@ -67,7 +67,7 @@ def surface(y8, table, lights, scratch=None):
     """Normals and linear luminance albedo of one band.
 
     y8: (N, h, W) uint8 luminance; table: (256,) float32, the linear
-    luminance of each byte (``light_table``); lights: (N, 3) unit vectors.
+    luminance of each byte (``light_table``: byte 0 is 0); lights: (N, 3) unit vectors.
     Returns normals (h, W, 3) unit vectors ((0, 0, 1) where undetermined)
     and the luminance albedo (h, W), both float32. Works per pixel on its
     N samples; ranking is the same before and after linearising.
@@ -75,9 +75,8 @@ def surface(y8, table, lights, scratch=None):
     scratch = scratch or Scratch()
     n, h, w = y8.shape
     samples = y8.reshape(n, h * w)  # (N, P): the band's own layout, one row per light
-    keep = _kept(samples, scratch)
-    values = cv2.LUT(samples, table, dst=scratch.get("values", samples.shape, np.float32))
-    np.multiply(values, keep, out=values)
+    keep, kept = _kept(samples, scratch)
+    values = cv2.LUT(kept, table, dst=scratch.get("values", samples.shape, np.float32))
     lights = lights.astype(np.float32)
     pairs = np.stack([lights[:, i] * lights[:, j] for i, j in _PAIRS])  # (6, N)
     g = _solve_sym3(pairs @ keep, lights.T @ values)  # the 3x3 normal equations per pixel
@@ -98,23 +97,26 @@ _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 
 def _kept(samples, scratch):
-    """(N, P) float32 mask of each pixel's samples left after trimming both ends.
+    """The samples left after trimming both ends of each pixel's: an (N, P)
+    float32 mask, and the (N, P) uint8 samples with the trimmed ones 0.
 
     samples: (N, P) uint8. The two cut values come from ``rank_values`` (ties
-    with a cut are kept together).
+    with a cut are kept together). Byte 0 is 0 in linear light in every
+    encoding, so the kept bytes go through the lookup already masked: a byte
+    product costs a third of masking the linear floats.
     """
     n = samples.shape[0]
     keep = scratch.get("keep", samples.shape, np.float32)
     dark, bright = trim_counts(n)
     if dark == 0 and bright == 0:
         keep.fill(1)
-        return keep
+        return keep, samples
     low, high = rank_values(samples, (dark, n - 1 - bright), scratch)
     # One wrapping subtraction: bytes below `low` wrap past `high - low`.
     shifted = np.subtract(samples, low, out=scratch.get("shifted", samples.shape, np.uint8))
-    inside = np.less_equal(shifted, high - low, out=scratch.get("inside", samples.shape, bool))
-    np.copyto(keep, inside.view(np.uint8))  # from bytes: numpy casts bool to float about 7x slower
-    return keep
+    inside = np.less_equal(shifted, high - low, out=scratch.get("inside", samples.shape, bool)).view(np.uint8)
+    np.copyto(keep, inside)  # from bytes: numpy casts bool to float about 7x slower
+    return keep, np.multiply(samples, inside, out=shifted)
 
 
 def _solve_sym3(a, b):

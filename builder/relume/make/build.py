@@ -7,6 +7,7 @@ temporary folder beside the destination and renamed into place at the end,
 so a failed or interrupted build leaves the old face (or nothing) behind.
 """
 
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import ExitStack
 from dataclasses import dataclass, replace
 import math
@@ -262,23 +263,26 @@ def _build_into(folder, source, given_mask, options, clock, choice=None):
     layers = face_layers(basis, maps=options.layers, bands=source.grey_bands)
     planes = Planes(os.path.join(work, "level.f32"), source.height, source.width, plane_count(layers))
     mean, sampled, stride = _fit_pass(source, planes)
-    choice = _loo_choice(choice, source, given_mask)
-    clock.lap("decode, fit, normals")
-    mask = given_mask if given_mask is not None else auto_mask(mean)
-    del mean
-    normals = [layer["planes"] for key, layer in layers.items() if key.split(":")[-1] == "normals"]
-    scale, bias, rms = _ranges(sampled, _stored_pixels(mask, options.tile_size), stride, normals)
-    del sampled
-    layers = face_layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms), options.layers,
-                     source.grey_bands)
-    clock.lap("mask, quantisation ranges")
-    levels = build_levels(planes, work)
-    masks = mask_levels(mask)
-    if options.format == "jpg" and chooses_quality(basis, choice):
-        quality, chroma = auto_quality(levels[-1], masks[-1], scale, bias, basis, source.lights, choice, options)
-    else:
-        quality, chroma = options.jpeg_quality, tile_chromas(basis, options.jpeg_chroma)[-1]
-    options = replace(options, jpeg_quality=quality, jpeg_chroma=chroma)
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        # the coarser levels need only the fit: a thread halves them while the mask, the ranges and the
+        # JPEG quality are chosen (numpy lets go of the GIL)
+        coarser = pool.submit(build_levels, planes, work)
+        choice = _loo_choice(choice, source, given_mask)
+        clock.lap("decode, fit, normals")
+        mask = given_mask if given_mask is not None else auto_mask(mean)
+        del mean
+        normals = [layer["planes"] for key, layer in layers.items() if key.split(":")[-1] == "normals"]
+        scale, bias, rms = _ranges(sampled, _stored_pixels(mask, options.tile_size), stride, normals)
+        del sampled
+        layers = face_layers(basis, _constant_images(basis, source.theta_max, scale, bias, rms), options.layers,
+                         source.grey_bands)
+        clock.lap("mask, quantisation ranges")
+        if options.format == "jpg" and chooses_quality(basis, choice):
+            quality, chroma = auto_quality(planes, mask, scale, bias, basis, source.lights, choice, options)
+        else:
+            quality, chroma = options.jpeg_quality, tile_chromas(basis, options.jpeg_chroma)[-1]
+        options = replace(options, jpeg_quality=quality, jpeg_chroma=chroma)
+        levels, masks = coarser.result(), mask_levels(mask)
     clock.lap("pyramid")
     level_info = write_levels(folder, levels, masks, layers, scale, bias, options)
     clock.lap("quantise, tiles")

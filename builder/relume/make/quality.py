@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from ..core.bases import TableBasis
-from ..core.imageio import jpeg_round_trip
+from ..core.imageio import jpeg_round_trip, opencv_order
 from ..face.deepzoom import present
 from ..face.manifest import band_part
 from ..face.quantise import dequantise, quantise
@@ -167,10 +167,10 @@ class QuantisedTiles:
         n = len(scale)
         for tile, mask in zip(tiles, masks or [None] * len(tiles)):
             data = quantise(tile[..., :n], scale, bias)
-            images = [np.ascontiguousarray(data[..., first : first + 3][..., ::-1]) for first in range(0, n, 3)]
+            images = [opencv_order(data[..., first : first + 3]) for first in range(0, n, 3)]
             pixels = np.flatnonzero(mask) if mask is not None else slice(None)
             flat = data.reshape(-1, n)[pixels]
-            own = dequantise(flat, scale, bias) - tile[..., :n].reshape(-1, n)[pixels]
+            own = dequantise(flat, scale, bias) - tile.reshape(-1, tile.shape[-1])[pixels, :n]
             self.tiles.append((images, pixels, flat.astype(np.int16), own))
 
     def jpeg_error(self, quality, full_chroma=True):
