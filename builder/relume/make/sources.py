@@ -8,7 +8,7 @@ stereo as for a stack (``derive``), run on the face relit at a virtual dome
 of lights: the file holds no photographs to run it on.
 """
 
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 import math
 import os
 
@@ -76,27 +76,40 @@ class StackSource:
         first = 3 * self.basis.images
         spectral = sum(band_planes(grey, self.maps) for _, grey in self.grey_bands)
         rows = self.scratch.get("planes", (h, w, first + 6 + 3 * len(self.maps) + spectral), np.float32)
-        # the worker fits, then runs the photometric stereo of the band's lower third. Each thread fitting and
-        # solving half the band instead measured 4 % faster at 49 lights and 8 % slower at 260 (2026-12-25)
-        split = h - h // 3
+        # the worker fits, then derives the normals and albedo of the band's lower third; this thread those of
+        # the rest, waiting for the fit's colour only at the end. Each thread fitting and solving half the band
+        # instead measured 4 % faster at 49 lights and 8 % slower at 260 (2026-12-25)
+        split, fitted = h - h // 3, Future()
+
+        def derived(part, surface, colour):
+            """The normals and colour albedo of rows ``part`` into ``rows``; returns their luminance albedo."""
+            normal, albedo_y = surface
+            rows[part, :, first : first + 3] = normal
+            rows[part, :, first + 3 : first + 6] = colour_albedo(albedo_y, colour[part], self.encoding)
+            return albedo_y
 
         def fit_then_lower_third():
-            if isinstance(self.solve, Projection):
-                colour = project_band(band, self.peak, self.solve, first, out=rows)[1]
-            else:
-                colour = fit_band(band, self.peak, self.basis, self.solve, out=rows)[1]
-            if split == h:
-                return colour, None
-            return colour, band_surface(band[:, split:], self.peak, self.encoding, self.lights, self.worker_scratch)
+            try:
+                if isinstance(self.solve, Projection):
+                    colour = project_band(band, self.peak, self.solve, first, out=rows)[1]
+                else:
+                    colour = fit_band(band, self.peak, self.basis, self.solve, out=rows)[1]
+            except BaseException as error:
+                fitted.set_exception(error)
+                raise
+            fitted.set_result(colour)
+            lower = slice(split, h)
+            return derived(lower, band_surface(band[:, lower], self.peak, self.encoding, self.lights,
+                                               self.worker_scratch), colour) if split < h else None
 
-        fitted = pool.submit(fit_then_lower_third)
-        upper = band_surface(band[:, :split], self.peak, self.encoding, self.lights, self.scratch)
-        colour, lower = fitted.result()
-        normal, albedo_y = upper if lower is None else (np.concatenate([u, l]) for u, l in zip(upper, lower))
-        rows[..., first : first + 3] = normal
-        rows[..., first + 3 : first + 6] = colour_albedo(albedo_y, colour, self.encoding)
-        self._put_maps(rows[..., first + 6 :], band, self.peak, self.stack, self.basis, rows[..., :first], normal,
-                       albedo_y)
+        lower = pool.submit(fit_then_lower_third)
+        upper = slice(0, split)
+        surface = band_surface(band[:, upper], self.peak, self.encoding, self.lights, self.scratch)
+        colour = fitted.result()
+        albedo_y = [derived(upper, surface, colour), lower.result()]
+        if self.maps:
+            self._put_maps(rows[..., first + 6 :], band, self.peak, self.stack, self.basis, rows[..., :first],
+                           rows[..., first : first + 3], np.concatenate([a for a in albedo_y if a is not None]))
         return rows, colour
 
     def _fit_spectral(self, rows, samples):
