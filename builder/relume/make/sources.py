@@ -102,14 +102,13 @@ class StackSource:
             return derived(lower, band_surface(band[:, lower], self.peak, self.encoding, self.lights,
                                                self.worker_scratch), colour) if split < h else None
 
-        lower = pool.submit(fit_then_lower_third)
+        worker = pool.submit(fit_then_lower_third)
         upper = slice(0, split)
         surface = band_surface(band[:, upper], self.peak, self.encoding, self.lights, self.scratch)
         colour = fitted.result()
-        albedo_y = [derived(upper, surface, colour), lower.result()]
-        if self.maps:
-            self._put_maps(rows[..., first + 6 :], band, self.peak, self.stack, self.basis, rows[..., :first],
-                           rows[..., first : first + 3], np.concatenate([a for a in albedo_y if a is not None]))
+        albedo_y = [a for a in (derived(upper, surface, colour), worker.result()) if a is not None]
+        self._put_maps(rows[..., first + 6 :], band, self.peak, self.stack, self.basis, rows[..., :first],
+                       rows[..., first : first + 3], np.concatenate(albedo_y))
         return rows, colour
 
     def _fit_spectral(self, rows, samples):
